@@ -1,0 +1,19 @@
+# libcov: the C11 coverage core (libc + libm only).
+add_library(libcov
+  src/status.c
+  src/curve.c
+  src/hist.c
+  src/look.c
+  src/grid.c
+  src/pass.c
+  src/criteria.c
+  src/info.c
+  src/ref.c
+  src/polygon.c)
+add_library(cov::core ALIAS libcov)
+set_target_properties(libcov PROPERTIES OUTPUT_NAME cov
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(libcov PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(libcov PUBLIC m)

@@ -1,0 +1,52 @@
+/*
+ * criteria.h — mission completion criteria (16) and (17) over a region.
+ *
+ * (16)  (1/N) #{ i : P(W_i >= w_thresh) >= P2 }  >  P1
+ * (17)  (1/N) sum_i E[W_i]                       >  w_avg
+ *
+ * N is the number of workspace cells (region). Every per-cell quantity is the
+ * conservative fixed-point bound of hist.h (lower Riemann mean; P(W >= w) at
+ * the smallest level >= w), so a criterion reported met is met by the exact
+ * histogram too. Unallocated tiles count as "nothing seen" (E[W] = 0.5).
+ */
+#ifndef LIBCOV_CRITERIA_H
+#define LIBCOV_CRITERIA_H
+
+#include <stddef.h>
+
+#include "libcov/grid.h"
+#include "libcov/polygon.h"
+#include "libcov/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct cov_objective {
+    double w_thresh; /* (16) coverage level, in (0.5, 1] */
+    double p2;       /* (16) required P(W >= w_thresh) per cell, in [0, 1] */
+    double p1;       /* (16) required fraction of cells, in [0, 1] */
+    double w_avg;    /* (17) required mean coverage, in [0.5, 1] (paper: 0.985) */
+} cov_objective_t;
+
+typedef struct cov_criteria {
+    size_t cells;        /* N: cells in the region */
+    size_t cells_seen;   /* region cells with any level below 1 */
+    double mean;         /* (17) left side: lower bound of the mean of E[W] */
+    double frac16;       /* (16) left side: fraction of cells meeting P2 */
+    int met16;           /* 1 if (16) holds */
+    int met17;           /* 1 if (17) holds */
+} cov_criteria_t;
+
+/* Validate an objective. COV_OK or COV_EINVAL. */
+cov_status_t cov_objective_check(const cov_objective_t *obj);
+
+/* Evaluate (16) and (17). The region must have been built on this grid's
+ * geometry. COV_OK, COV_EINVAL (NULL, bad objective, empty region). */
+cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
+                               const cov_objective_t *obj, cov_criteria_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LIBCOV_CRITERIA_H */

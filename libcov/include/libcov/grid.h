@@ -1,0 +1,117 @@
+/*
+ * grid.h — the sparse tiled coverage grid.
+ *
+ * Cells are squares of cell_m metres in the local frame (frames.h). Cell
+ * (ix, iy) covers x in [x0 + ix*cell, x0 + (ix+1)*cell) and likewise in y, with
+ * (x0, y0) = (origin_x_m, origin_y_m) the grid's south-west corner. Its centre
+ * is the point the coverage math evaluates.
+ *
+ * Cells are grouped in tiles of COV_TILE_SIDE x COV_TILE_SIDE. A tile's memory
+ * is allocated the first time one of its cells is written; an unallocated tile
+ * reads as "nothing seen" (M_k = 1), so untouched seabed costs no histogram
+ * memory (only a 16-byte directory slot per tile).
+ *
+ * Tile memory layout (K = levels.k):
+ *
+ *   tile data = cell (0,0) | cell (1,0) | ... | cell (31,0) | cell (0,1) | ...
+ *   cell      = [ q(w_1) ... q(w_K) ]            (hist.h)
+ *   offset of level k of cell (cx, cy) = ((cy * COV_TILE_SIDE) + cx) * K + k
+ *
+ * Every change to a tile stamps it with the grid's next generation number, so
+ * a publisher can send exactly the tiles changed since a generation.
+ *
+ * A grid is not thread-safe: one writer, no concurrent readers.
+ */
+#ifndef LIBCOV_GRID_H
+#define LIBCOV_GRID_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "libcov/hist.h"
+#include "libcov/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define COV_TILE_SIDE 32
+#define COV_TILE_CELLS (COV_TILE_SIDE * COV_TILE_SIDE)
+#define COV_GRID_MAX_CELLS_PER_SIDE (1 << 20) /* 524 km at 0.5 m */
+
+typedef struct {
+    double origin_x_m;    /* local x of the grid's south-west corner (m) */
+    double origin_y_m;    /* local y of the grid's south-west corner (m) */
+    double cell_m;        /* cell edge (m), > 0; default 0.5 */
+    int32_t width_cells;  /* cells along x, 1 .. COV_GRID_MAX_CELLS_PER_SIDE */
+    int32_t height_cells; /* cells along y, same range */
+    cov_levels_t levels;  /* histogram levels (hist.h) */
+} cov_grid_config_t;
+
+typedef struct cov_grid cov_grid_t;
+
+/* Create an empty grid (no tile allocated). The config is validated and
+ * copied. COV_OK, COV_EINVAL (names: non-finite origin, cell_m <= 0, extent out
+ * of range, bad levels), COV_ENOMEM. */
+cov_status_t cov_grid_create(const cov_grid_config_t *cfg, cov_grid_t **out);
+void cov_grid_destroy(cov_grid_t *g); /* NULL is a no-op */
+
+/* Deep copy of src into a new grid. */
+cov_status_t cov_grid_clone(const cov_grid_t *src, cov_grid_t **out);
+/* Make dst equal to src (same geometry and levels required, else COV_EINVAL).
+ * On COV_ENOMEM dst may hold a mix of old and new tiles. */
+cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src);
+/* 1 if both grids have the same geometry, levels and cell values (an
+ * unallocated tile equals an allocated all-ones tile). */
+int cov_grid_equal(const cov_grid_t *a, const cov_grid_t *b);
+
+const cov_grid_config_t *cov_grid_config(const cov_grid_t *g);
+int cov_grid_levels_k(const cov_grid_t *g);
+int32_t cov_grid_tiles_x(const cov_grid_t *g);
+int32_t cov_grid_tiles_y(const cov_grid_t *g);
+
+/* Cell index of a local point; COV_ERANGE if outside the grid. */
+cov_status_t cov_grid_locate(const cov_grid_t *g, double x_m, double y_m, int32_t *ix,
+                             int32_t *iy);
+/* Centre of a cell in the local frame (no range check). */
+void cov_grid_cell_center(const cov_grid_t *g, int32_t ix, int32_t iy, double *x_m,
+                          double *y_m);
+
+/* Read a cell: its K values, or NULL if its tile is unallocated (all ones) or
+ * the index is out of range. */
+const cov_q16_t *cov_grid_cell(const cov_grid_t *g, int32_t ix, int32_t iy);
+/* Write access: allocates the tile if needed and stamps it changed. NULL on
+ * out-of-range index or allocation failure (then nothing changed). */
+cov_q16_t *cov_grid_cell_mut(cov_grid_t *g, int32_t ix, int32_t iy);
+
+/* Allocate a tile without changing any value (its stamp is unchanged).
+ * COV_OK, COV_ERANGE, COV_ENOMEM. */
+cov_status_t cov_grid_tile_reserve(cov_grid_t *g, int32_t tx, int32_t ty);
+/* A tile's data (layout above) or NULL if unallocated / out of range. */
+const cov_q16_t *cov_grid_tile(const cov_grid_t *g, int32_t tx, int32_t ty);
+/* Mutable tile data, allocating it; stamps it changed. NULL on failure. */
+cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
+/* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.
+ * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
+cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data);
+/* Generation stamp of a tile's last change (0: never changed). */
+uint64_t cov_grid_tile_generation(const cov_grid_t *g, int32_t tx, int32_t ty);
+/* The grid's generation: the largest stamp handed out so far. */
+uint64_t cov_grid_generation(const cov_grid_t *g);
+/* Set the generation counter (for a restored checkpoint); must not go down. */
+cov_status_t cov_grid_set_generation(cov_grid_t *g, uint64_t generation);
+
+/* Iterate allocated tiles in row-major tile order: start with *cursor = 0;
+ * returns 1 and the tile's (tx, ty) while there is one, then 0. */
+int cov_grid_next_tile(const cov_grid_t *g, size_t *cursor, int32_t *tx, int32_t *ty);
+
+size_t cov_grid_tiles_allocated(const cov_grid_t *g);
+/* Heap bytes held by the grid (directory + tiles). */
+size_t cov_grid_memory_bytes(const cov_grid_t *g);
+/* Bytes of one tile's histogram data. */
+size_t cov_grid_tile_bytes(const cov_grid_t *g);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* LIBCOV_GRID_H */

@@ -1,0 +1,67 @@
+/*
+ * criteria.c — (16) and (17) over a rasterised workspace.
+ */
+#include "libcov/criteria.h"
+
+#include <math.h>
+
+#include "libcov/hist.h"
+
+cov_status_t cov_objective_check(const cov_objective_t *o)
+{
+    if (!o) return COV_EINVAL;
+    if (!isfinite(o->w_thresh) || !(o->w_thresh > 0.5) || o->w_thresh > 1.0) return COV_EINVAL;
+    if (!isfinite(o->p2) || o->p2 < 0.0 || o->p2 > 1.0) return COV_EINVAL;
+    if (!isfinite(o->p1) || o->p1 < 0.0 || o->p1 > 1.0) return COV_EINVAL;
+    if (!isfinite(o->w_avg) || o->w_avg < 0.5 || o->w_avg > 1.0) return COV_EINVAL;
+    return COV_OK;
+}
+
+cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
+                               const cov_objective_t *obj, cov_criteria_t *out)
+{
+    if (!g || !region || !out || cov_objective_check(obj) != COV_OK) return COV_EINVAL;
+    const size_t N = cov_region_cells(region);
+    if (N == 0) return COV_EINVAL;
+    const cov_grid_config_t *cfg = cov_grid_config(g);
+    const cov_levels_t *lv = &cfg->levels;
+    const int K = lv->k;
+    const int j16 = cov_levels_index_at_or_above(lv, obj->w_thresh);
+    /* P(W >= w_thresh) >= p2 <=> 1 - M_j >= p2 <=> M_j <= 1 - p2 */
+    double sum_gain = 0.0; /* sum over cells of E[W] - 0.5 */
+    size_t n16 = 0, seen = 0;
+    size_t cur = 0;
+    int32_t tx, ty;
+    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
+        const uint64_t *mask = NULL;
+        cov_tile_class_t cls = cov_region_tile(region, tx, ty, &mask);
+        if (cls == COV_TILE_OUT) continue;
+        const cov_q16_t *t = cov_grid_tile(g, tx, ty);
+        for (int cy = 0; cy < COV_TILE_SIDE; cy++) {
+            int32_t iy = ty * COV_TILE_SIDE + cy;
+            if (iy >= cfg->height_cells) break;
+            for (int cx = 0; cx < COV_TILE_SIDE; cx++) {
+                int32_t ix = tx * COV_TILE_SIDE + cx;
+                if (ix >= cfg->width_cells) break;
+                unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
+                if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u)) continue;
+                const cov_q16_t *c = t + (size_t)bit * (size_t)K;
+                const double gain = cov_hist_mean(lv, c) - 0.5;
+                if (!(gain > 0.0)) continue; /* nothing seen */
+                seen++;
+                sum_gain += gain;
+                if (j16 >= 0 && 1.0 - cov_q16_to_miss(c[j16]) >= obj->p2) n16++;
+            }
+        }
+    }
+    cov_criteria_t r;
+    r.cells = N;
+    r.cells_seen = seen;
+    r.mean = 0.5 + sum_gain / (double)N;
+    if (obj->p2 <= 0.0) n16 = N; /* every cell, seen or not, has P(W >= w) >= 0 */
+    r.frac16 = (double)n16 / (double)N;
+    r.met16 = r.frac16 > obj->p1;
+    r.met17 = r.mean > obj->w_avg;
+    *out = r;
+    return COV_OK;
+}

@@ -1,0 +1,249 @@
+/*
+ * pass.c — one look per cell per pass (see pass.h for the geometry).
+ */
+#include "libcov/pass.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "libcov/frames.h"
+
+#define PI 3.14159265358979323846
+
+int cov_levels_equal(const cov_levels_t *a, const cov_levels_t *b)
+{
+    if (a->k != b->k) return 0;
+    for (int i = 0; i < a->k; i++)
+        if (a->w[i] != b->w[i]) return 0;
+    return 1;
+}
+
+cov_status_t cov_pass_validate(const cov_pose_sample_t *s, size_t n, size_t *bad_index)
+{
+    if (!s && n > 0) return COV_EINVAL;
+    for (size_t i = 0; i < n; i++) {
+        const cov_pose_sample_t *p = &s[i];
+        double xx = p->cov_xx_m2, xy = p->cov_xy_m2, yy = p->cov_yy_m2;
+        int ok = isfinite(p->x_m) && isfinite(p->y_m) && isfinite(p->heading_rad) &&
+                 isfinite(xx) && isfinite(xy) && isfinite(yy) && xx >= 0.0 && yy >= 0.0 &&
+                 xx * yy - xy * xy >= -1e-9 * (xx * yy + 1e-300) &&
+                 (i == 0 || p->utime >= s[i - 1].utime);
+        if (!ok) {
+            if (bad_index) *bad_index = i;
+            return COV_EINVAL;
+        }
+    }
+    return COV_OK;
+}
+
+static double wrap_pi(double a)
+{
+    a = fmod(a + PI, 2.0 * PI);
+    if (a < 0.0) a += 2.0 * PI;
+    return a - PI;
+}
+
+/* Largest eigenvalue of a 2x2 symmetric matrix. */
+static double max_eig(double xx, double xy, double yy)
+{
+    double m = 0.5 * (xx + yy), d = sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
+    return m + d;
+}
+
+cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
+                               const cov_pose_sample_t *s, size_t n, cov_pass_visit_fn fn,
+                               void *ctx)
+{
+    if (!geom || !fn || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0))
+        return COV_EINVAL;
+    if (cov_pass_validate(s, n, NULL) != COV_OK) return COV_EINVAL;
+    if (n < 2) return COV_OK;
+
+    /* Leg axis u and its starboard normal e. */
+    double dx = s[n - 1].x_m - s[0].x_m, dy = s[n - 1].y_m - s[0].y_m;
+    double len = hypot(dx, dy);
+    double ux, uy;
+    if (len > 1e-6) {
+        ux = dx / len;
+        uy = dy / len;
+    } else {
+        ux = sin(s[0].heading_rad);
+        uy = cos(s[0].heading_rad);
+    }
+    const double ex = uy, ey = -ux;
+    const double x0 = s[0].x_m, y0 = s[0].y_m;
+
+    /* Keep the samples that advance along the leg. */
+    size_t *keep = malloc(n * sizeof *keep);
+    double *a = malloc(n * sizeof *a);
+    if (!keep || !a) {
+        free(keep);
+        free(a);
+        return COV_ENOMEM;
+    }
+    size_t m = 0;
+    double emin = INFINITY, emax = -INFINITY, smax2 = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double ai = ux * (s[i].x_m - x0) + uy * (s[i].y_m - y0);
+        if (m > 0 && !(ai > a[m - 1])) continue;
+        keep[m] = i;
+        a[m] = ai;
+        m++;
+        double ei = ex * (s[i].x_m - x0) + ey * (s[i].y_m - y0);
+        if (ei < emin) emin = ei;
+        if (ei > emax) emax = ei;
+        double l = max_eig(s[i].cov_xx_m2, s[i].cov_xy_m2, s[i].cov_yy_m2);
+        if (l > smax2) smax2 = l;
+    }
+    cov_status_t st = COV_OK;
+    if (m < 2) goto done;
+
+    /* Band in leg coordinates: a in [a0, a1), e in [e0, e1]. The +1 m slack
+     * absorbs the heading's tilt of the ping line against the leg axis. */
+    const double ext = reach_m + COV_LOOK_TAIL_SIGMAS * sqrt(smax2) + 1.0;
+    const double a0 = a[0], a1 = a[m - 1];
+    const double e0 = emin - ext, e1 = emax + ext;
+    const double cell = geom->cell_m;
+
+    /* Bounding box of the band's corners -> rows. */
+    double cy[4], cxs[4];
+    const double ca[4] = {a0, a1, a1, a0}, ce[4] = {e0, e0, e1, e1};
+    double ymin = INFINITY, ymax = -INFINITY;
+    for (int i = 0; i < 4; i++) {
+        cxs[i] = x0 + ca[i] * ux + ce[i] * ex;
+        cy[i] = y0 + ca[i] * uy + ce[i] * ey;
+        if (cy[i] < ymin) ymin = cy[i];
+        if (cy[i] > ymax) ymax = cy[i];
+    }
+    (void)cxs;
+    double fy0 = floor((ymin - geom->origin_y_m) / cell - 0.5);
+    double fy1 = ceil((ymax - geom->origin_y_m) / cell - 0.5);
+    if (fy0 < 0.0) fy0 = 0.0;
+    if (fy1 > (double)geom->height_cells - 1) fy1 = (double)geom->height_cells - 1;
+
+    for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
+        const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
+        /* x-interval of the row inside the band: intersect the two slabs
+         * a0 <= ux (x-x0) + uy (yc-y0) <= a1 and e0 <= ex (x-x0) + ey (yc-y0) <= e1 */
+        double xl = -INFINITY, xh = INFINITY;
+        const double coef[2] = {ux, ex}, off[2] = {uy * (yc - y0), ey * (yc - y0)};
+        const double lo[2] = {a0, e0}, hi[2] = {a1, e1};
+        int empty = 0;
+        for (int k = 0; k < 2; k++) {
+            if (fabs(coef[k]) < 1e-12) {
+                if (off[k] < lo[k] || off[k] > hi[k]) empty = 1;
+                continue;
+            }
+            double p = (lo[k] - off[k]) / coef[k] + x0, q = (hi[k] - off[k]) / coef[k] + x0;
+            if (p > q) {
+                double t = p;
+                p = q;
+                q = t;
+            }
+            if (p > xl) xl = p;
+            if (q < xh) xh = q;
+        }
+        if (empty || !(xl <= xh)) continue;
+        double fx0 = floor((xl - geom->origin_x_m) / cell - 0.5);
+        double fx1 = ceil((xh - geom->origin_x_m) / cell - 0.5);
+        if (fx0 < 0.0) fx0 = 0.0;
+        if (fx1 > (double)geom->width_cells - 1) fx1 = (double)geom->width_cells - 1;
+        size_t j = 0; /* segment index, found by binary search then walked */
+        int j_valid = 0;
+        for (int32_t ix = (int32_t)fx0; (double)ix <= fx1; ix++) {
+            const double xc = geom->origin_x_m + ((double)ix + 0.5) * cell;
+            const double ac = ux * (xc - x0) + uy * (yc - y0);
+            if (ac < a0 || !(ac < a1)) continue;
+            if (!j_valid) {
+                size_t lo_i = 0, hi_i = m - 1; /* a[lo_i] <= ac < a[hi_i] */
+                while (hi_i - lo_i > 1) {
+                    size_t mid = lo_i + (hi_i - lo_i) / 2;
+                    if (a[mid] <= ac) lo_i = mid;
+                    else hi_i = mid;
+                }
+                j = lo_i;
+                j_valid = 1;
+            } else {
+                while (j + 2 < m && a[j + 1] <= ac) j++;
+                while (j > 0 && a[j] > ac) j--;
+            }
+            const cov_pose_sample_t *p = &s[keep[j]], *q = &s[keep[j + 1]];
+            const double t = (ac - a[j]) / (a[j + 1] - a[j]);
+            const double px = p->x_m + t * (q->x_m - p->x_m);
+            const double py = p->y_m + t * (q->y_m - p->y_m);
+            const double psi = p->heading_rad + t * wrap_pi(q->heading_rad - p->heading_rad);
+            const double sxx = p->cov_xx_m2 + t * (q->cov_xx_m2 - p->cov_xx_m2);
+            const double sxy = p->cov_xy_m2 + t * (q->cov_xy_m2 - p->cov_xy_m2);
+            const double syy = p->cov_yy_m2 + t * (q->cov_yy_m2 - p->cov_yy_m2);
+            double nx, ny;
+            cov_frames_starboard(psi, &nx, &ny);
+            const double mu = nx * (xc - px) + ny * (yc - py);
+            double var = nx * nx * sxx + 2.0 * nx * ny * sxy + ny * ny * syy;
+            const double sigma = var > 0.0 ? sqrt(var) : 0.0;
+            if (fabs(mu) > reach_m + COV_LOOK_TAIL_SIGMAS * sigma) continue;
+            if (fn(ctx, ix, iy, mu, sigma) != 0) {
+                st = COV_ENOMEM;
+                goto done;
+            }
+        }
+    }
+done:
+    free(keep);
+    free(a);
+    return st;
+}
+
+typedef struct {
+    cov_grid_t *g;
+    const cov_lookmodel_t *lm;
+    size_t looked;
+} apply_ctx_t;
+
+static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma)
+{
+    (void)mu;
+    (void)sigma;
+    apply_ctx_t *c = vctx;
+    return cov_grid_tile_reserve(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
+}
+
+static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma)
+{
+    apply_ctx_t *c = vctx;
+    cov_q16_t look[COV_K_MAX];
+    if (cov_look_miss_q16(c->lm, mu, sigma, look) != COV_OK) return 0; /* cannot happen: finite */
+    const int K = cov_lookmodel_levels(c->lm)->k;
+    int changes = 0;
+    for (int k = 0; k < K; k++) changes |= look[k] != COV_Q16_ONE;
+    if (!changes) return 0; /* a look that can tell nothing leaves the cell as it is */
+    cov_q16_t *cellp = cov_grid_cell_mut(c->g, ix, iy); /* tile already reserved */
+    if (!cellp) return 1;
+    cov_hist_fuse(K, cellp, look);
+    c->looked++;
+    return 0;
+}
+
+cov_status_t cov_pass_apply(cov_grid_t *g, const cov_lookmodel_t *lm,
+                            const cov_pose_sample_t *s, size_t n, cov_pass_stats_t *stats)
+{
+    if (!g || !lm) return COV_EINVAL;
+    const cov_grid_config_t *geom = cov_grid_config(g);
+    if (!cov_levels_equal(&geom->levels, cov_lookmodel_levels(lm))) return COV_EINVAL;
+    if (cov_pass_validate(s, n, NULL) != COV_OK) return COV_EINVAL;
+    const double reach = cov_curve_reach_m(cov_lookmodel_curve(lm));
+    apply_ctx_t c = {g, lm, 0};
+    uint64_t gen0 = cov_grid_generation(g);
+    cov_status_t st = cov_pass_traverse(geom, reach, s, n, reserve_visit, &c);
+    if (st != COV_OK) return st;
+    st = cov_pass_traverse(geom, reach, s, n, apply_visit, &c);
+    if (stats) {
+        stats->cells_looked = c.looked;
+        stats->tiles_touched = 0;
+        size_t cur = 0;
+        int32_t tx, ty;
+        while (cov_grid_next_tile(g, &cur, &tx, &ty))
+            if (cov_grid_tile_generation(g, tx, ty) > gen0) stats->tiles_touched++;
+    }
+    return st;
+}

@@ -1,0 +1,11 @@
+# Benchmarks (Google Benchmark): run by hand or by scripts/bench.sh, never as
+# timed tests. A smoke run (one short repetition) is registered in CTest so the
+# programs cannot rot.
+if(NOT COV_BUILD_BENCH)
+  return()
+endif()
+find_package(benchmark REQUIRED)
+add_executable(bench_pass bench_pass.cpp)
+target_link_libraries(bench_pass PRIVATE cov::core benchmark::benchmark)
+add_test(NAME bench.pass_smoke
+         COMMAND bench_pass --benchmark_min_time=0.01 --benchmark_filter=/16)

@@ -1,0 +1,160 @@
+// bench_pass — cell-looks per second of the pass update, against the memory
+// bandwidth bound and the double-precision reference path measured in the
+// same run.
+//
+// Bandwidth bound: a cell-look reads and writes the cell's K uint16 values
+// (4K bytes of histogram traffic); the bound is (measured copy bandwidth, bytes/s,
+// counting read + write) / (4K). The summary prints, per K, the fixed-point
+// rate, its fraction of that bound, and its speed-up over the double path.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "libcov/cov.h"
+
+namespace {
+
+struct Fixture {
+    cov_grid_config_t cfg{};
+    std::unique_ptr<cov_lookmodel_t, decltype(&cov_lookmodel_destroy)> lm{nullptr,
+                                                                          cov_lookmodel_destroy};
+    std::vector<cov_pose_sample_t> pass;
+
+    explicit Fixture(int K)
+    {
+        cov_curve_t *c = nullptr;
+        cov_curve_preset("cobble-10m", &c);
+        const double must[] = {0.9, 0.985, cov_curve_peak(c)};
+        cov_levels_default(K, must, 3, &cfg.levels);
+        cfg.origin_x_m = 0;
+        cfg.origin_y_m = 0;
+        cfg.cell_m = 0.5;
+        cfg.width_cells = 400;  // 200 m
+        cfg.height_cells = 600; // 300 m
+        cov_lookmodel_t *m = nullptr;
+        cov_lookmodel_create(c, &cfg.levels, &m);
+        lm.reset(m);
+        cov_curve_destroy(c);
+        // 200 s north-going leg at 1.5 m/s, 10 Hz, std 1 m growing 0.05 m/s
+        for (int i = 0; i <= 2000; i++) {
+            double t = i / 10.0, sd = 1.0 + 0.05 * t;
+            cov_pose_sample_t s{};
+            s.utime = static_cast<int64_t>(t * 1e6);
+            s.x_m = 100.0;
+            s.y_m = 1.5 * t;
+            s.heading_rad = 0.0;
+            s.cov_xx_m2 = s.cov_yy_m2 = sd * sd;
+            pass.push_back(s);
+        }
+    }
+};
+
+std::map<std::string, double> g_rates; // name -> items/s, filled by the reporter
+
+void BM_PassFixed(benchmark::State &state)
+{
+    const int K = static_cast<int>(state.range(0));
+    Fixture f(K);
+    cov_grid_t *g = nullptr;
+    cov_grid_create(&f.cfg, &g);
+    size_t looks = 0;
+    for (auto _ : state) {
+        cov_pass_stats_t st{};
+        cov_pass_apply(g, f.lm.get(), f.pass.data(), f.pass.size(), &st);
+        looks += st.cells_looked;
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<int64_t>(looks));
+    state.counters["bytes_per_look"] = 4.0 * K;
+    cov_grid_destroy(g);
+}
+
+void BM_PassDouble(benchmark::State &state)
+{
+    const int K = static_cast<int>(state.range(0));
+    Fixture f(K);
+    cov_refgrid_t *r = nullptr;
+    cov_refgrid_create(&f.cfg, &r);
+    size_t looks = 0;
+    for (auto _ : state) {
+        cov_pass_stats_t st{};
+        cov_refgrid_pass_apply(r, f.lm.get(), f.pass.data(), f.pass.size(), &st);
+        looks += st.cells_looked;
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<int64_t>(looks));
+    cov_refgrid_destroy(r);
+}
+
+// Copy bandwidth on a buffer far larger than the caches; bytes counted as
+// read + written.
+void BM_CopyBandwidth(benchmark::State &state)
+{
+    const size_t n = 256u << 20;
+    std::vector<char> a(n, 1), b(n, 2);
+    for (auto _ : state) {
+        std::memcpy(b.data(), a.data(), n);
+        benchmark::DoNotOptimize(b.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * 2 * static_cast<int64_t>(n));
+}
+
+BENCHMARK(BM_CopyBandwidth)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PassFixed)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PassDouble)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+
+class SummaryReporter : public benchmark::ConsoleReporter {
+  public:
+    void ReportRuns(const std::vector<Run> &runs) override
+    {
+        ConsoleReporter::ReportRuns(runs);
+        for (const auto &r : runs) {
+            if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+            auto it = r.counters.find("items_per_second");
+            auto bt = r.counters.find("bytes_per_second");
+            if (it != r.counters.end()) g_rates[r.benchmark_name()] = it->second.value;
+            if (bt != r.counters.end()) g_rates[r.benchmark_name()] = bt->second.value;
+        }
+    }
+};
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    SummaryReporter rep;
+    benchmark::RunSpecifiedBenchmarks(&rep);
+    benchmark::Shutdown();
+
+    double bw = 0;
+    for (const auto &kv : g_rates)
+        if (kv.first.rfind("BM_CopyBandwidth", 0) == 0) bw = kv.second;
+    std::printf("\nsummary (same run)\n");
+    std::printf("copy bandwidth: %.2f GB/s (read + write)\n", bw / 1e9);
+    std::printf("%4s %16s %16s %12s %16s %10s\n", "K", "fixed looks/s", "double looks/s",
+                "fixed/double", "bw bound looks/s", "of bound");
+    for (int K : {8, 16, 32}) {
+        const std::string suffix = "/" + std::to_string(K);
+        double fx = 0, db = 0;
+        for (const auto &kv : g_rates) {
+            if (kv.first.rfind("BM_PassFixed", 0) == 0 && kv.first.find(suffix) != std::string::npos)
+                fx = kv.second;
+            if (kv.first.rfind("BM_PassDouble", 0) == 0 &&
+                kv.first.find(suffix) != std::string::npos)
+                db = kv.second;
+        }
+        if (fx == 0) continue;
+        const double bound = bw > 0 ? bw / (4.0 * K) : 0;
+        std::printf("%4d %16.3e %16.3e %12.2f %16.3e %9.2f%%\n", K, fx, db, db > 0 ? fx / db : 0.0,
+                    bound, bound > 0 ? 100.0 * fx / bound : 0.0);
+    }
+    return 0;
+}
