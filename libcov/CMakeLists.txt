@@ -17,3 +17,11 @@ target_include_directories(libcov PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(libcov PUBLIC m)
+
+# cov::io — the map file (checkpoint) format; libc + zlib (CRC-32).
+find_package(ZLIB REQUIRED)
+add_library(libcov_io src/io/mapfile.c)
+add_library(cov::io ALIAS libcov_io)
+set_target_properties(libcov_io PROPERTIES OUTPUT_NAME cov_io
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(libcov_io PUBLIC libcov PRIVATE ZLIB::ZLIB)

@@ -231,6 +231,20 @@ cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_
     return COV_OK;
 }
 
+cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data,
+                                   uint64_t stamp)
+{
+    if (!g || !data) return COV_EINVAL;
+    if (!tile_in_range(g, tx, ty)) return COV_ERANGE;
+    size_t s = slot(g, tx, ty);
+    cov_q16_t *t = alloc_tile(g, s);
+    if (!t) return COV_ENOMEM;
+    memcpy(t, data, g->tile_values * sizeof *t);
+    g->stamp[s] = stamp;
+    if (stamp > g->generation) g->generation = stamp;
+    return COV_OK;
+}
+
 uint64_t cov_grid_tile_generation(const cov_grid_t *g, int32_t tx, int32_t ty)
 {
     if (!g || !tile_in_range(g, tx, ty)) return 0;

@@ -110,6 +110,7 @@ cov_status_t cov_look_miss_q16(const cov_lookmodel_t *lm, double mu_m, double si
                                cov_q16_t *out)
 {
     double miss[COV_K_MAX];
+    if (!out) return COV_EINVAL;
     cov_status_t st = cov_look_miss_exact(lm, mu_m, sigma_m, miss);
     if (st != COV_OK) return st;
     for (int k = 0; k < lm->levels.k; k++) out[k] = cov_q16_from_miss(miss[k]);

@@ -51,28 +51,80 @@ static double max_eig(double xx, double xy, double yy)
     return m + d;
 }
 
+cov_status_t cov_pass_axis_from_samples(const cov_pose_sample_t *s, size_t n,
+                                        cov_pass_axis_t *axis)
+{
+    if (!s || n < 1 || !axis) return COV_EINVAL;
+    double dx = s[n - 1].x_m - s[0].x_m, dy = s[n - 1].y_m - s[0].y_m;
+    double len = hypot(dx, dy);
+    if (!isfinite(len)) return COV_EINVAL;
+    if (len > 1e-6) {
+        axis->x0_m = s[0].x_m;
+        axis->y0_m = s[0].y_m;
+        axis->ux = dx / len;
+        axis->uy = dy / len;
+        return COV_OK;
+    }
+    return cov_pass_axis_from_heading(s[0].x_m, s[0].y_m, s[0].heading_rad, axis);
+}
+
+cov_status_t cov_pass_axis_from_heading(double x_m, double y_m, double heading_rad,
+                                        cov_pass_axis_t *axis)
+{
+    if (!axis || !isfinite(x_m) || !isfinite(y_m) || !isfinite(heading_rad)) return COV_EINVAL;
+    axis->x0_m = x_m;
+    axis->y0_m = y_m;
+    axis->ux = sin(heading_rad);
+    axis->uy = cos(heading_rad);
+    return COV_OK;
+}
+
+double cov_pass_along_m(const cov_pass_axis_t *axis, double x_m, double y_m)
+{
+    return axis->ux * (x_m - axis->x0_m) + axis->uy * (y_m - axis->y0_m);
+}
+
+cov_status_t cov_pass_span_m(const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
+                             double *a_first_m, double *a_last_m)
+{
+    if (!s || n < 1 || !axis) return COV_EINVAL;
+    double first = cov_pass_along_m(axis, s[0].x_m, s[0].y_m), last = first;
+    for (size_t i = 1; i < n; i++) {
+        double a = cov_pass_along_m(axis, s[i].x_m, s[i].y_m);
+        if (a > last) last = a;
+    }
+    if (a_first_m) *a_first_m = first;
+    if (a_last_m) *a_last_m = last;
+    return COV_OK;
+}
+
 cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
                                const cov_pose_sample_t *s, size_t n, cov_pass_visit_fn fn,
                                void *ctx)
 {
-    if (!geom || !fn || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0))
+    if (cov_pass_validate(s, n, NULL) != COV_OK) return COV_EINVAL;
+    if (n < 2) return (geom && fn) ? COV_OK : COV_EINVAL;
+    cov_pass_axis_t axis;
+    if (cov_pass_axis_from_samples(s, n, &axis) != COV_OK) return COV_EINVAL;
+    return cov_pass_traverse_range(geom, reach_m, s, n, &axis, -INFINITY, INFINITY, fn, ctx);
+}
+
+cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach_m,
+                                     const cov_pose_sample_t *s, size_t n,
+                                     const cov_pass_axis_t *axis, double a_from_m,
+                                     double a_to_m, cov_pass_visit_fn fn, void *ctx)
+{
+    if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 ||
+        !(geom->cell_m > 0.0) || isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) ||
+        !isfinite(axis->y0_m) || !isfinite(axis->ux) || !isfinite(axis->uy) ||
+        fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9)
         return COV_EINVAL;
     if (cov_pass_validate(s, n, NULL) != COV_OK) return COV_EINVAL;
     if (n < 2) return COV_OK;
 
-    /* Leg axis u and its starboard normal e. */
-    double dx = s[n - 1].x_m - s[0].x_m, dy = s[n - 1].y_m - s[0].y_m;
-    double len = hypot(dx, dy);
-    double ux, uy;
-    if (len > 1e-6) {
-        ux = dx / len;
-        uy = dy / len;
-    } else {
-        ux = sin(s[0].heading_rad);
-        uy = cos(s[0].heading_rad);
-    }
+    const double ux = axis->ux, uy = axis->uy;
     const double ex = uy, ey = -ux;
-    const double x0 = s[0].x_m, y0 = s[0].y_m;
+    const double x0 = axis->x0_m, y0 = axis->y0_m;
 
     /* Keep the samples that advance along the leg. */
     size_t *keep = malloc(n * sizeof *keep);
@@ -83,9 +135,9 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
         return COV_ENOMEM;
     }
     size_t m = 0;
-    double emin = INFINITY, emax = -INFINITY, smax2 = 0.0;
+    double emin = INFINITY, emax = -INFINITY, smax2 = 0.0, cos_min = 1.0;
     for (size_t i = 0; i < n; i++) {
-        double ai = ux * (s[i].x_m - x0) + uy * (s[i].y_m - y0);
+        double ai = cov_pass_along_m(axis, s[i].x_m, s[i].y_m);
         if (m > 0 && !(ai > a[m - 1])) continue;
         keep[m] = i;
         a[m] = ai;
@@ -95,14 +147,23 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
         if (ei > emax) emax = ei;
         double l = max_eig(s[i].cov_xx_m2, s[i].cov_xy_m2, s[i].cov_yy_m2);
         if (l > smax2) smax2 = l;
+        /* cos of the angle between the sample's heading and the axis */
+        double c = fabs(sin(s[i].heading_rad) * ux + cos(s[i].heading_rad) * uy);
+        if (c < cos_min) cos_min = c;
     }
     cov_status_t st = COV_OK;
     if (m < 2) goto done;
 
-    /* Band in leg coordinates: a in [a0, a1), e in [e0, e1]. The +1 m slack
-     * absorbs the heading's tilt of the ping line against the leg axis. */
-    const double ext = reach_m + COV_LOOK_TAIL_SIGMAS * sqrt(smax2) + 1.0;
-    const double a0 = a[0], a1 = a[m - 1];
+    /* Band in leg coordinates: a in [a0, a1), e in [e0, e1]. A looked cell c
+     * and its interpolated pose p share the same a, so c - p is normal to the
+     * axis and |e(c) - e(p)| = |mu| / cos(theta), theta the heading's angle to
+     * the axis: the band is widened by that factor (capped at 4, i.e. 75 deg;
+     * beyond it cells may be left out, which errs toward less coverage). */
+    if (cos_min < 0.25) cos_min = 0.25;
+    const double ext = (reach_m + COV_LOOK_TAIL_SIGMAS * sqrt(smax2)) / cos_min + 1.0;
+    const double a0 = a[0] > a_from_m ? a[0] : a_from_m;
+    const double a1 = a[m - 1] < a_to_m ? a[m - 1] : a_to_m;
+    if (!(a0 < a1)) goto done;
     const double e0 = emin - ext, e1 = emax + ext;
     const double cell = geom->cell_m;
 
@@ -121,6 +182,9 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
     double fy1 = ceil((ymax - geom->origin_y_m) / cell - 0.5);
     if (fy0 < 0.0) fy0 = 0.0;
     if (fy1 > (double)geom->height_cells - 1) fy1 = (double)geom->height_cells - 1;
+    /* A band wholly outside the grid: nothing to visit (and fy0 may be too
+     * large for an int32_t, so never cast it). */
+    if (!(fy0 <= fy1)) goto done;
 
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
         const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
@@ -149,6 +213,7 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
         double fx1 = ceil((xh - geom->origin_x_m) / cell - 0.5);
         if (fx0 < 0.0) fx0 = 0.0;
         if (fx1 > (double)geom->width_cells - 1) fx1 = (double)geom->width_cells - 1;
+        if (!(fx0 <= fx1)) continue; /* row's band part outside the grid */
         size_t j = 0; /* segment index, found by binary search then walked */
         int j_valid = 0;
         for (int32_t ix = (int32_t)fx0; (double)ix <= fx1; ix++) {
@@ -224,19 +289,22 @@ static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sig
     return 0;
 }
 
-cov_status_t cov_pass_apply(cov_grid_t *g, const cov_lookmodel_t *lm,
-                            const cov_pose_sample_t *s, size_t n, cov_pass_stats_t *stats)
+cov_status_t cov_pass_apply_range(cov_grid_t *g, const cov_lookmodel_t *lm,
+                                  const cov_pose_sample_t *s, size_t n,
+                                  const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
+                                  cov_pass_stats_t *stats)
 {
-    if (!g || !lm) return COV_EINVAL;
+    if (!g || !lm || !axis) return COV_EINVAL;
     const cov_grid_config_t *geom = cov_grid_config(g);
     if (!cov_levels_equal(&geom->levels, cov_lookmodel_levels(lm))) return COV_EINVAL;
     if (cov_pass_validate(s, n, NULL) != COV_OK) return COV_EINVAL;
     const double reach = cov_curve_reach_m(cov_lookmodel_curve(lm));
     apply_ctx_t c = {g, lm, 0};
     uint64_t gen0 = cov_grid_generation(g);
-    cov_status_t st = cov_pass_traverse(geom, reach, s, n, reserve_visit, &c);
+    cov_status_t st =
+        cov_pass_traverse_range(geom, reach, s, n, axis, a_from_m, a_to_m, reserve_visit, &c);
     if (st != COV_OK) return st;
-    st = cov_pass_traverse(geom, reach, s, n, apply_visit, &c);
+    st = cov_pass_traverse_range(geom, reach, s, n, axis, a_from_m, a_to_m, apply_visit, &c);
     if (stats) {
         stats->cells_looked = c.looked;
         stats->tiles_touched = 0;
@@ -246,4 +314,20 @@ cov_status_t cov_pass_apply(cov_grid_t *g, const cov_lookmodel_t *lm,
             if (cov_grid_tile_generation(g, tx, ty) > gen0) stats->tiles_touched++;
     }
     return st;
+}
+
+cov_status_t cov_pass_apply(cov_grid_t *g, const cov_lookmodel_t *lm,
+                            const cov_pose_sample_t *s, size_t n, cov_pass_stats_t *stats)
+{
+    if (!g || !lm) return COV_EINVAL;
+    if (cov_pass_validate(s, n, NULL) != COV_OK) return COV_EINVAL;
+    if (n < 2) {
+        if (!cov_levels_equal(&cov_grid_config(g)->levels, cov_lookmodel_levels(lm)))
+            return COV_EINVAL;
+        if (stats) stats->cells_looked = stats->tiles_touched = 0;
+        return COV_OK;
+    }
+    cov_pass_axis_t axis;
+    if (cov_pass_axis_from_samples(s, n, &axis) != COV_OK) return COV_EINVAL;
+    return cov_pass_apply_range(g, lm, s, n, &axis, -INFINITY, INFINITY, stats);
 }

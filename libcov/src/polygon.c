@@ -196,6 +196,7 @@ cov_status_t cov_region_create(const cov_grid_config_t *geom, const cov_workspac
             double fa = ceil(lo), fb = ceil(hi) - 1.0; /* ix >= lo, ix < hi */
             if (fa < 0.0) fa = 0.0;
             if (fb > (double)geom->width_cells - 1) fb = (double)geom->width_cells - 1;
+            if (!(fa <= fb)) continue; /* span outside the grid; fa may not fit int32_t */
             for (int32_t ix = (int32_t)fa; (double)ix <= fb; ix++) {
                 /* confirm with the exact centre test the criteria would use */
                 double xc = geom->origin_x_m + ((double)ix + 0.5) * cell;

@@ -150,12 +150,17 @@ static int cmp_d(const void *a, const void *b)
 }
 
 /* integral over w in [0.5, 1] of f(w), with breakpoints at the curve's
- * confidence values (where P(P(Y) < w) has kinks), 64 panels between each. */
+ * confidence values (where P(P(Y) < w) has kinks) and at the extra values
+ * given (the levels P(mu_j) of the looks and of a certain extra look, where
+ * the integrand jumps or nearly jumps when sigma is 0 or small), 64 panels
+ * between each. Gauss-Legendre is exact only for a smooth integrand on each
+ * panel: a jump inside a panel would cost up to a third of the panel width. */
 typedef double (*wfun_t)(void *ctx, double w);
-static double integrate_w(const cov_curve_t *curve, wfun_t f, void *ctx)
+static double integrate_w(const cov_curve_t *curve, wfun_t f, void *ctx, const double *extra,
+                          size_t n_extra)
 {
     size_t np = cov_curve_size(curve);
-    double *bp = malloc((np + 2) * sizeof *bp);
+    double *bp = malloc((np + n_extra + 2) * sizeof *bp);
     if (!bp) return NAN;
     size_t nb = 0;
     bp[nb++] = 0.5;
@@ -165,6 +170,8 @@ static double integrate_w(const cov_curve_t *curve, wfun_t f, void *ctx)
         cov_curve_point(curve, i, &r, &p);
         if (p > 0.5 && p < 1.0) bp[nb++] = p;
     }
+    for (size_t i = 0; i < n_extra; i++)
+        if (extra[i] > 0.5 && extra[i] < 1.0) bp[nb++] = extra[i];
     qsort(bp, nb, sizeof *bp, cmp_d);
     double total = 0.0;
     for (size_t i = 0; i + 1 < nb; i++) {
@@ -195,13 +202,26 @@ static double pge_fun(void *vctx, double w)
     return cov_ref_p_ge_exact(c->curve, w, c->mu, c->sigma, c->n);
 }
 
+/* 0.5 + integral of P(max(extra, W) >= w) dw, with breakpoints at the looks'
+ * P(mu_j) and at the extra level. bp has room for n + 1 values. */
+static double mean_with_extra(pge_ctx_t *c, double *bp)
+{
+    for (size_t j = 0; j < c->n; j++) bp[j] = cov_curve_eval(c->curve, c->mu[j]);
+    bp[c->n] = c->extra_level;
+    return 0.5 + integrate_w(c->curve, pge_fun, c, bp, c->n + 1);
+}
+
 double cov_ref_mean_exact(const cov_curve_t *curve, const double *mu_m, const double *sigma_m,
                           size_t n)
 {
     if (!curve || !looks_ok(mu_m, sigma_m, n)) return NAN;
     if (n == 0) return 0.5;
+    double *bp = malloc((n + 1) * sizeof *bp);
+    if (!bp) return NAN;
     pge_ctx_t c = {curve, mu_m, sigma_m, n, 0.0};
-    return 0.5 + integrate_w(curve, pge_fun, &c);
+    const double mean = mean_with_extra(&c, bp);
+    free(bp);
+    return mean;
 }
 
 double cov_ref_eer_exact(const cov_curve_t *curve, const double *mu_m, const double *sigma_m,
@@ -210,14 +230,16 @@ double cov_ref_eer_exact(const cov_curve_t *curve, const double *mu_m, const dou
     if (!curve || !looks_ok(mu_m, sigma_m, n) || !isfinite(look_mu_m) ||
         !isfinite(look_sigma_m) || look_sigma_m < 0.0)
         return NAN;
+    double *bp = malloc((n + 1) * sizeof *bp);
+    if (!bp) return NAN;
     pge_ctx_t c = {curve, mu_m, sigma_m, n, 0.0};
-    const double p = 0.5 + (n ? integrate_w(curve, pge_fun, &c) : 0.0);
+    const double p = n ? mean_with_extra(&c, bp) : 0.5;
     const double h0 = cov_entropy_bits(p);
     /* E_Y over y with composite Simpson on [mu - 8 sigma, mu + 8 sigma]. */
     double eh = 0.0;
     if (look_sigma_m < COV_SIGMA_CERTAIN_M) {
         c.extra_level = cov_curve_eval(curve, look_mu_m);
-        eh = cov_entropy_bits(0.5 + integrate_w(curve, pge_fun, &c));
+        eh = cov_entropy_bits(mean_with_extra(&c, bp));
     } else {
         const int N = 400; /* even */
         double a = -8.0, h = 16.0 / N, wsum = 0.0;
@@ -227,12 +249,13 @@ double cov_ref_eer_exact(const cov_curve_t *curve, const double *mu_m, const dou
             wt *= exp(-0.5 * z * z);
             c.extra_level = cov_curve_eval(curve, look_mu_m + look_sigma_m * z);
             /* E[max(v, W)] = 0.5 + integral of P(max(v, W) >= w) dw */
-            double conf = 0.5 + integrate_w(curve, pge_fun, &c);
+            double conf = mean_with_extra(&c, bp);
             eh += wt * cov_entropy_bits(conf);
             wsum += wt;
         }
         eh /= wsum;
     }
+    free(bp);
     double e = h0 - eh;
     return e;
 }

@@ -94,6 +94,11 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.
  * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
 cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data);
+/* Restore a tile exactly as saved: its data and its stamp (the grid's
+ * generation is raised to the stamp if below). For checkpoint loaders.
+ * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
+cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data,
+                                   uint64_t stamp);
 /* Generation stamp of a tile's last change (0: never changed). */
 uint64_t cov_grid_tile_generation(const cov_grid_t *g, int32_t tx, int32_t ty);
 /* The grid's generation: the largest stamp handed out so far. */

@@ -74,6 +74,42 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
 cov_status_t cov_pass_apply(cov_grid_t *g, const cov_lookmodel_t *lm,
                             const cov_pose_sample_t *s, size_t n, cov_pass_stats_t *stats);
 
+/* The leg axis of a pass: origin and unit direction in the local frame. The
+ * along-track coordinate of a point c is a(c) = u . (c - origin). */
+typedef struct cov_pass_axis {
+    double x0_m, y0_m; /* origin (m) */
+    double ux, uy;     /* unit direction (east, north components) */
+} cov_pass_axis_t;
+
+/* The default axis of a pass: from the first to the last sample (or along the
+ * first sample's heading if they are closer than 1 um). COV_OK, COV_EINVAL (n < 1). */
+cov_status_t cov_pass_axis_from_samples(const cov_pose_sample_t *s, size_t n,
+                                        cov_pass_axis_t *axis);
+/* An axis through (x, y) along a compass heading. COV_OK, COV_EINVAL (non-finite). */
+cov_status_t cov_pass_axis_from_heading(double x_m, double y_m, double heading_rad,
+                                        cov_pass_axis_t *axis);
+/* Along-track coordinate of a point (m). Cannot fail. */
+double cov_pass_along_m(const cov_pass_axis_t *axis, double x_m, double y_m);
+
+/* Like cov_pass_traverse with an explicit axis, visiting only cells with
+ * a(c) in [a_from_m, a_to_m) (intersected with the samples' own span). Applying
+ * consecutive ranges [a0, a1), [a1, a2), ... of a growing sample sequence is
+ * exactly (bit for bit) the same as one application of [a0, a_n): this is how
+ * a pass is applied incrementally while the vehicle is still on the leg. */
+cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach_m,
+                                     const cov_pose_sample_t *s, size_t n,
+                                     const cov_pass_axis_t *axis, double a_from_m,
+                                     double a_to_m, cov_pass_visit_fn fn, void *ctx);
+/* cov_pass_apply restricted the same way (same all-or-nothing contract). */
+cov_status_t cov_pass_apply_range(cov_grid_t *g, const cov_lookmodel_t *lm,
+                                  const cov_pose_sample_t *s, size_t n,
+                                  const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
+                                  cov_pass_stats_t *stats);
+/* The along-track end (exclusive) that an application over all samples would
+ * reach with this axis: the largest a of the samples. COV_EINVAL if n < 1. */
+cov_status_t cov_pass_span_m(const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
+                             double *a_first_m, double *a_last_m);
+
 /* 1 if two level sets are identical. */
 int cov_levels_equal(const cov_levels_t *a, const cov_levels_t *b);
 

@@ -1,0 +1,493 @@
+// map_core.cpp - see map_core.hpp.
+#include "map_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace cov {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+double wrap_pi(double a)
+{
+    a = std::fmod(a + kPi, 2.0 * kPi);
+    if (a < 0) a += 2.0 * kPi;
+    return a - kPi;
+}
+
+bool finite_all(std::initializer_list<double> v)
+{
+    for (double d : v)
+        if (!std::isfinite(d)) return false;
+    return true;
+}
+
+// 2x2 row-major covariance [xx, xy, yx, yy]: finite, symmetric, PSD.
+bool cov2_ok(const double c[4], double max_std_m)
+{
+    if (!finite_all({c[0], c[1], c[2], c[3]})) return false;
+    const double scale = std::fabs(c[0]) + std::fabs(c[3]) + 1e-12;
+    if (std::fabs(c[1] - c[2]) > 1e-6 * scale) return false;
+    if (c[0] < 0 || c[3] < 0) return false;
+    if (c[0] * c[3] - c[1] * c[2] < -1e-9 * c[0] * c[3] - 1e-18) return false;
+    return c[0] <= max_std_m * max_std_m && c[3] <= max_std_m * max_std_m;
+}
+
+cov_pose_sample_t interp(const cov_pose_sample_t& a, const cov_pose_sample_t& b, int64_t t)
+{
+    if (b.utime == a.utime) return a;
+    const double f = static_cast<double>(t - a.utime) / static_cast<double>(b.utime - a.utime);
+    cov_pose_sample_t s;
+    s.utime = t;
+    s.x_m = a.x_m + f * (b.x_m - a.x_m);
+    s.y_m = a.y_m + f * (b.y_m - a.y_m);
+    s.heading_rad = a.heading_rad + f * wrap_pi(b.heading_rad - a.heading_rad);
+    s.cov_xx_m2 = a.cov_xx_m2 + f * (b.cov_xx_m2 - a.cov_xx_m2);
+    s.cov_xy_m2 = a.cov_xy_m2 + f * (b.cov_xy_m2 - a.cov_xy_m2);
+    s.cov_yy_m2 = a.cov_yy_m2 + f * (b.cov_yy_m2 - a.cov_yy_m2);
+    return s;
+}
+
+// Pose of a time-ordered trajectory at time t (t within its span).
+cov_pose_sample_t at_time(const std::vector<cov_pose_sample_t>& tr, int64_t t)
+{
+    auto it = std::lower_bound(tr.begin(), tr.end(), t,
+                               [](const cov_pose_sample_t& s, int64_t v) { return s.utime < v; });
+    if (it == tr.begin()) return tr.front();
+    if (it == tr.end()) return tr.back();
+    if (it->utime == t) return *it;
+    return interp(*(it - 1), *it, t);
+}
+
+}  // namespace
+
+MapCore::MapCore(const MapConfig& cfg) : cfg_(cfg) {}
+
+MapCore::~MapCore()
+{
+    cov_grid_destroy(base_);
+    cov_grid_destroy(live_);
+    cov_grid_destroy(shadow_);
+    cov_region_destroy(region_);
+    cov_workspace_destroy(workspace_);
+    for (auto& kv : models_) cov_lookmodel_destroy(kv.second);
+    for (auto& kv : curves_) cov_curve_destroy(kv.second);
+}
+
+std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& extra_curves,
+                                         std::string* err)
+{
+    auto fail = [&](const std::string& why) {
+        if (err) *err = why;
+        return std::unique_ptr<MapCore>();
+    };
+    if (!(cfg.cell_m > 0) || !std::isfinite(cfg.cell_m)) return fail("[map] cell_m must be > 0");
+    if (!(cfg.width_m >= cfg.cell_m) || !(cfg.height_m >= cfg.cell_m) ||
+        !std::isfinite(cfg.width_m) || !std::isfinite(cfg.height_m))
+        return fail("[map] width_m and height_m must be at least one cell");
+    if (cov_objective_check(&cfg.objective) != COV_OK)
+        return fail("[map] objective out of range (w_thresh in (0.5,1], p1/p2 in [0,1], w_avg in "
+                    "[0.5,1])");
+    if (!(cfg.publish_period_s > 0)) return fail("[map] publish_period_s must be > 0");
+    std::unique_ptr<MapCore> c(new MapCore(cfg));
+    for (const char* const* n = cov_curve_preset_names(); *n; ++n) {
+        cov_curve_t* cv = nullptr;
+        if (cov_curve_preset(*n, &cv) != COV_OK) return fail("cannot create preset curves");
+        c->curves_[*n] = cv;
+    }
+    for (const auto& kv : extra_curves) {
+        cov_curve_t* cv = nullptr;
+        if (!kv.second || cov_curve_clone(kv.second, &cv) != COV_OK)
+            return fail("curve '" + kv.first + "' is invalid");
+        auto old = c->curves_.find(kv.first);
+        if (old != c->curves_.end()) cov_curve_destroy(old->second);
+        c->curves_[kv.first] = cv;
+    }
+    if (!c->curves_.count(cfg.default_curve))
+        return fail("[map] default_curve '" + cfg.default_curve + "' is not a known curve");
+    // Levels: mission thresholds and every curve's plateau placed exactly.
+    std::vector<double> must{cfg.objective.w_thresh, cfg.objective.w_avg};
+    for (const auto& kv : c->curves_) must.push_back(cov_curve_peak(kv.second));
+    if (cov_levels_default(cfg.bins, must.data(), must.size(), &c->levels_) != COV_OK)
+        return fail("[map] bins must be in " + std::to_string(COV_K_MIN) + ".." +
+                    std::to_string(COV_K_MAX));
+    cov_grid_config_t gc{};
+    gc.origin_x_m = cfg.origin_x_m;
+    gc.origin_y_m = cfg.origin_y_m;
+    gc.cell_m = cfg.cell_m;
+    gc.width_cells = static_cast<int32_t>(std::ceil(cfg.width_m / cfg.cell_m - 1e-9));
+    gc.height_cells = static_cast<int32_t>(std::ceil(cfg.height_m / cfg.cell_m - 1e-9));
+    gc.levels = c->levels_;
+    if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
+        cov_grid_create(&gc, &c->shadow_) != COV_OK)
+        return fail("[map] grid geometry invalid or too large");
+    std::vector<double> ws = cfg.workspace_xy_m;
+    if (ws.empty()) {
+        const double x0 = cfg.origin_x_m, y0 = cfg.origin_y_m;
+        const double x1 = x0 + gc.width_cells * cfg.cell_m, y1 = y0 + gc.height_cells * cfg.cell_m;
+        ws = {x0, y0, x1, y0, x1, y1, x0, y1};
+    }
+    if (ws.size() % 2 || cov_workspace_create(ws.data(), ws.size() / 2, &c->workspace_) != COV_OK)
+        return fail("[map] workspace polygon invalid (needs >= 3 finite vertices, non-zero area)");
+    for (size_t i = 0; i < cfg.holes_xy_m.size(); i++) {
+        const auto& h = cfg.holes_xy_m[i];
+        if (h.size() % 2 || cov_workspace_add_hole(c->workspace_, h.data(), h.size() / 2) != COV_OK)
+            return fail("[map] keep-out hole " + std::to_string(i) + " invalid");
+    }
+    if (cov_region_create(&gc, c->workspace_, &c->region_) != COV_OK ||
+        cov_region_cells(c->region_) == 0)
+        return fail("[map] workspace polygon covers no cell of the grid");
+    c->curve_ = cfg.default_curve;
+    return c;
+}
+
+bool MapCore::restore(const cov_grid_t* base, int64_t last_window_id, int64_t utime,
+                      std::string* err)
+{
+    if (!base || cov_grid_assign(base_, base) != COV_OK) {
+        if (err) *err = "checkpoint grid geometry or levels differ from the [map] config";
+        return false;
+    }
+    last_window_ = last_window_id;
+    last_utime_ = utime;
+    legs_.clear();
+    rebuild_live();
+    resync_ = true;
+    publish_pending_ = true;
+    return true;
+}
+
+bool MapCore::reject(int64_t* counter, const std::string& why)
+{
+    ++*counter;
+    last_error_ = why;
+    return false;
+}
+
+bool MapCore::time_ok(int64_t utime, const char* what)
+{
+    (void)what;
+    if (utime <= 0) return false;
+    if (last_utime_ > 0 &&
+        utime > last_utime_ + static_cast<int64_t>(cfg_.max_time_jump_s * 1e6))
+        return false;
+    return true;
+}
+
+const cov_lookmodel_t* MapCore::lookmodel(const std::string& curve)
+{
+    auto it = models_.find(curve);
+    if (it != models_.end()) return it->second;
+    auto cv = curves_.find(curve);
+    if (cv == curves_.end()) return nullptr;
+    cov_lookmodel_t* lm = nullptr;
+    if (cov_lookmodel_create(cv->second, &levels_, &lm) != COV_OK) return nullptr;
+    models_[curve] = lm;
+    return lm;
+}
+
+bool MapCore::on_sonar(const sonar_t& m)
+{
+    if (!time_ok(m.utime, "SONAR"))
+        return reject(&counters_.sonar_rejected, "SONAR utime out of range");
+    if (!std::isfinite(m.range_m) || m.range_m < 0)
+        return reject(&counters_.sonar_rejected, "SONAR range_m not finite or negative");
+    if (m.on && !curves_.count(m.curve))
+        return reject(&counters_.sonar_rejected, "SONAR curve '" + m.curve + "' unknown");
+    ++counters_.sonar_accepted;
+    if (m.utime > last_utime_) last_utime_ = m.utime;
+    if (!m.on || m.curve != curve_) close_leg();
+    sonar_on_ = m.on;
+    if (m.on) curve_ = m.curve;
+    return true;
+}
+
+bool MapCore::on_vehicle(const vehicle_t& m)
+{
+    if (!time_ok(m.utime, "VEHICLE"))
+        return reject(&counters_.vehicle_rejected, "VEHICLE utime out of range");
+    if (m.mode < vehicle_t::MODE_SURFACED || m.mode > vehicle_t::MODE_IDLE)
+        return reject(&counters_.vehicle_rejected, "VEHICLE mode " + std::to_string(m.mode) +
+                                                       " unknown");
+    ++counters_.vehicle_accepted;
+    if (m.utime > last_utime_) last_utime_ = m.utime;
+    if (m.mode != vehicle_t::MODE_ON_TRACK) close_leg();
+    vehicle_mode_ = m.mode;
+    return true;
+}
+
+void MapCore::close_leg()
+{
+    if (legs_.empty() || !legs_.back().open) return;
+    legs_.back().open = false;
+    if (legs_.back().samples.size() < 2) legs_.pop_back();  // a single pose looks at nothing
+}
+
+bool MapCore::apply_leg(cov_grid_t* g, Leg& leg, bool all)
+{
+    const cov_lookmodel_t* lm = lookmodel(leg.curve);
+    if (!lm || leg.samples.size() < 2) return true;
+    double first = 0, last = 0;
+    cov_pass_span_m(leg.samples.data(), leg.samples.size(), &leg.axis, &first, &last);
+    const double from = all ? -INFINITY : leg.a_done_m;
+    const double to = all ? leg.a_done_m : last;
+    cov_status_t st = cov_pass_apply_range(g, lm, leg.samples.data(), leg.samples.size(),
+                                           &leg.axis, from, to, nullptr);
+    if (!all && st == COV_OK) leg.a_done_m = last;
+    if (st != COV_OK) last_error_ = std::string("pass update failed: ") + cov_status_str(st);
+    return st == COV_OK;
+}
+
+void MapCore::extend_leg(Leg& leg, const cov_pose_sample_t& s)
+{
+    leg.samples.push_back(s);
+    apply_leg(live_, leg, false);
+}
+
+bool MapCore::on_nav(const nav_t& m)
+{
+    if (!time_ok(m.utime, "NAV")) return reject(&counters_.nav_rejected, "NAV utime out of range");
+    if (have_prev_nav_ && m.utime <= prev_nav_.utime)
+        return reject(&counters_.nav_rejected, "NAV utime " + std::to_string(m.utime) +
+                                                   " not after the previous NAV");
+    if (!finite_all({m.x_m, m.y_m, m.heading_rad}))
+        return reject(&counters_.nav_rejected, "NAV position or heading not finite");
+    if (!cov2_ok(m.pos_cov, cfg_.max_position_std_m))
+        return reject(&counters_.nav_rejected,
+                      "NAV pos_cov not symmetric positive semi-definite or too large");
+    if (m.window_id < 0) return reject(&counters_.nav_rejected, "NAV window_id negative");
+    ++counters_.nav_accepted;
+    if (m.utime > last_utime_) last_utime_ = m.utime;
+
+    cov_pose_sample_t s{};
+    s.utime = m.utime;
+    s.x_m = m.x_m;
+    s.y_m = m.y_m;
+    s.heading_rad = wrap_pi(m.heading_rad);
+    s.cov_xx_m2 = m.pos_cov[0];
+    s.cov_xy_m2 = 0.5 * (m.pos_cov[1] + m.pos_cov[2]);
+    s.cov_yy_m2 = m.pos_cov[3];
+
+    const bool surveying = sonar_on_ && vehicle_mode_ == vehicle_t::MODE_ON_TRACK &&
+                           m.window_id > last_window_;
+    double turn_rate = 0;
+    if (have_prev_nav_)
+        turn_rate = std::fabs(wrap_pi(s.heading_rad - prev_nav_.heading_rad)) /
+                    (static_cast<double>(s.utime - prev_nav_.utime) * 1e-6);
+    if (surveying) {
+        Leg* open = (!legs_.empty() && legs_.back().open) ? &legs_.back() : nullptr;
+        if (open && (open->window_id != m.window_id || open->curve != curve_ ||
+                     std::fabs(wrap_pi(s.heading_rad - open->axis_heading_rad)) >
+                         cfg_.straight_tol_deg * kDeg)) {
+            close_leg();
+            open = nullptr;
+        }
+        if (open) {
+            extend_leg(*open, s);
+        } else if (!have_prev_nav_ || turn_rate <= cfg_.max_turn_rate_deg_s * kDeg) {
+            Leg leg;
+            leg.window_id = m.window_id;
+            leg.curve = curve_;
+            leg.samples.push_back(s);
+            leg.axis_heading_rad = s.heading_rad;
+            cov_pass_axis_from_heading(s.x_m, s.y_m, s.heading_rad, &leg.axis);
+            leg.a_done_m = 0.0;
+            legs_.push_back(std::move(leg));
+        }
+    } else {
+        close_leg();
+    }
+    prev_nav_ = s;
+    have_prev_nav_ = true;
+    if (m.utime >= next_publish_utime_) publish(m.utime);
+    return true;
+}
+
+bool MapCore::on_trajectory(const nav_trajectory_t& m)
+{
+    int64_t* rej = &counters_.trajectory_rejected;
+    if (!time_ok(m.utime, "NAV_TRAJECTORY"))
+        return reject(rej, "NAV_TRAJECTORY utime out of range");
+    if (m.n_samples < 1 || static_cast<size_t>(m.n_samples) != m.samples.size())
+        return reject(rej, "NAV_TRAJECTORY n_samples " + std::to_string(m.n_samples) +
+                               " does not match its samples");
+    if (m.window_id <= last_window_)
+        return reject(rej, "NAV_TRAJECTORY window " + std::to_string(m.window_id) +
+                               " already folded (last " + std::to_string(last_window_) + ")");
+    std::vector<cov_pose_sample_t> tr;
+    tr.reserve(m.samples.size());
+    for (size_t i = 0; i < m.samples.size(); i++) {
+        const nav_sample_t& p = m.samples[i];
+        if (!finite_all({p.x_m, p.y_m, p.heading_rad}) ||
+            !cov2_ok(p.pos_cov, cfg_.max_position_std_m) ||
+            (i > 0 && p.utime < m.samples[i - 1].utime) || p.utime <= 0)
+            return reject(rej, "NAV_TRAJECTORY sample " + std::to_string(i) +
+                                   " invalid (non-finite, covariance not PSD, or time order)");
+        cov_pose_sample_t s{};
+        s.utime = p.utime;
+        s.x_m = p.x_m;
+        s.y_m = p.y_m;
+        s.heading_rad = wrap_pi(p.heading_rad);
+        s.cov_xx_m2 = p.pos_cov[0];
+        s.cov_xy_m2 = 0.5 * (p.pos_cov[1] + p.pos_cov[2]);
+        s.cov_yy_m2 = p.pos_cov[3];
+        tr.push_back(s);
+    }
+    ++counters_.trajectory_accepted;
+    if (m.utime > last_utime_) last_utime_ = m.utime;
+
+    // Fold: legs of this window (and any older window whose trajectory was
+    // never received: their filtered looks become final) into the base.
+    if (!legs_.empty() && legs_.back().open && legs_.back().window_id <= m.window_id) close_leg();
+    const int64_t t_first = tr.front().utime, t_last = tr.back().utime;
+    std::vector<Leg> keep;
+    for (Leg& leg : legs_) {
+        if (leg.window_id > m.window_id) {
+            keep.push_back(std::move(leg));
+            continue;
+        }
+        Leg fin;
+        fin.window_id = leg.window_id;
+        fin.curve = leg.curve;
+        const int64_t t0 = leg.samples.front().utime, t1 = leg.samples.back().utime;
+        if (leg.window_id == m.window_id && t0 >= t_first && t1 <= t_last) {
+            fin.samples.push_back(at_time(tr, t0));
+            for (const auto& s : tr)
+                if (s.utime > t0 && s.utime < t1) fin.samples.push_back(s);
+            fin.samples.push_back(at_time(tr, t1));
+        } else {
+            fin.samples = leg.samples;  // not covered by the smoothed window: filtered poses
+        }
+        fin.axis_heading_rad = fin.samples.front().heading_rad;
+        cov_pass_axis_from_heading(fin.samples.front().x_m, fin.samples.front().y_m,
+                                   fin.axis_heading_rad, &fin.axis);
+        double first = 0, last = 0;
+        cov_pass_span_m(fin.samples.data(), fin.samples.size(), &fin.axis, &first, &last);
+        fin.a_done_m = last;
+        apply_leg(base_, fin, true);
+    }
+    legs_ = std::move(keep);
+    last_window_ = m.window_id;
+    ++windows_folded_;
+    rebuild_live();
+    out_.checkpoint_due = true;
+    publish(m.utime);
+    return true;
+}
+
+void MapCore::rebuild_live()
+{
+    if (cov_grid_assign(live_, base_) != COV_OK) last_error_ = "out of memory rebuilding the map";
+    for (Leg& leg : legs_) apply_leg(live_, leg, true);
+}
+
+cov_criteria_t MapCore::criteria() const
+{
+    cov_criteria_t c{};
+    cov_criteria_eval(live_, region_, &cfg_.objective, &c);
+    return c;
+}
+
+void MapCore::publish_now() { publish(last_utime_); }
+
+void MapCore::publish(int64_t utime)
+{
+    const cov_grid_config_t* gc = cov_grid_config(live_);
+    const int K = gc->levels.k;
+    const size_t nv = static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(K);
+    const size_t bytes = nv * sizeof(cov_q16_t);
+    const bool full = resync_;
+    std::vector<std::pair<int32_t, int32_t>> changed;
+    std::vector<cov_q16_t> ones(nv, COV_Q16_ONE);
+    const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
+    for (int32_t ty = 0; ty < TY; ty++)
+        for (int32_t tx = 0; tx < TX; tx++) {
+            const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
+            const cov_q16_t* b = cov_grid_tile(shadow_, tx, ty);
+            if (!a && !b) continue;
+            const cov_q16_t* av = a ? a : ones.data();
+            const cov_q16_t* bv = b ? b : ones.data();
+            if (full ? (a != nullptr) : std::memcmp(av, bv, bytes) != 0) changed.emplace_back(tx, ty);
+        }
+    // A full batch always carries at least one tile, so that a mirror that
+    // needs a resync can recognise it even while the map is still empty.
+    if (full && changed.empty()) changed.emplace_back(0, 0);
+    ++publication_;
+    const int32_t n = static_cast<int32_t>(changed.size());
+    for (int32_t i = 0; i < n; i++) {
+        const int32_t tx = changed[i].first, ty = changed[i].second;
+        const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
+        const cov_q16_t* av = a ? a : ones.data();
+        coverage_tile_t t;
+        t.utime = utime;
+        t.seq = tile_seq_++;
+        t.publication = publication_;
+        t.batch_size = n;
+        t.batch_index = i;
+        t.full = full;
+        t.origin_x_m = gc->origin_x_m;
+        t.origin_y_m = gc->origin_y_m;
+        t.cell_m = gc->cell_m;
+        t.width_cells = gc->width_cells;
+        t.height_cells = gc->height_cells;
+        t.k = K;
+        t.levels.assign(gc->levels.w, gc->levels.w + K);
+        t.tx = tx;
+        t.ty = ty;
+        t.n_values = static_cast<int32_t>(nv);
+        t.values.resize(nv);
+        std::memcpy(t.values.data(), av, bytes);  // uint16 bit patterns in int16
+        out_.tiles.push_back(std::move(t));
+        cov_grid_tile_set(shadow_, tx, ty, av);
+    }
+    if (full) cov_grid_assign(shadow_, live_);
+    resync_ = false;
+
+    const cov_criteria_t c = criteria();
+    coverage_status_t& s = out_.status;
+    out_.has_status = true;
+    s.utime = utime;
+    s.publication = publication_;
+    s.tile_seq_next = tile_seq_;
+    s.windows_folded = windows_folded_;
+    s.last_window_id = last_window_;
+    s.cells = static_cast<int64_t>(c.cells);
+    s.cells_seen = static_cast<int64_t>(c.cells_seen);
+    s.mean_confidence = c.mean;
+    s.frac16 = c.frac16;
+    s.met16 = c.met16;
+    s.met17 = c.met17;
+    s.w_thresh = cfg_.objective.w_thresh;
+    s.p2 = cfg_.objective.p2;
+    s.p1 = cfg_.objective.p1;
+    s.w_avg = cfg_.objective.w_avg;
+    s.tiles = static_cast<int64_t>(cov_grid_tiles_allocated(live_));
+    s.memory_bytes = static_cast<int64_t>(cov_grid_memory_bytes(live_) +
+                                          cov_grid_memory_bytes(base_) +
+                                          cov_grid_memory_bytes(shadow_));
+    s.provisional_legs = static_cast<int64_t>(legs_.size());
+    s.nav_accepted = counters_.nav_accepted;
+    s.nav_rejected = counters_.nav_rejected;
+    s.trajectory_accepted = counters_.trajectory_accepted;
+    s.trajectory_rejected = counters_.trajectory_rejected;
+    s.sonar_accepted = counters_.sonar_accepted;
+    s.sonar_rejected = counters_.sonar_rejected;
+    s.vehicle_accepted = counters_.vehicle_accepted;
+    s.vehicle_rejected = counters_.vehicle_rejected;
+    s.checkpoints_written = counters_.checkpoints_written;
+    s.checkpoint_failures = counters_.checkpoint_failures;
+    s.last_error = last_error_;
+    next_publish_utime_ = utime + static_cast<int64_t>(cfg_.publish_period_s * 1e6);
+}
+
+MapCore::Output MapCore::take_output()
+{
+    Output o = std::move(out_);
+    out_ = Output();
+    return o;
+}
+
+}  // namespace cov

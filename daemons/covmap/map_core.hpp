@@ -1,0 +1,186 @@
+// map_core.hpp - the covmap core: sliding-window probabilistic coverage map.
+//
+// Functional core (no I/O, no clock, no globals): messages in, state and
+// messages out. Time comes only from message utime fields, so the same input
+// stream gives the same outputs, byte for byte, live, in covmission and in
+// covreplay.
+//
+// The map is a BASE (looks from smoothed windows, final) plus the PROVISIONAL
+// looks of the open window(s), computed from the filtered NAV poses as the
+// vehicle moves (Sec. II-E, eq. 15):
+//
+//   live = base  (+)  provisional legs of windows > last folded
+//
+// When NAV_TRAJECTORY closes window w, the legs of w are recomputed from the
+// smoothed poses and fused into the base; the provisional looks of w are
+// dropped and live is rebuilt from the new base plus the later windows'
+// provisional legs. So the published map never double-counts a pass and never
+// keeps a provisional look that the smoother replaced.
+//
+// A LEG is a time interval of one window during which the sonar was on, the
+// vehicle was on a track (VEHICLE mode ON_TRACK) and its heading stayed within
+// straight_tol_deg of the leg's axis (turns produce no looks). A leg's looks
+// are one pass (libcov pass.h: one look per cell), applied incrementally while
+// it grows, which is bit-for-bit the same as applying it at once.
+#ifndef COV_COVMAP_MAP_CORE_HPP
+#define COV_COVMAP_MAP_CORE_HPP
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cov/coverage_status_t.hpp"
+#include "cov/coverage_tile_t.hpp"
+#include "cov/nav_t.hpp"
+#include "cov/nav_trajectory_t.hpp"
+#include "cov/sonar_t.hpp"
+#include "cov/vehicle_t.hpp"
+#include "libcov/cov.h"
+
+namespace cov {
+
+struct MapConfig {
+    // grid (local frame, metres)
+    double origin_x_m = -50.0;  ///< grid south-west corner, east
+    double origin_y_m = -50.0;  ///< grid south-west corner, north
+    double width_m = 400.0;     ///< grid extent east
+    double height_m = 300.0;    ///< grid extent north
+    double cell_m = 0.5;        ///< cell edge
+    int bins = COV_K_DEFAULT;   ///< histogram levels per cell
+    double origin_lat_deg = 0;  ///< lat/lon of the local origin (for map files)
+    double origin_lon_deg = 0;
+    // workspace polygon (local metres, x0,y0,x1,y1,...) and keep-out holes
+    std::vector<double> workspace_xy_m;
+    std::vector<std::vector<double>> holes_xy_m;
+    // objective
+    cov_objective_t objective{0.9, 0.95, 0.95, 0.985};
+    // leg detection
+    double straight_tol_deg = 20.0;   ///< max heading deviation from the leg axis
+    double max_turn_rate_deg_s = 3.0; ///< a leg starts only below this turn rate
+    // publication (message time)
+    double publish_period_s = 1.0;
+    // input sanity
+    double max_time_jump_s = 3600.0;  ///< a message further ahead is refused
+    double max_position_std_m = 1000.0;
+    std::string default_curve = "cobble-10m"; ///< until a SONAR message names one
+};
+
+/// Curves the core may use by name: presets are always available; extra ones
+/// (the [map.curves] table) are given at creation. The core copies them.
+using CurveSet = std::map<std::string, const cov_curve_t*>;
+
+struct MapCounters {
+    int64_t nav_accepted = 0, nav_rejected = 0;
+    int64_t trajectory_accepted = 0, trajectory_rejected = 0;
+    int64_t sonar_accepted = 0, sonar_rejected = 0;
+    int64_t vehicle_accepted = 0, vehicle_rejected = 0;
+    int64_t checkpoints_written = 0, checkpoint_failures = 0;
+};
+
+class MapCore {
+  public:
+    /// Build a core; on failure returns nullptr and *err names the problem.
+    static std::unique_ptr<MapCore> create(const MapConfig& cfg, const CurveSet& extra_curves,
+                                           std::string* err);
+    ~MapCore();
+    MapCore(const MapCore&) = delete;
+    MapCore& operator=(const MapCore&) = delete;
+
+    /// Restore the base from a checkpoint (grid geometry must match the
+    /// config). Returns false and *err on mismatch; the core is unchanged.
+    bool restore(const cov_grid_t* base, int64_t last_window_id, int64_t utime,
+                 std::string* err);
+
+    // ---- inputs: each returns true if accepted; a rejected message changes
+    // nothing but the counters and last_error().
+    bool on_nav(const nav_t& m);
+    bool on_sonar(const sonar_t& m);
+    bool on_vehicle(const vehicle_t& m);
+    bool on_trajectory(const nav_trajectory_t& m);
+    /// A subscriber lost tiles: the next publication carries the whole map.
+    void request_resync() { resync_ = true; }
+
+    // ---- outputs
+    struct Output {
+        std::vector<coverage_tile_t> tiles;  ///< one publication (may be empty)
+        bool has_status = false;
+        coverage_status_t status;
+        bool checkpoint_due = false;         ///< base changed: write it now
+    };
+    /// Everything produced since the last call (publication is due every
+    /// publish_period_s of message time, after each fold, and on resync).
+    Output take_output();
+    /// Force a publication at the latest message time (e.g. at shutdown).
+    void publish_now();
+
+    const cov_grid_t* live() const { return live_; }
+    const cov_grid_t* base() const { return base_; }
+    int64_t last_window_id() const { return last_window_; }
+    int64_t last_utime() const { return last_utime_; }
+    const MapCounters& counters() const { return counters_; }
+    MapCounters& counters() { return counters_; }
+    const std::string& last_error() const { return last_error_; }
+    const cov_region_t* region() const { return region_; }
+    const cov_objective_t& objective() const { return cfg_.objective; }
+    const MapConfig& config() const { return cfg_; }
+    /// Criteria of the live map now.
+    cov_criteria_t criteria() const;
+    size_t provisional_legs() const { return legs_.size(); }
+
+  private:
+    struct Leg {
+        int64_t window_id = 0;
+        std::string curve;
+        std::vector<cov_pose_sample_t> samples;  ///< filtered poses
+        cov_pass_axis_t axis{};
+        double axis_heading_rad = 0;
+        double a_done_m = 0;                     ///< applied up to (exclusive)
+        bool open = true;
+    };
+    explicit MapCore(const MapConfig& cfg);
+    bool time_ok(int64_t utime, const char* what);
+    bool reject(int64_t* counter, const std::string& why);
+    const cov_lookmodel_t* lookmodel(const std::string& curve);
+    void close_leg();
+    void extend_leg(Leg& leg, const cov_pose_sample_t& s);
+    bool apply_leg(cov_grid_t* g, Leg& leg, bool all);
+    void rebuild_live();
+    void publish(int64_t utime);
+
+    MapConfig cfg_;
+    cov_levels_t levels_{};
+    cov_grid_t* base_ = nullptr;
+    cov_grid_t* live_ = nullptr;
+    cov_grid_t* shadow_ = nullptr;  ///< what subscribers have (last published)
+    cov_workspace_t* workspace_ = nullptr;
+    cov_region_t* region_ = nullptr;
+    std::map<std::string, cov_curve_t*> curves_;
+    std::map<std::string, cov_lookmodel_t*> models_;
+
+    // inputs state
+    bool sonar_on_ = false;
+    std::string curve_;
+    int8_t vehicle_mode_ = -1;
+    bool have_prev_nav_ = false;
+    cov_pose_sample_t prev_nav_{};
+    std::vector<Leg> legs_;  ///< provisional legs of windows > last folded, time order
+    int64_t last_window_ = -1;
+    int64_t windows_folded_ = 0;
+    int64_t last_utime_ = 0;  ///< latest accepted message time
+
+    // outputs state
+    int64_t next_publish_utime_ = 0;
+    int64_t publication_ = 0;
+    int64_t tile_seq_ = 0;
+    bool resync_ = true;  ///< the first publication is a full one
+    bool publish_pending_ = false;
+    Output out_;
+    MapCounters counters_;
+    std::string last_error_;
+};
+
+}  // namespace cov
+
+#endif  // COV_COVMAP_MAP_CORE_HPP

@@ -1,0 +1,117 @@
+// map_shell.cpp - see map_shell.hpp.
+#include "map_shell.hpp"
+
+#include <cmath>
+
+#include "cov/common/daemon.hpp"
+#include "cov/common/lcm_convert.hpp"
+#include "libcov/mapfile.h"
+
+namespace cov {
+namespace {
+RateLimitedLog g_log;
+}
+
+MapShell::MapShell(lcm::LCM* lcm, std::unique_ptr<MapCore> core, MapChannels ch,
+                   std::string checkpoint_path)
+    : lcm_(lcm), core_(std::move(core)), ch_(std::move(ch)),
+      checkpoint_path_(std::move(checkpoint_path))
+{
+    subs_.push_back(lcm_->subscribe(ch_.nav, &MapShell::on_nav, this));
+    subs_.push_back(lcm_->subscribe(ch_.sonar, &MapShell::on_sonar, this));
+    subs_.push_back(lcm_->subscribe(ch_.vehicle, &MapShell::on_vehicle, this));
+    subs_.push_back(lcm_->subscribe(ch_.trajectory, &MapShell::on_trajectory, this));
+    subs_.push_back(lcm_->subscribe(ch_.resync, &MapShell::on_resync, this));
+}
+
+MapShell::~MapShell()
+{
+    for (auto* s : subs_) lcm_->unsubscribe(s);
+}
+
+void MapShell::bad_message(const std::string& ch, const char* type)
+{
+    decode_failures_++;
+    g_log.log("%s: message does not decode as %s (wrong type or corrupt): dropped", ch.c_str(),
+              type);
+}
+
+void MapShell::on_nav(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    nav_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) {
+        core_->counters().nav_rejected++;
+        return bad_message(ch, "cov.nav_t");
+    }
+    if (!core_->on_nav(m)) g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    flush();
+}
+
+void MapShell::on_sonar(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    sonar_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) {
+        core_->counters().sonar_rejected++;
+        return bad_message(ch, "cov.sonar_t");
+    }
+    if (!core_->on_sonar(m)) g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    flush();
+}
+
+void MapShell::on_vehicle(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    vehicle_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) {
+        core_->counters().vehicle_rejected++;
+        return bad_message(ch, "cov.vehicle_t");
+    }
+    if (!core_->on_vehicle(m))
+        g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    flush();
+}
+
+void MapShell::on_trajectory(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    nav_trajectory_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) {
+        core_->counters().trajectory_rejected++;
+        return bad_message(ch, "cov.nav_trajectory_t");
+    }
+    if (!core_->on_trajectory(m))
+        g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    flush();
+}
+
+void MapShell::on_resync(const lcm::ReceiveBuffer*, const std::string&)
+{
+    core_->request_resync();
+    core_->publish_now();
+    flush();
+}
+
+void MapShell::flush()
+{
+    MapCore::Output out = core_->take_output();
+    if (out.checkpoint_due && !checkpoint_path_.empty()) {
+        cov_mapfile_meta_t meta{core_->last_utime(), core_->last_window_id(),
+                                core_->config().origin_lat_deg, core_->config().origin_lon_deg};
+        char err[512] = {0};
+        cov_status_t st = cov_mapfile_save(checkpoint_path_.c_str(), core_->base(), &meta, err,
+                                           sizeof err);
+        if (st == COV_OK) {
+            core_->counters().checkpoints_written++;
+        } else {
+            core_->counters().checkpoint_failures++;
+            g_log.log("checkpoint failed (map kept in memory): %s", err);
+        }
+        if (out.has_status) {  // report the checkpoint result in this status
+            out.status.checkpoints_written = core_->counters().checkpoints_written;
+            out.status.checkpoint_failures = core_->counters().checkpoint_failures;
+            if (st != COV_OK) out.status.last_error = std::string("checkpoint: ") + err;
+        }
+    }
+    for (const auto& t : out.tiles) lcm_->publish(ch_.tile, &t);
+    if (out.has_status) lcm_->publish(ch_.status, &out.status);
+}
+
+}  // namespace cov

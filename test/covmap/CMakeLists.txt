@@ -1,0 +1,11 @@
+if(NOT TARGET cov_map)
+  return()
+endif()
+foreach(t test_map_core test_mirror test_checkpoint test_map_shell)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE cov_map GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE
+    COVMAP_EXE="$<TARGET_FILE:covmap>")
+  gtest_discover_tests(${t} DISCOVERY_MODE PRE_TEST TEST_PREFIX "covmap." DISCOVERY_TIMEOUT 60)
+endforeach()
+add_dependencies(test_checkpoint covmap)

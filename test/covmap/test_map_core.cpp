@@ -1,0 +1,277 @@
+// covmap core: sliding window (eq. 15), provisional looks, legs, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "map_fixture.hpp"
+
+using namespace covtest;
+
+namespace {
+
+// the core's wrap to [-pi, pi)
+double wrap(double a)
+{
+    a = std::fmod(a + M_PI, 2 * M_PI);
+    if (a < 0) a += 2 * M_PI;
+    return a - M_PI;
+}
+
+// The map that applying the smoothed poses directly gives: one pass per leg
+// from the trajectory samples, axis along the first sample's heading (the
+// core's leg rule), legs in time order, on an empty grid.
+cov_grid_t* direct_smoothed_map(const cov::MapCore& core, const Survey& sv, int legs)
+{
+    cov_grid_t* g = nullptr;
+    EXPECT_EQ(cov_grid_create(cov_grid_config(core.live()), &g), COV_OK);
+    cov_curve_t* c = nullptr;
+    cov_curve_preset("cobble-10m", &c);
+    cov_lookmodel_t* lm = nullptr;
+    cov_lookmodel_create(c, &cov_grid_config(g)->levels, &lm);
+    for (const auto& e : sv.events) {
+        if (e.kind != Event::kTrajectory || e.traj.window_id >= legs) continue;
+        std::vector<cov_pose_sample_t> s;
+        for (const auto& p : e.traj.samples) {
+            cov_pose_sample_t q{};
+            q.utime = p.utime;
+            q.x_m = p.x_m;
+            q.y_m = p.y_m;
+            q.heading_rad = wrap(p.heading_rad);
+            q.cov_xx_m2 = p.pos_cov[0];
+            q.cov_yy_m2 = p.pos_cov[3];
+            s.push_back(q);
+        }
+        cov_pass_axis_t ax;
+        cov_pass_axis_from_heading(s[0].x_m, s[0].y_m, s[0].heading_rad, &ax);
+        EXPECT_EQ(cov_pass_apply_range(g, lm, s.data(), s.size(), &ax, -INFINITY, INFINITY, nullptr),
+                  COV_OK);
+    }
+    cov_lookmodel_destroy(lm);
+    cov_curve_destroy(c);
+    return g;
+}
+
+size_t count_seen(const cov_grid_t* g)
+{
+    size_t n = 0, cur = 0;
+    int32_t tx, ty;
+    const int K = cov_grid_levels_k(g);
+    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
+        const cov_q16_t* t = cov_grid_tile(g, tx, ty);
+        for (int i = 0; i < COV_TILE_CELLS; i++) n += t[i * K] != COV_Q16_ONE;
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST(MapCore, RecomputeOnSmoothingGivesTheDirectSmoothedMap)
+{
+    // GIVEN a 3-leg survey whose filtered poses drift several metres from the smoothed ones
+    Survey sv = make_survey(11, 3);
+    auto core = make_core();
+    // WHEN the whole stream (filtered NAV, then NAV_TRAJECTORY per leg) is fed
+    for (const auto& e : sv.events) ASSERT_TRUE(feed(*core, e)) << core->last_error();
+    // THEN the published map equals the map of the smoothed poses applied directly
+    cov_grid_t* expect = direct_smoothed_map(*core, sv, 3);
+    EXPECT_TRUE(cov_grid_equal(core->live(), expect));
+    EXPECT_TRUE(cov_grid_equal(core->base(), expect));
+    EXPECT_EQ(core->last_window_id(), 2);
+    EXPECT_EQ(core->provisional_legs(), 0u);
+    cov_grid_destroy(expect);
+}
+
+TEST(MapCore, ProvisionalLooksNeverSurviveTheFold)
+{
+    // GIVEN the first leg fed up to (not including) its NAV_TRAJECTORY
+    Survey sv = make_survey(12, 1, 5.0, 0.15);
+    auto core = make_core();
+    size_t i = 0;
+    for (; sv.events[i].kind != Event::kTrajectory; i++) ASSERT_TRUE(feed(*core, sv.events[i]));
+    cov_grid_t* before = nullptr;
+    ASSERT_EQ(cov_grid_clone(core->live(), &before), COV_OK);
+    EXPECT_GT(count_seen(before), 1000u);                // provisional looks are there
+    EXPECT_EQ(count_seen(core->base()), 0u);             // and only there
+    // WHEN the smoothed window arrives
+    ASSERT_TRUE(feed(*core, sv.events[i]));
+    // THEN cells seen only by the drifted filtered path are unseen again
+    cov_grid_t* expect = direct_smoothed_map(*core, sv, 1);
+    const cov_grid_config_t* gc = cov_grid_config(expect);
+    size_t only_provisional = 0;
+    for (int32_t iy = 0; iy < gc->height_cells; iy++)
+        for (int32_t ix = 0; ix < gc->width_cells; ix++) {
+            const cov_q16_t* b = cov_grid_cell(before, ix, iy);
+            const cov_q16_t* e = cov_grid_cell(expect, ix, iy);
+            const bool seen_before = b && b[0] != COV_Q16_ONE;
+            const bool seen_smoothed = e && e[0] != COV_Q16_ONE;
+            if (seen_before && !seen_smoothed) {
+                only_provisional++;
+                const cov_q16_t* now = cov_grid_cell(core->live(), ix, iy);
+                ASSERT_TRUE(!now || now[0] == COV_Q16_ONE)
+                    << "provisional look survived at cell " << ix << "," << iy;
+            }
+        }
+    EXPECT_GT(only_provisional, 100u) << "the fixture must move coverage for this test to bite";
+    EXPECT_FALSE(cov_grid_equal(before, core->live()));
+    EXPECT_TRUE(cov_grid_equal(expect, core->live()));
+    cov_grid_destroy(before);
+    cov_grid_destroy(expect);
+}
+
+TEST(MapCore, IncrementalProvisionalPassEqualsOnePass)
+{
+    // GIVEN one leg of filtered NAV at 5 Hz, applied incrementally as it arrives
+    Survey sv = make_survey(13, 1);
+    auto core = make_core();
+    for (const auto& e : sv.events) {
+        if (e.kind != Event::kTrajectory) {
+            ASSERT_TRUE(feed(*core, e));
+        }
+    }
+    // WHEN the same filtered poses are applied as one pass
+    cov_grid_t* g = nullptr;
+    ASSERT_EQ(cov_grid_create(cov_grid_config(core->live()), &g), COV_OK);
+    cov_curve_t* c = nullptr;
+    cov_curve_preset("cobble-10m", &c);
+    cov_lookmodel_t* lm = nullptr;
+    cov_lookmodel_create(c, &cov_grid_config(g)->levels, &lm);
+    std::vector<cov_pose_sample_t> s;
+    for (const auto& p : sv.filtered[0]) {
+        cov_pose_sample_t q{};
+        q.utime = p.utime;
+        q.x_m = p.x;
+        q.y_m = p.y;
+        q.heading_rad = wrap(p.heading);
+        q.cov_xx_m2 = q.cov_yy_m2 = p.var;
+        s.push_back(q);
+    }
+    cov_pass_axis_t ax;
+    cov_pass_axis_from_heading(s[0].x_m, s[0].y_m, s[0].heading_rad, &ax);
+    ASSERT_EQ(cov_pass_apply_range(g, lm, s.data(), s.size(), &ax, -INFINITY, INFINITY, nullptr),
+              COV_OK);
+    // THEN the two maps are identical bit for bit
+    EXPECT_TRUE(cov_grid_equal(g, core->live()));
+    EXPECT_GT(count_seen(g), 1000u);
+    cov_lookmodel_destroy(lm);
+    cov_curve_destroy(c);
+    cov_grid_destroy(g);
+}
+
+TEST(MapCore, ADuplicateWindowIsRefusedAndNothingIsCountedTwice)
+{
+    // GIVEN a folded 2-leg survey
+    Survey sv = make_survey(14, 2);
+    auto core = make_core();
+    for (const auto& e : sv.events) ASSERT_TRUE(feed(*core, e));
+    cov_grid_t* ref = nullptr;
+    ASSERT_EQ(cov_grid_clone(core->live(), &ref), COV_OK);
+    // WHEN the last NAV_TRAJECTORY is delivered again
+    const Event* last = nullptr;
+    for (const auto& e : sv.events)
+        if (e.kind == Event::kTrajectory) last = &e;
+    auto traj = last->traj;
+    traj.utime += 1000;
+    EXPECT_FALSE(core->on_trajectory(traj));
+    // THEN it is rejected, counted, and the map is unchanged
+    EXPECT_EQ(core->counters().trajectory_rejected, 1);
+    EXPECT_TRUE(cov_grid_equal(ref, core->live()));
+    cov_grid_destroy(ref);
+}
+
+TEST(MapCore, TurnsAndSonarOffProduceNoLooks)
+{
+    auto core = make_core();
+    cov::vehicle_t v{};
+    v.utime = 1000000;
+    v.mode = cov::vehicle_t::MODE_ON_TRACK;
+    ASSERT_TRUE(core->on_vehicle(v));
+    cov::sonar_t so{};
+    so.utime = 1000001;
+    so.on = true;
+    so.curve = "cobble-10m";
+    ASSERT_TRUE(core->on_sonar(so));
+    // GIVEN the vehicle turning at 10 deg/s with the sonar on
+    for (int i = 0; i < 100; i++) {
+        Pose p{2000000 + i * 200000, 100.0 + 10 * std::sin(i * 0.035), 75.0 + 10 * std::cos(i * 0.035),
+               i * 0.035, 1.0};
+        ASSERT_TRUE(core->on_nav(make_nav(p, 0)));
+    }
+    // THEN no cell is looked at
+    EXPECT_EQ(count_seen(core->live()), 0u);
+    // GIVEN a straight run with the sonar off
+    so.utime = 30000000;
+    so.on = false;
+    ASSERT_TRUE(core->on_sonar(so));
+    for (int i = 0; i < 100; i++) {
+        Pose p{31000000 + i * 200000, 100.0, 20.0 + 0.3 * i, 0.0, 1.0};
+        ASSERT_TRUE(core->on_nav(make_nav(p, 0)));
+    }
+    EXPECT_EQ(count_seen(core->live()), 0u);
+    // WHEN the sonar comes on on the same straight run
+    so.utime = 60000000;
+    so.on = true;
+    ASSERT_TRUE(core->on_sonar(so));
+    for (int i = 0; i < 100; i++) {
+        Pose p{61000000 + i * 200000, 100.0, 50.0 + 0.3 * i, 0.0, 1.0};
+        ASSERT_TRUE(core->on_nav(make_nav(p, 0)));
+    }
+    // THEN it looks
+    EXPECT_GT(count_seen(core->live()), 1000u);
+}
+
+TEST(MapCore, BadInputIsRejectedCountedAndLeavesTheMapUnchanged)
+{
+    Survey sv = make_survey(15, 1);
+    auto core = make_core();
+    size_t i = 0;
+    for (; i < sv.events.size() / 2; i++) ASSERT_TRUE(feed(*core, sv.events[i]));
+    cov_grid_t* ref = nullptr;
+    ASSERT_EQ(cov_grid_clone(core->live(), &ref), COV_OK);
+    cov::nav_t good = sv.events[i].nav;
+    ASSERT_EQ(sv.events[i].kind, Event::kNav);
+    auto expect_rejected = [&](cov::nav_t m, const char* what) {
+        const int64_t before = core->counters().nav_rejected;
+        EXPECT_FALSE(core->on_nav(m)) << what;
+        EXPECT_EQ(core->counters().nav_rejected, before + 1) << what;
+        EXPECT_TRUE(cov_grid_equal(ref, core->live())) << what;
+    };
+    cov::nav_t m = good;
+    m.x_m = NAN;
+    expect_rejected(m, "NaN x");
+    m = good;
+    m.heading_rad = INFINITY;
+    expect_rejected(m, "inf heading");
+    m = good;
+    m.pos_cov[1] = m.pos_cov[2] = 10 * m.pos_cov[0];
+    expect_rejected(m, "covariance not PSD");
+    m = good;
+    m.pos_cov[1] = 0.5;
+    expect_rejected(m, "covariance not symmetric");
+    m = good;
+    m.pos_cov[0] = -1;
+    expect_rejected(m, "negative variance");
+    m = good;
+    m.utime = sv.events[i - 1].utime() - 1000000;
+    expect_rejected(m, "time backwards");
+    m = good;
+    m.utime = good.utime + static_cast<int64_t>(2 * 86400e6);
+    expect_rejected(m, "far future");
+    cov::sonar_t so{};
+    so.utime = good.utime;
+    so.on = true;
+    so.curve = "no-such-seabed";
+    EXPECT_FALSE(core->on_sonar(so));
+    EXPECT_EQ(core->counters().sonar_rejected, 1);
+    EXPECT_NE(core->last_error().find("no-such-seabed"), std::string::npos);
+    cov::nav_trajectory_t tr{};
+    tr.utime = good.utime;
+    tr.window_id = 0;
+    tr.n_samples = 3;  // but no samples
+    EXPECT_FALSE(core->on_trajectory(tr));
+    EXPECT_TRUE(cov_grid_equal(ref, core->live()));
+    // AND the stream continues normally afterwards
+    for (; i < sv.events.size(); i++) ASSERT_TRUE(feed(*core, sv.events[i])) << core->last_error();
+    EXPECT_EQ(core->last_window_id(), 0);
+    cov_grid_destroy(ref);
+}
