@@ -1,0 +1,70 @@
+// daemon.hpp - reusable daemon-shell helpers (covnav, covsim, covmap, covplan).
+//
+// Signals: install_shutdown_handlers() installs SIGINT/SIGTERM handlers with
+// sigaction; the handler only sets a volatile sig_atomic_t flag, which the loop
+// polls (the shutdown happens in the loop, never inside the handler).
+// Loop: run_lcm_loop() poll()s lcm_get_fileno() with a timeout to the next
+// periodic deadline on CLOCK_MONOTONIC, handles LCM traffic, runs periodic work.
+#ifndef COV_COMMON_DAEMON_HPP
+#define COV_COMMON_DAEMON_HPP
+
+#include <csignal>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+typedef struct _lcm_t lcm_t;
+
+namespace cov {
+
+/** Install SIGINT/SIGTERM handlers that set the shutdown flag. Returns false on failure. */
+bool install_shutdown_handlers();
+/** True once SIGINT or SIGTERM was received (or request_shutdown() was called). */
+bool shutdown_requested();
+/** Set the shutdown flag from code (tests, fatal errors in the loop). */
+void request_shutdown();
+/** Clear the flag (tests that run several loops in one process). */
+void reset_shutdown_flag();
+
+/** CLOCK_MONOTONIC in microseconds. */
+int64_t monotonic_us();
+
+/**
+ * At most `burst` messages per `period_us` for one log key; the rest are
+ * counted and summarised ("... N suppressed") on the next allowed message.
+ * Writes to stderr. Not thread safe (one per loop).
+ */
+class RateLimitedLog {
+ public:
+  explicit RateLimitedLog(int64_t period_us = 1000000, int burst = 5)
+      : period_us_(period_us), burst_(burst) {}
+  /** printf-style; prefixed with the program name set by set_program(). */
+  void log(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+  static void set_program(const char* name);
+
+ private:
+  int64_t period_us_;
+  int burst_;
+  int64_t window_start_us_ = 0;
+  int in_window_ = 0;
+  int64_t suppressed_ = 0;
+};
+
+/** One periodic task of the loop. */
+struct PeriodicTask {
+  int64_t period_us = 1000000;          ///< CLOCK_MONOTONIC period, us
+  std::function<void(int64_t now_us)> fn; ///< called when due
+  int64_t next_us = 0;                  ///< internal: next deadline
+};
+
+/**
+ * Run until shutdown_requested(): poll() on the LCM fd with a timeout to the
+ * next periodic deadline (capped at max_wait_ms), lcm_handle() when readable,
+ * then run the due tasks. Returns 0 on clean shutdown, -1 if lcm_handle()
+ * failed persistently (more than 100 consecutive failures).
+ */
+int run_lcm_loop(lcm_t* lcm, PeriodicTask* tasks, int n_tasks, int max_wait_ms = 100);
+
+}  // namespace cov
+
+#endif  // COV_COMMON_DAEMON_HPP

@@ -1,0 +1,206 @@
+// covsim - simulated AUV: publishes DVL, HEADING, GPS, VEHICLE, TRUTH from the
+// seeded simulator core in real time (or N x real time) and follows TRACK commands.
+#include <getopt.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+#include <vector>
+
+#include <cov/sim_status_t.hpp>
+
+#include "cov/common/daemon.hpp"
+#include "cov/common/lcm_convert.hpp"
+#include "cov/common/toml_table.hpp"
+#include "covsim/sim_config.hpp"
+
+namespace {
+
+struct Channels {
+  std::string dvl = "DVL", heading = "HEADING", gps = "GPS", vehicle = "VEHICLE",
+              truth = "TRUTH", track = "TRACK", status = "SIM_STATUS";
+};
+
+void usage(FILE* f)
+{
+  std::fprintf(f,
+      "Usage: covsim [OPTION]...\n"
+      "Simulated AUV (seeded, deterministic): follows TRACK commands and publishes DVL,\n"
+      "HEADING, GPS (surfaced only), VEHICLE, TRUTH and SIM_STATUS.\n"
+      "\n"
+      "  -c, --config=FILE          config file ([origin], [sim]) (default %s)\n"
+      "  -u, --lcm-url=URL          LCM provider URL\n"
+      "  -s, --speedup=N            simulated seconds per wall-clock second (default 1, max 1000)\n"
+      "  -d, --duration=S           stop after S simulated seconds (default: run until signalled)\n"
+      "      --seed=N               override [sim] seed\n"
+      "      --auto-tracks          follow the built-in lawnmower over the [sim] box while no\n"
+      "                             TRACK command has been received\n"
+      "      --dvl-channel=NAME     (default DVL)      --heading-channel=NAME (default HEADING)\n"
+      "      --gps-channel=NAME     (default GPS)      --vehicle-channel=NAME (default VEHICLE)\n"
+      "      --truth-channel=NAME   (default TRUTH)    --track-channel=NAME   (default TRACK)\n"
+      "      --status-channel=NAME  (default SIM_STATUS)\n"
+      "  -h, --help                 this help\n"
+      "  -V, --version              version\n",
+      COV_DEFAULT_CONFIG);
+}
+
+class Publisher : public cov::sim::SimSink {
+ public:
+  Publisher(lcm::LCM* lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {}
+  void on_heading(const cov::HeadingSample& s) override { pub(ch_.heading, cov::to_lcm(s)); }
+  void on_dvl(const cov::DvlSample& s) override { pub(ch_.dvl, cov::to_lcm(s)); }
+  void on_vehicle(const cov::VehicleSample& s) override { pub(ch_.vehicle, cov::to_lcm(s)); }
+  void on_gps(const cov::GpsSample& s, bool) override { pub(ch_.gps, cov::to_lcm(s)); }
+  void on_truth(const cov::TruthSample& s) override { pub(ch_.truth, cov::to_lcm(s)); }
+
+ private:
+  template <typename M>
+  void pub(const std::string& c, const M& m) { lcm_->publish(c, &m); }
+  lcm::LCM* lcm_;
+  const Channels& ch_;
+};
+
+struct TrackInbox {
+  cov::sim::Sim* sim = nullptr;
+  bool received = false;
+  cov::RateLimitedLog log;
+  void on_track(const lcm::ReceiveBuffer* rb, const std::string& ch)
+  {
+    cov::track_t m;
+    if (!cov::decode_lcm(rb->data, rb->data_size, &m)) {
+      log.log("%s: decode failed, dropped", ch.c_str());
+      return;
+    }
+    if (!sim->command_track(cov::from_lcm(m))) {
+      log.log("%s: track %lld refused (non-finite or degenerate)", ch.c_str(),
+              static_cast<long long>(m.track_id));
+      return;
+    }
+    received = true;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  cov::RateLimitedLog::set_program("covsim");
+  std::string config = COV_DEFAULT_CONFIG, url;
+  double speedup = 1.0, duration_s = -1.0;
+  long long seed = -1;
+  bool auto_tracks = false;
+  Channels ch;
+  enum { kSeed = 1000, kAuto, kDvl, kHeading, kGps, kVehicle, kTruth, kTrack, kStatus };
+  static const struct option opts[] = {
+      {"config", required_argument, nullptr, 'c'},
+      {"lcm-url", required_argument, nullptr, 'u'},
+      {"speedup", required_argument, nullptr, 's'},
+      {"duration", required_argument, nullptr, 'd'},
+      {"seed", required_argument, nullptr, kSeed},
+      {"auto-tracks", no_argument, nullptr, kAuto},
+      {"dvl-channel", required_argument, nullptr, kDvl},
+      {"heading-channel", required_argument, nullptr, kHeading},
+      {"gps-channel", required_argument, nullptr, kGps},
+      {"vehicle-channel", required_argument, nullptr, kVehicle},
+      {"truth-channel", required_argument, nullptr, kTruth},
+      {"track-channel", required_argument, nullptr, kTrack},
+      {"status-channel", required_argument, nullptr, kStatus},
+      {"help", no_argument, nullptr, 'h'},
+      {"version", no_argument, nullptr, 'V'},
+      {nullptr, 0, nullptr, 0}};
+  int o;
+  char* end = nullptr;
+  while ((o = getopt_long(argc, argv, "c:u:s:d:hV", opts, nullptr)) != -1) {
+    switch (o) {
+      case 'c': config = optarg; break;
+      case 'u': url = optarg; break;
+      case 's':
+        speedup = std::strtod(optarg, &end);
+        if (*end != '\0' || !(speedup > 0.0 && speedup <= 1000.0)) {
+          std::fprintf(stderr, "covsim: --speedup must be in (0, 1000]\n");
+          return 1;
+        }
+        break;
+      case 'd':
+        duration_s = std::strtod(optarg, &end);
+        if (*end != '\0' || !(duration_s > 0.0)) {
+          std::fprintf(stderr, "covsim: --duration must be > 0\n");
+          return 1;
+        }
+        break;
+      case kSeed:
+        seed = std::strtoll(optarg, &end, 10);
+        if (*end != '\0' || seed < 0) {
+          std::fprintf(stderr, "covsim: --seed must be a non-negative integer\n");
+          return 1;
+        }
+        break;
+      case kAuto: auto_tracks = true; break;
+      case kDvl: ch.dvl = optarg; break;
+      case kHeading: ch.heading = optarg; break;
+      case kGps: ch.gps = optarg; break;
+      case kVehicle: ch.vehicle = optarg; break;
+      case kTruth: ch.truth = optarg; break;
+      case kTrack: ch.track = optarg; break;
+      case kStatus: ch.status = optarg; break;
+      case 'h': usage(stdout); return 0;
+      case 'V': std::printf("covsim %s\n", COV_VERSION); return 0;
+      default: usage(stderr); return 1;
+    }
+  }
+  cov::sim::SimParams params;
+  try {
+    params = cov::sim::load_sim_config(cov::parse_toml_file(config));
+    if (seed >= 0) params.seed = static_cast<uint64_t>(seed);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "covsim: %s\n", e.what());
+    return 1;
+  }
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::fprintf(stderr, "covsim: cannot create LCM with URL '%s'\n", url.c_str());
+    return 2;
+  }
+  cov::sim::Sim sim(params);
+  Publisher pub(&lcm, ch);
+  TrackInbox inbox;
+  inbox.sim = &sim;
+  lcm::Subscription* sub = lcm.subscribe(ch.track, &TrackInbox::on_track, &inbox);
+  const std::vector<cov::TrackCommand> lawnmower = cov::sim::lawnmower_tracks(params);
+  size_t next_auto = 0;
+  if (!cov::install_shutdown_handlers()) return 2;
+
+  const int64_t wall0 = cov::monotonic_us();
+  const int64_t sim0 = sim.utime();
+  cov::PeriodicTask tasks[2];
+  tasks[0].period_us = 20000;  // advance the simulation at 50 Hz of wall time
+  tasks[0].fn = [&](int64_t now) {
+    if (auto_tracks && !inbox.received && sim.idle() && next_auto < lawnmower.size())
+      sim.command_track(lawnmower[next_auto++]);
+    const int64_t target = sim0 + static_cast<int64_t>(static_cast<double>(now - wall0) * speedup);
+    sim.step_to(target, pub);
+    if (duration_s > 0.0 && cov::dt_s(sim0, sim.utime()) >= duration_s) cov::request_shutdown();
+  };
+  tasks[1].period_us = 1000000;
+  tasks[1].fn = [&](int64_t) {
+    cov::sim_status_t s;
+    const cov::sim::SimCounters& c = sim.counters();
+    s.utime = sim.utime();
+    s.speedup = speedup;
+    s.track_id = sim.track_id();
+    s.mode = static_cast<int8_t>(sim.mode());
+    s.dvl_published = c.dvl;
+    s.heading_published = c.heading;
+    s.gps_published = c.gps;
+    s.gps_outliers = c.gps_outliers;
+    s.tracks_received = c.tracks_received;
+    s.tracks_rejected = c.tracks_rejected;
+    lcm.publish(ch.status, &s);
+  };
+  const int rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 2, 20);
+  lcm.unsubscribe(sub);
+  return rc == 0 ? 0 : 2;
+}

@@ -1,0 +1,8 @@
+# Navigation estimator tests, driven by the seeded simulator.
+add_executable(test_nav test_nav_consistency.cpp test_nav_core.cpp test_nav_lcm.cpp)
+target_link_libraries(test_nav PRIVATE cov_nav cov_nav_shell cov_nav_config cov_sim GTest::gtest_main)
+target_compile_definitions(test_nav PRIVATE
+  COVNAV_PATH="$<TARGET_FILE:covnav>"
+  COV_TEST_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../../daemons/etc/libcov.toml")
+add_dependencies(test_nav covnav)
+gtest_discover_tests(test_nav TEST_PREFIX "nav." DISCOVERY_TIMEOUT 30)
