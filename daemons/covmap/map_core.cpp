@@ -71,6 +71,7 @@ MapCore::~MapCore()
     cov_grid_destroy(base_);
     cov_grid_destroy(live_);
     cov_grid_destroy(shadow_);
+    cov_grid_destroy(prev_base_);
     cov_region_destroy(region_);
     cov_workspace_destroy(workspace_);
     for (auto& kv : models_) cov_lookmodel_destroy(kv.second);
@@ -122,7 +123,7 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
     gc.height_cells = static_cast<int32_t>(std::ceil(cfg.height_m / cfg.cell_m - 1e-9));
     gc.levels = c->levels_;
     if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
-        cov_grid_create(&gc, &c->shadow_) != COV_OK)
+        cov_grid_create(&gc, &c->shadow_) != COV_OK || cov_grid_create(&gc, &c->prev_base_) != COV_OK)
         return fail("[map] grid geometry invalid or too large");
     std::vector<double> ws = cfg.workspace_xy_m;
     if (ws.empty()) {
@@ -154,6 +155,8 @@ bool MapCore::restore(const cov_grid_t* base, int64_t last_window_id, int64_t ut
     last_window_ = last_window_id;
     last_utime_ = utime;
     legs_.clear();
+    last_legs_.clear();
+    cov_grid_assign(prev_base_, base_);  // the last window's legs are unknown: no redo
     rebuild_live();
     resync_ = true;
     publish_pending_ = true;
@@ -314,9 +317,11 @@ bool MapCore::on_trajectory(const nav_trajectory_t& m)
     if (m.n_samples < 1 || static_cast<size_t>(m.n_samples) != m.samples.size())
         return reject(rej, "NAV_TRAJECTORY n_samples " + std::to_string(m.n_samples) +
                                " does not match its samples");
-    if (m.window_id <= last_window_)
+    const bool redo = m.window_id == last_window_ && last_window_ >= 0;
+    if (m.window_id < last_window_)
         return reject(rej, "NAV_TRAJECTORY window " + std::to_string(m.window_id) +
-                               " already folded (last " + std::to_string(last_window_) + ")");
+                               " older than the last folded window " +
+                               std::to_string(last_window_));
     std::vector<cov_pose_sample_t> tr;
     tr.reserve(m.samples.size());
     for (size_t i = 0; i < m.samples.size(); i++) {
@@ -339,43 +344,51 @@ bool MapCore::on_trajectory(const nav_trajectory_t& m)
     ++counters_.trajectory_accepted;
     if (m.utime > last_utime_) last_utime_ = m.utime;
 
-    // Fold: legs of this window (and any older window whose trajectory was
-    // never received: their filtered looks become final) into the base.
+    // Fold: legs of this window (and of any older window whose trajectory was
+    // never received: their filtered looks become final) into the base. A
+    // window folded before (re-published, extended to a later fix) is redone
+    // from the base as it was before it.
     if (!legs_.empty() && legs_.back().open && legs_.back().window_id <= m.window_id) close_leg();
-    const int64_t t_first = tr.front().utime, t_last = tr.back().utime;
-    std::vector<Leg> keep;
-    for (Leg& leg : legs_) {
-        if (leg.window_id > m.window_id) {
-            keep.push_back(std::move(leg));
-            continue;
-        }
-        Leg fin;
-        fin.window_id = leg.window_id;
-        fin.curve = leg.curve;
-        const int64_t t0 = leg.samples.front().utime, t1 = leg.samples.back().utime;
-        if (leg.window_id == m.window_id && t0 >= t_first && t1 <= t_last) {
-            fin.samples.push_back(at_time(tr, t0));
-            for (const auto& s : tr)
-                if (s.utime > t0 && s.utime < t1) fin.samples.push_back(s);
-            fin.samples.push_back(at_time(tr, t1));
-        } else {
-            fin.samples = leg.samples;  // not covered by the smoothed window: filtered poses
-        }
-        fin.axis_heading_rad = fin.samples.front().heading_rad;
-        cov_pass_axis_from_heading(fin.samples.front().x_m, fin.samples.front().y_m,
-                                   fin.axis_heading_rad, &fin.axis);
-        double first = 0, last = 0;
-        cov_pass_span_m(fin.samples.data(), fin.samples.size(), &fin.axis, &first, &last);
-        fin.a_done_m = last;
-        apply_leg(base_, fin, true);
+    std::vector<Leg> fold, keep;
+    for (Leg& leg : legs_) (leg.window_id > m.window_id ? keep : fold).push_back(std::move(leg));
+    if (redo) {
+        cov_grid_assign(base_, prev_base_);
+        fold.insert(fold.begin(), last_legs_.begin(), last_legs_.end());
+    } else {
+        cov_grid_assign(prev_base_, base_);
     }
+    for (const Leg& leg : fold) fold_leg(leg, tr, m.window_id);
+    last_legs_ = std::move(fold);
     legs_ = std::move(keep);
+    if (!redo) ++windows_folded_;
     last_window_ = m.window_id;
-    ++windows_folded_;
     rebuild_live();
     out_.checkpoint_due = true;
     publish(m.utime);
     return true;
+}
+
+void MapCore::fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr, int64_t window)
+{
+    Leg fin;
+    fin.window_id = leg.window_id;
+    fin.curve = leg.curve;
+    const int64_t t0 = leg.samples.front().utime, t1 = leg.samples.back().utime;
+    if (leg.window_id == window && t0 >= tr.front().utime && t1 <= tr.back().utime) {
+        fin.samples.push_back(at_time(tr, t0));
+        for (const auto& s : tr)
+            if (s.utime > t0 && s.utime < t1) fin.samples.push_back(s);
+        fin.samples.push_back(at_time(tr, t1));
+    } else {
+        fin.samples = leg.samples;  // not covered by the smoothed window: filtered poses
+    }
+    fin.axis_heading_rad = fin.samples.front().heading_rad;
+    cov_pass_axis_from_heading(fin.samples.front().x_m, fin.samples.front().y_m,
+                               fin.axis_heading_rad, &fin.axis);
+    double first = 0, last = 0;
+    cov_pass_span_m(fin.samples.data(), fin.samples.size(), &fin.axis, &first, &last);
+    fin.a_done_m = last;
+    apply_leg(base_, fin, true);
 }
 
 void MapCore::rebuild_live()

@@ -12,7 +12,9 @@
 //   live = base  (+)  provisional legs of windows > last folded
 //
 // When NAV_TRAJECTORY closes window w, the legs of w are recomputed from the
-// smoothed poses and fused into the base; the provisional looks of w are
+// smoothed poses and fused into the base (covnav may re-publish the same
+// window extended to a later fix of the same surfacing: the fold of w is then
+// redone from the base as it was before w, never added twice); the provisional looks of w are
 // dropped and live is rebuilt from the new base plus the later windows'
 // provisional legs. So the published map never double-counts a pass and never
 // keeps a provisional look that the smoother replaced.
@@ -146,6 +148,7 @@ class MapCore {
     void close_leg();
     void extend_leg(Leg& leg, const cov_pose_sample_t& s);
     bool apply_leg(cov_grid_t* g, Leg& leg, bool all);
+    void fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr, int64_t window);
     void rebuild_live();
     void publish(int64_t utime);
 
@@ -154,6 +157,8 @@ class MapCore {
     cov_grid_t* base_ = nullptr;
     cov_grid_t* live_ = nullptr;
     cov_grid_t* shadow_ = nullptr;  ///< what subscribers have (last published)
+    cov_grid_t* prev_base_ = nullptr;  ///< base before the last window was folded
+    std::vector<Leg> last_legs_;       ///< filtered legs of the last folded window
     cov_workspace_t* workspace_ = nullptr;
     cov_region_t* region_ = nullptr;
     std::map<std::string, cov_curve_t*> curves_;

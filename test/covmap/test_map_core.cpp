@@ -158,7 +158,7 @@ TEST(MapCore, IncrementalProvisionalPassEqualsOnePass)
     cov_grid_destroy(g);
 }
 
-TEST(MapCore, ADuplicateWindowIsRefusedAndNothingIsCountedTwice)
+TEST(MapCore, ARepublishedWindowReplacesItsFoldAndIsNeverCountedTwice)
 {
     // GIVEN a folded 2-leg survey
     Survey sv = make_survey(14, 2);
@@ -166,16 +166,38 @@ TEST(MapCore, ADuplicateWindowIsRefusedAndNothingIsCountedTwice)
     for (const auto& e : sv.events) ASSERT_TRUE(feed(*core, e));
     cov_grid_t* ref = nullptr;
     ASSERT_EQ(cov_grid_clone(core->live(), &ref), COV_OK);
-    // WHEN the last NAV_TRAJECTORY is delivered again
-    const Event* last = nullptr;
+    std::vector<const Event*> trajs;
     for (const auto& e : sv.events)
-        if (e.kind == Event::kTrajectory) last = &e;
-    auto traj = last->traj;
-    traj.utime += 1000;
-    EXPECT_FALSE(core->on_trajectory(traj));
-    // THEN it is rejected, counted, and the map is unchanged
-    EXPECT_EQ(core->counters().trajectory_rejected, 1);
+        if (e.kind == Event::kTrajectory) trajs.push_back(&e);
+    // WHEN the last NAV_TRAJECTORY is delivered again (covnav re-publishes a
+    // window extended to a later fix of the same surfacing)
+    auto again = trajs.back()->traj;
+    again.utime += 1000;
+    EXPECT_TRUE(core->on_trajectory(again)) << core->last_error();
+    // THEN the window is refolded from the base before it: the map is unchanged
     EXPECT_TRUE(cov_grid_equal(ref, core->live()));
+    // WHEN it is re-published with different smoothed poses (shifted 5 m east)
+    auto moved = again;
+    moved.utime += 1000;
+    for (auto& p : moved.samples) p.x_m += 5.0;
+    EXPECT_TRUE(core->on_trajectory(moved));
+    // THEN the map is the first window plus the moved second one, not both versions
+    auto other = make_core();
+    for (const auto& e : sv.events) {
+        if (e.kind == Event::kTrajectory && e.traj.window_id == 1) {
+            ASSERT_TRUE(other->on_trajectory(moved));
+        } else {
+            ASSERT_TRUE(feed(*other, e));
+        }
+    }
+    EXPECT_TRUE(cov_grid_equal(other->live(), core->live()));
+    EXPECT_FALSE(cov_grid_equal(ref, core->live()));
+    // AND an older window is refused and counted, the map unchanged
+    auto old = trajs.front()->traj;
+    old.utime = moved.utime + 1000;
+    EXPECT_FALSE(core->on_trajectory(old));
+    EXPECT_EQ(core->counters().trajectory_rejected, 1);
+    EXPECT_TRUE(cov_grid_equal(other->live(), core->live()));
     cov_grid_destroy(ref);
 }
 
