@@ -65,3 +65,55 @@ cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
     *out = r;
     return COV_OK;
 }
+
+double cov_hist_lower_shortfall(const cov_levels_t *lv, const cov_q16_t *cell, double alpha)
+{
+    if (!cell || !(alpha > 0.0)) return 0.5;
+    if (alpha > 1.0) alpha = 1.0;
+    /* quantile function from below: q_u >= w_k on (M_k, M_{k+1}]; on (0, M_1] it is >= 0.5 */
+    double integral = 0.0, prev_m = 0.0, prev_w = 0.5;
+    for (int k = 0; k <= lv->k; k++) {
+        double m = k < lv->k ? cov_q16_to_miss(cell[k]) : 1.0;
+        if (m > 1.0) m = 1.0;
+        double hi = m < alpha ? m : alpha;
+        if (hi > prev_m) integral += (hi - prev_m) * prev_w;
+        if (m >= alpha) break;
+        if (m > prev_m) prev_m = m;
+        if (k < lv->k) prev_w = lv->w[k];
+    }
+    return integral / alpha;
+}
+
+cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
+                                         double alpha, double *mean_bound)
+{
+    if (!g || !region || !mean_bound || !(alpha > 0.0) || alpha > 1.0) return COV_EINVAL;
+    const size_t N = cov_region_cells(region);
+    if (N == 0) return COV_EINVAL;
+    const cov_grid_config_t *cfg = cov_grid_config(g);
+    const int K = cfg->levels.k;
+    double sum_gain = 0.0;
+    size_t cur = 0;
+    int32_t tx, ty;
+    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
+        const uint64_t *mask = NULL;
+        cov_tile_class_t cls = cov_region_tile(region, tx, ty, &mask);
+        if (cls == COV_TILE_OUT) continue;
+        const cov_q16_t *t = cov_grid_tile(g, tx, ty);
+        for (int cy = 0; cy < COV_TILE_SIDE; cy++) {
+            int32_t iy = ty * COV_TILE_SIDE + cy;
+            if (iy >= cfg->height_cells) break;
+            for (int cx = 0; cx < COV_TILE_SIDE; cx++) {
+                int32_t ix = tx * COV_TILE_SIDE + cx;
+                if (ix >= cfg->width_cells) break;
+                unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
+                if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u)) continue;
+                const cov_q16_t *c = t + (size_t)bit * (size_t)K;
+                if (c[0] == COV_Q16_ONE) continue; /* M_1 = 1: the lowest alpha are all 0.5 */
+                sum_gain += cov_hist_lower_shortfall(&cfg->levels, c, alpha) - 0.5;
+            }
+        }
+    }
+    *mean_bound = 0.5 + sum_gain / (double)N;
+    return COV_OK;
+}

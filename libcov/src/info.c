@@ -14,27 +14,25 @@ double cov_entropy_bits(double p)
 
 double cov_hist_mean_max(const cov_levels_t *lv, const cov_q16_t *cell, int k_look)
 {
-    /* E[max(v, W)] >= 0.5 + sum_k dw_k * P(max(v, W) >= w_k), where
-     * P(max >= w_k) = 1 for w_k <= v, else 1 - M_k. */
+    /* E[max(v, W)] >= 0.5 + sum_k dw_k * P(max(v, W) >= w_k), evaluated on
+     * the histogram the map would store after the look: the certain look has
+     * q = 0 for w_k <= v and COV_Q16_ONE above, fused as cov_pass_apply does,
+     * so P(max >= w_k) = 1 - M(fuse(cell_k, 0)) = 1 - 2^-16 (never 1: the map
+     * cannot store M below 2^-16) for w_k <= v, else 1 - M_k. */
     double sum = 0.5, prev = 0.5;
     for (int k = 0; k < lv->k; k++) {
         double pge;
-        if (k <= k_look) pge = 1.0;
-        else pge = cell ? 1.0 - cov_q16_to_miss(cell[k]) : 0.0;
+        const cov_q16_t ck = cell ? cell[k] : COV_Q16_ONE;
+        if (k <= k_look) pge = 1.0 - cov_q16_to_miss(cov_q16_fuse(ck, 0));
+        else pge = 1.0 - cov_q16_to_miss(ck);
         sum += (lv->w[k] - prev) * pge;
         prev = lv->w[k];
     }
     return sum;
 }
 
-cov_status_t cov_eer_cell(const cov_lookmodel_t *lm, const cov_q16_t *cell, double mu_m,
-                          double sigma_m, double *eer_bits)
+double cov_eer_from_look(const cov_levels_t *lv, const cov_q16_t *cell, const double *miss)
 {
-    if (!lm || !eer_bits) return COV_EINVAL;
-    double miss[COV_K_MAX];
-    cov_status_t st = cov_look_miss_exact(lm, mu_m, sigma_m, miss);
-    if (st != COV_OK) return st;
-    const cov_levels_t *lv = cov_lookmodel_levels(lm);
     const double p = cov_hist_mean_max(lv, cell, -1);
     const double h0 = cov_entropy_bits(p);
     /* bin -1: look below w_1 (prob miss[0]): confidence unchanged;
@@ -47,7 +45,17 @@ cov_status_t cov_eer_cell(const cov_lookmodel_t *lm, const cov_q16_t *cell, doub
         eh += pk * cov_entropy_bits(cov_hist_mean_max(lv, cell, k));
     }
     double eer = h0 - eh;
-    *eer_bits = eer > 0.0 ? eer : 0.0;
+    return eer > 0.0 ? eer : 0.0;
+}
+
+cov_status_t cov_eer_cell(const cov_lookmodel_t *lm, const cov_q16_t *cell, double mu_m,
+                          double sigma_m, double *eer_bits)
+{
+    if (!lm || !eer_bits) return COV_EINVAL;
+    double miss[COV_K_MAX];
+    cov_status_t st = cov_look_miss_exact(lm, mu_m, sigma_m, miss);
+    if (st != COV_OK) return st;
+    *eer_bits = cov_eer_from_look(cov_lookmodel_levels(lm), cell, miss);
     return COV_OK;
 }
 

@@ -46,6 +46,36 @@ cov_status_t cov_objective_check(const cov_objective_t *obj);
 cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
                                const cov_objective_t *obj, cov_criteria_t *out);
 
+/*
+ * A stopping rule with a stated confidence (an addition to the paper).
+ *
+ * (17) bounds the EXPECTED workspace mean; the actual mean X = (1/N) sum W_i
+ * can still fall short of w_avg in a sizeable share of missions. For a
+ * confidence 1 - alpha we want a number q with P(X >= q) >= 1 - alpha.
+ * The cells' W_i are strongly dependent (one pose error shifts a whole swath)
+ * and the map only holds their marginals, so the bound must hold for ANY
+ * dependence. The lower expected shortfall
+ *     LES_alpha(X) = (1/alpha) * integral_0^alpha q_u(X) du
+ * (q_u the u-quantile) is super-additive: LES_alpha(sum W_i) >= sum LES_alpha(W_i)
+ * for every joint law with these marginals, and q_alpha(X) >= LES_alpha(X).
+ * Hence
+ *     P( X >= (1/N) sum_i LES_alpha(W_i) ) >= 1 - alpha.
+ * Each LES_alpha(W_i) is read from the cell's histogram from below: the
+ * u-quantile is at least w_k for u in (M_k, M_{k+1}] (w_0 = 0.5, M_0 = 0,
+ * M_{K+1} = 1), rounded toward less coverage like everything else.
+ * The confident rule stops when that bound exceeds w_avg.
+ */
+
+/* Lower bound of LES_alpha(W) of one cell (cell NULL = nothing seen: 0.5).
+ * alpha in (0, 1]; alpha = 1 gives the lower Riemann mean. */
+double cov_hist_lower_shortfall(const cov_levels_t *levels, const cov_q16_t *cell, double alpha);
+
+/* Lower bound q of the actual workspace mean that holds with probability
+ * >= 1 - alpha: q = (1/N) sum over region cells of cov_hist_lower_shortfall.
+ * COV_OK, COV_EINVAL (NULL, alpha outside (0, 1], empty region). */
+cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
+                                         double alpha, double *mean_bound);
+
 #ifdef __cplusplus
 }
 #endif

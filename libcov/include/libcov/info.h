@@ -34,13 +34,21 @@ extern "C" {
 double cov_entropy_bits(double p);
 
 /* Lower bound of E[max(v, W)] for a certain look of level index k_look (v =
- * w_{k_look}; -1 means no look, giving cov_hist_mean). cell NULL = nothing seen. */
+ * w_{k_look}; -1 means no look, giving cov_hist_mean), computed on the Q16
+ * histogram the map would hold after fusing that look (so levels at or below
+ * v count 1 - 2^-16, the most the format stores). cell NULL = nothing seen. */
 double cov_hist_mean_max(const cov_levels_t *levels, const cov_q16_t *cell, int k_look);
 
 /* EER (bits) of one prospective look at a cell (cell NULL = nothing seen).
  * COV_OK, COV_EINVAL (non-finite mu, sigma < 0 or non-finite). */
 cov_status_t cov_eer_cell(const cov_lookmodel_t *lm, const cov_q16_t *cell, double mu_m,
                           double sigma_m, double *eer_bits);
+
+/* EER (bits) of a look given its exact miss probabilities look_miss[k] (from
+ * cov_look_miss_exact), for callers that reuse one look on many cells (the
+ * planner). cell NULL = nothing seen. Cannot fail; >= 0. */
+double cov_eer_from_look(const cov_levels_t *levels, const cov_q16_t *cell,
+                         const double *look_miss);
 
 /* Total EER (eq. 30, summed along the pass as in eq. 32 with one look per
  * cell) of a prospective pass, over the cells of region (NULL: every cell).

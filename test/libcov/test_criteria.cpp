@@ -1,0 +1,204 @@
+// test_criteria.cpp — libcov/src/criteria.c through libcov/criteria.h:
+// criteria (16) and (17) on constructed maps (exact counts, strict '>'
+// boundaries, unallocated cells at E[W] = 0.5, holes), and against the reference.
+#include "support.hpp"
+
+using namespace covtest;
+
+namespace {
+
+const double kW[] = {0.6, 0.8, 0.95, 1.0};
+
+struct Map {
+    cov_levels_t lv{};
+    cov_grid_config_t cfg{};
+    Grid g;
+    Map()
+    {
+        EXPECT_EQ(cov_levels_make(4, kW, &lv), COV_OK);
+        cfg = grid_config(0.0, 0.0, 1.0, 64, 64, lv); // 2 x 2 tiles
+        g = make_grid(cfg);
+    }
+    void set(int32_t ix, int32_t iy, std::vector<cov_q16_t> q)
+    {
+        cov_q16_t *c = cov_grid_cell_mut(g.get(), ix, iy);
+        ASSERT_NE(c, nullptr);
+        std::copy(q.begin(), q.end(), c);
+    }
+};
+
+Region region_rect(const cov_grid_config_t &cfg, double x0, double y0, double x1, double y1,
+                   const std::vector<double> &hole = {})
+{
+    const double xy[] = {x0, y0, x1, y0, x1, y1, x0, y1};
+    cov_workspace_t *w = nullptr;
+    EXPECT_EQ(cov_workspace_create(xy, 4, &w), COV_OK);
+    Workspace ws(w);
+    if (!hole.empty()) {
+        EXPECT_EQ(cov_workspace_add_hole(w, hole.data(), hole.size() / 2), COV_OK);
+    }
+    cov_region_t *r = nullptr;
+    EXPECT_EQ(cov_region_create(&cfg, w, &r), COV_OK);
+    return Region(r);
+}
+
+cov_criteria_t eval(const Map &m, const cov_region_t *r, cov_objective_t o)
+{
+    cov_criteria_t c{};
+    EXPECT_EQ(cov_criteria_eval(m.g.get(), r, &o, &c), COV_OK);
+    return c;
+}
+
+// GIVEN a 64 x 64 map where 1024 cells (the south-west tile) hold a known
+// histogram with P(W >= 0.95) exactly at the P2 boundary and the rest is
+// unallocated
+// WHEN (16) and (17) are evaluated over the whole grid
+// THEN the counts are exact, '>=' P2 per cell, strict '>' for P1 and w_avg,
+//      and unallocated cells count E[W] = 0.5.
+TEST(Criteria, ExactCountsAndStrictBoundaries)
+{
+    Map m;
+    const cov_q16_t qb = 6552; // 1 - M = 1 - 6553/65536 = 0.900009...
+    std::vector<cov_q16_t> tile((size_t)COV_TILE_CELLS * 4);
+    for (size_t i = 0; i < COV_TILE_CELLS; i++) {
+        tile[i * 4 + 0] = 0;
+        tile[i * 4 + 1] = 0;
+        tile[i * 4 + 2] = qb;
+        tile[i * 4 + 3] = COV_Q16_ONE;
+    }
+    ASSERT_EQ(cov_grid_tile_set(m.g.get(), 0, 0, tile.data()), COV_OK);
+    Region all = region_rect(m.cfg, 0.0, 0.0, 64.0, 64.0);
+    ASSERT_EQ(cov_region_cells(all.get()), 4096u);
+    const double p2 = 1.0 - cov_q16_to_miss(qb);
+    cov_objective_t o{0.95, p2, 0.25, 0.6};
+    cov_criteria_t c = eval(m, all.get(), o);
+    EXPECT_EQ(c.cells, 4096u);
+    EXPECT_EQ(c.cells_seen, 1024u);
+    EXPECT_DOUBLE_EQ(c.frac16, 0.25);
+    EXPECT_EQ(c.met16, 0) << "frac16 == P1 must not meet (16): strict '>'";
+    const double mx = cov_hist_mean(&m.lv, tile.data());
+    EXPECT_NEAR(c.mean, (1024.0 * mx + 3072.0 * 0.5) / 4096.0, 1e-12) << "unallocated cells count as 0.5";
+    o.p1 = std::nextafter(0.25, 0.0);
+    EXPECT_EQ(eval(m, all.get(), o).met16, 1);
+    // P2 one step higher than the cells reach: no cell qualifies
+    o.p2 = 1.0 - cov_q16_to_miss(qb - 1);
+    EXPECT_EQ(eval(m, all.get(), o).frac16, 0.0);
+    // one cell one step short of P2
+    o.p2 = p2;
+    m.set(5, 5, {0, 0, (cov_q16_t)(qb + 1), COV_Q16_ONE});
+    c = eval(m, all.get(), o);
+    EXPECT_EQ(c.frac16, 1023.0 / 4096.0);
+    // (17) strict
+    o.w_avg = c.mean;
+    EXPECT_EQ(eval(m, all.get(), o).met17, 0) << "mean == w_avg must not meet (17)";
+    o.w_avg = std::nextafter(c.mean, 0.0);
+    EXPECT_EQ(eval(m, all.get(), o).met17, 1);
+    // P2 = 0: every cell qualifies, seen or not
+    o.p2 = 0.0;
+    EXPECT_EQ(eval(m, all.get(), o).frac16, 1.0);
+    // w_thresh between levels uses the level above (0.9 -> 0.95)
+    o.p2 = p2;
+    o.w_thresh = 0.9;
+    EXPECT_EQ(eval(m, all.get(), o).frac16, 1023.0 / 4096.0);
+    o.w_thresh = 0.81; // -> level 0.95 too
+    EXPECT_EQ(eval(m, all.get(), o).frac16, 1023.0 / 4096.0);
+    o.w_thresh = 0.8; // level 0.8: M = 2^-16 for all 1024
+    EXPECT_EQ(eval(m, all.get(), o).frac16, 1024.0 / 4096.0);
+}
+
+// GIVEN covered cells inside a keep-out hole and an allocated tile of
+// untouched (all-ones) cells WHEN evaluated over a workspace with that hole
+// THEN the hole's cells are not counted at all and N is outer minus hole.
+TEST(Criteria, HoleExcludedAndAllOnesTileUnseen)
+{
+    Map m;
+    for (int32_t iy = 10; iy < 20; iy++)
+        for (int32_t ix = 10; ix < 30; ix++) m.set(ix, iy, {0, 0, 0, COV_Q16_ONE}); // 200 cells, in the hole
+    m.set(40, 40, {0, 0, 0, COV_Q16_ONE}); // one covered cell outside the hole
+    ASSERT_EQ(cov_grid_tile_reserve(m.g.get(), 0, 1), COV_OK); // all ones
+    const std::vector<double> hole = {10.0, 10.0, 30.0, 10.0, 30.0, 20.0, 10.0, 20.0};
+    Region r = region_rect(m.cfg, 0.0, 0.0, 64.0, 64.0, hole);
+    ASSERT_EQ(cov_region_cells(r.get()), 4096u - 200u);
+    cov_objective_t o{0.95, 0.5, 0.0, 0.5};
+    cov_criteria_t c = eval(m, r.get(), o);
+    EXPECT_EQ(c.cells, 3896u);
+    EXPECT_EQ(c.cells_seen, 1u);
+    EXPECT_DOUBLE_EQ(c.frac16, 1.0 / 3896.0);
+    const double one = cov_hist_mean(&m.lv, cov_grid_cell(m.g.get(), 40, 40));
+    EXPECT_NEAR(c.mean, 0.5 + (one - 0.5) / 3896.0, 1e-15);
+    // a region that is only part of the grid: only its cells count
+    Region part = region_rect(m.cfg, 35.0, 35.0, 45.0, 45.0);
+    c = eval(m, part.get(), o);
+    EXPECT_EQ(c.cells, 100u);
+    EXPECT_EQ(c.cells_seen, 1u);
+}
+
+// GIVEN bad objectives / an empty region / NULLs WHEN evaluated THEN COV_EINVAL
+// and *out untouched.
+TEST(Criteria, RejectsBadInputs)
+{
+    Map m;
+    Region all = region_rect(m.cfg, 0.0, 0.0, 64.0, 64.0);
+    const cov_objective_t good{0.95, 0.9, 0.9, 0.985};
+    EXPECT_EQ(cov_objective_check(&good), COV_OK);
+    std::vector<cov_objective_t> bad = {{0.5, 0.9, 0.9, 0.9},  {1.01, 0.9, 0.9, 0.9}, {NAN, 0.9, 0.9, 0.9},
+                                        {0.9, -0.1, 0.9, 0.9}, {0.9, 1.1, 0.9, 0.9},  {0.9, 0.9, NAN, 0.9},
+                                        {0.9, 0.9, 1.5, 0.9},  {0.9, 0.9, 0.9, 0.49}, {0.9, 0.9, 0.9, INFINITY}};
+    for (const auto &o : bad) {
+        cov_criteria_t c{};
+        c.cells = 777;
+        EXPECT_EQ(cov_objective_check(&o), COV_EINVAL);
+        EXPECT_EQ(cov_criteria_eval(m.g.get(), all.get(), &o, &c), COV_EINVAL);
+        EXPECT_EQ(c.cells, 777u);
+    }
+    Region empty = region_rect(m.cfg, 100.0, 100.0, 110.0, 110.0);
+    ASSERT_EQ(cov_region_cells(empty.get()), 0u);
+    cov_criteria_t c{};
+    EXPECT_EQ(cov_criteria_eval(m.g.get(), empty.get(), &good, &c), COV_EINVAL);
+    EXPECT_EQ(cov_criteria_eval(nullptr, all.get(), &good, &c), COV_EINVAL);
+    EXPECT_EQ(cov_criteria_eval(m.g.get(), nullptr, &good, &c), COV_EINVAL);
+    EXPECT_EQ(cov_criteria_eval(m.g.get(), all.get(), nullptr, &c), COV_EINVAL);
+    EXPECT_EQ(cov_criteria_eval(m.g.get(), all.get(), &good, nullptr), COV_EINVAL);
+}
+
+// GIVEN a real pass on both the fixed-point grid and the reference grid
+// WHEN criteria are evaluated over a workspace with a hole
+// THEN the fixed-point mean and frac16 never exceed the reference's, and a
+//      criterion met in fixed point is met by the reference.
+TEST(Criteria, NeverAboveReference)
+{
+    Curve curve = preset("cobble-10m");
+    const cov_levels_t lv = default_levels(16, {0.95, 0.985});
+    LookModel lm = make_lookmodel(curve.get(), lv);
+    const cov_grid_config_t cfg = grid_config(0.0, 0.0, 0.5, 240, 200, lv);
+    Grid g = make_grid(cfg);
+    cov_refgrid_t *rp = nullptr;
+    ASSERT_EQ(cov_refgrid_create(&cfg, &rp), COV_OK);
+    RefGrid ref(rp);
+    for (double y : {30.0, 55.0, 80.0}) {
+        Leg L;
+        L.x0_m = 5.0;
+        L.y0_m = y;
+        L.duration_s = 70.0;
+        const auto s = sample_leg(L, 5.0);
+        ASSERT_EQ(cov_pass_apply(g.get(), lm.get(), s.data(), s.size(), nullptr), COV_OK);
+        ASSERT_EQ(cov_refgrid_pass_apply(ref.get(), lm.get(), s.data(), s.size(), nullptr), COV_OK);
+    }
+    const std::vector<double> hole = {40.0, 40.0, 50.0, 40.0, 45.0, 60.0};
+    Region r = region_rect(cfg, 10.0, 20.0, 100.0, 90.0, hole);
+    for (double wt : {0.9, 0.95, 0.985})
+        for (double p2 : {0.5, 0.9, 0.99}) {
+            cov_objective_t o{wt, p2, 0.5, 0.9};
+            cov_criteria_t c{}, cr{};
+            ASSERT_EQ(cov_criteria_eval(g.get(), r.get(), &o, &c), COV_OK);
+            ASSERT_EQ(cov_refgrid_criteria(ref.get(), r.get(), &o, &cr), COV_OK);
+            EXPECT_EQ(c.cells, cr.cells);
+            EXPECT_TRUE(NotAbove("criteria mean", c.mean, cr.mean));
+            EXPECT_TRUE(NotAbove("criteria frac16", c.frac16, cr.frac16));
+            EXPECT_GT(c.mean, 0.6) << "the passes must cover the workspace";
+            EXPECT_TRUE(!c.met16 || cr.met16) << "(16) met in fixed point but not by the reference";
+            EXPECT_TRUE(!c.met17 || cr.met17) << "(17) met in fixed point but not by the reference";
+        }
+}
+
+} // namespace
