@@ -1,0 +1,235 @@
+// logread.cpp — see logread.hpp.
+#include "logread.hpp"
+
+#include <lcm/eventlog.h>
+
+#include <cov/coverage_tile_t.hpp>
+#include <cov/nav_t.hpp>
+#include <cov/nav_trajectory_t.hpp>
+#include <cov/track_t.hpp>
+#include <cov/truth_t.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <exception>
+
+extern "C" {
+#include "libcov/hist.h"
+}
+
+namespace cov::render {
+
+namespace {
+
+struct LogDel {
+    void operator()(lcm_eventlog_t *l) const { lcm_eventlog_destroy(l); }
+};
+struct EventDel {
+    void operator()(lcm_eventlog_event_t *e) const { lcm_eventlog_free_event(e); }
+};
+
+template <typename T>
+bool decode(const lcm_eventlog_event_t *ev, T *msg)
+{
+    try {
+        return msg->decode(ev->data, 0, ev->datalen) >= 0;
+    } catch (const std::exception &) { // std::length_error on a negative array length
+        return false;
+    }
+}
+
+bool fin(double v) { return std::isfinite(v); }
+
+class Reader {
+public:
+    Reader(const LogChannels &ch, LogData *out) : ch_(ch), d_(out) {}
+
+    void event(const lcm_eventlog_event_t *ev)
+    {
+        ++d_->counters.events;
+        const std::string chan(ev->channel, static_cast<size_t>(ev->channellen));
+        if (chan == ch_.tile) on_tile(ev);
+        else if (chan == ch_.track) on_track(ev);
+        else if (chan == ch_.nav) on_nav(ev);
+        else if (chan == ch_.truth) on_truth(ev);
+        else if (chan == ch_.trajectory) on_traj(ev);
+    }
+
+    void finish()
+    {
+        if (pending_) snapshot();
+    }
+
+private:
+    void on_tile(const lcm_eventlog_event_t *ev)
+    {
+        cov::coverage_tile_t m;
+        if (!decode(ev, &m)) {
+            ++d_->counters.decode_failures;
+            return;
+        }
+        cov_grid_config_t cfg{};
+        cfg.origin_x_m = m.origin_x_m;
+        cfg.origin_y_m = m.origin_y_m;
+        cfg.cell_m = m.cell_m;
+        cfg.width_cells = m.width_cells;
+        cfg.height_cells = m.height_cells;
+        if (m.k < COV_K_MIN || m.k > COV_K_MAX || static_cast<int>(m.levels.size()) != m.k ||
+            cov_levels_make(m.k, m.levels.data(), &cfg.levels) != COV_OK ||
+            m.n_values != COV_TILE_CELLS * m.k || static_cast<int>(m.values.size()) != m.n_values) {
+            ++d_->counters.tiles_rejected;
+            return;
+        }
+        if (!d_->mirror || !same_geometry(*cov_grid_config(d_->mirror.get()), cfg)) {
+            cov_grid_t *g = nullptr;
+            if (cov_grid_create(&cfg, &g) != COV_OK) {
+                ++d_->counters.tiles_rejected;
+                return;
+            }
+            if (d_->mirror) ++d_->counters.mirror_resets;
+            d_->mirror.reset(g);
+        }
+        if (have_seq_ && m.seq > last_seq_ + 1) d_->counters.tile_seq_gaps += m.seq - last_seq_ - 1;
+        have_seq_ = true;
+        last_seq_ = m.seq;
+        std::vector<cov_q16_t> q(m.values.size());
+        static_assert(sizeof(cov_q16_t) == sizeof(int16_t), "uint16 bit pattern in int16");
+        std::memcpy(q.data(), m.values.data(), q.size() * sizeof(cov_q16_t));
+        if (cov_grid_tile_set(d_->mirror.get(), m.tx, m.ty, q.data()) != COV_OK) {
+            ++d_->counters.tiles_rejected;
+            return;
+        }
+        ++d_->counters.tiles_applied;
+        d_->mirror_utime = m.utime;
+        if (pending_ && m.batch_index == m.batch_size - 1 && m.utime >= pending_utime_) snapshot();
+    }
+
+    static bool same_geometry(const cov_grid_config_t &a, const cov_grid_config_t &b)
+    {
+        if (a.origin_x_m != b.origin_x_m || a.origin_y_m != b.origin_y_m || a.cell_m != b.cell_m ||
+            a.width_cells != b.width_cells || a.height_cells != b.height_cells || a.levels.k != b.levels.k)
+            return false;
+        for (int i = 0; i < a.levels.k; ++i)
+            if (a.levels.w[i] != b.levels.w[i]) return false;
+        return true;
+    }
+
+    void on_track(const lcm_eventlog_event_t *ev)
+    {
+        cov::track_t m;
+        if (!decode(ev, &m)) {
+            ++d_->counters.decode_failures;
+            return;
+        }
+        if (m.track_id < 0) return; // "stop"
+        if (!fin(m.start_x_m) || !fin(m.start_y_m) || !fin(m.end_x_m) || !fin(m.end_y_m)) {
+            ++d_->counters.invalid;
+            return;
+        }
+        TrackSeg t{m.track_id, {m.start_x_m, m.start_y_m}, {m.end_x_m, m.end_y_m}};
+        last_track_ = t;
+        have_track_ = true;
+        for (TrackSeg &e : d_->tracks)
+            if (e.id == t.id) {
+                e = t;
+                return;
+            }
+        d_->tracks.push_back(t);
+    }
+
+    void on_nav(const lcm_eventlog_event_t *ev)
+    {
+        cov::nav_t m;
+        if (!decode(ev, &m)) {
+            ++d_->counters.decode_failures;
+            return;
+        }
+        if (!fin(m.x_m) || !fin(m.y_m)) {
+            ++d_->counters.invalid;
+            return;
+        }
+        if (m.status == cov::nav_t::STATUS_UNINITIALISED) return;
+        d_->estimated.push_back({m.x_m, m.y_m});
+        d_->estimated_utime.push_back(m.utime);
+    }
+
+    void on_truth(const lcm_eventlog_event_t *ev)
+    {
+        cov::truth_t m;
+        if (!decode(ev, &m)) {
+            ++d_->counters.decode_failures;
+            return;
+        }
+        if (!fin(m.x_m) || !fin(m.y_m)) {
+            ++d_->counters.invalid;
+            return;
+        }
+        d_->truth.push_back({m.x_m, m.y_m});
+        d_->truth_utime.push_back(m.utime);
+    }
+
+    void on_traj(const lcm_eventlog_event_t *ev)
+    {
+        cov::nav_trajectory_t m;
+        if (!decode(ev, &m)) {
+            ++d_->counters.decode_failures;
+            return;
+        }
+        if (pending_) snapshot(); // the previous window's fold never showed up
+        pending_ = true;
+        pending_utime_ = m.utime;
+        TrackSnapshot s;
+        s.window_id = m.window_id;
+        s.utime = m.utime;
+        s.has_track = have_track_;
+        if (have_track_) s.track = last_track_;
+        for (size_t i = 0; i < d_->truth.size(); ++i)
+            if (d_->truth_utime[i] <= m.utime) s.truth.push_back(d_->truth[i]);
+        for (size_t i = 0; i < d_->estimated.size(); ++i)
+            if (d_->estimated_utime[i] <= m.utime) s.estimated.push_back(d_->estimated[i]);
+        d_->snapshots.push_back(std::move(s));
+    }
+
+    void snapshot()
+    {
+        pending_ = false;
+        TrackSnapshot &s = d_->snapshots.back();
+        s.map_utime = d_->mirror_utime;
+        if (d_->mirror) {
+            cov_grid_t *c = nullptr;
+            if (cov_grid_clone(d_->mirror.get(), &c) == COV_OK) s.grid.reset(c);
+        }
+    }
+
+    const LogChannels &ch_;
+    LogData *d_;
+    bool pending_ = false;
+    std::int64_t pending_utime_ = 0;
+    bool have_track_ = false;
+    TrackSeg last_track_;
+    bool have_seq_ = false;
+    std::int64_t last_seq_ = 0;
+};
+
+} // namespace
+
+bool read_log(const std::string &path, const LogChannels &ch, LogData *out, std::string *err)
+{
+    std::unique_ptr<lcm_eventlog_t, LogDel> log(lcm_eventlog_create(path.c_str(), "r"));
+    if (!log) {
+        if (err) *err = "cannot open LCM log '" + path + "': " + std::strerror(errno);
+        return false;
+    }
+    *out = LogData{};
+    Reader r(ch, out);
+    for (;;) {
+        std::unique_ptr<lcm_eventlog_event_t, EventDel> ev(lcm_eventlog_read_next_event(log.get()));
+        if (!ev) break;
+        r.event(ev.get());
+    }
+    r.finish();
+    return true;
+}
+
+} // namespace cov::render

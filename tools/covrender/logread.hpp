@@ -1,0 +1,87 @@
+// logread.hpp — cov_render_log: what covrender takes from an LCM event log.
+//
+// Reads a standard LCM event log (lcm_eventlog) once, in event order:
+//   COVERAGE_TILE   coverage_tile_t: applied to a mirror grid (an exact copy
+//                   of covmap's map when no tile is lost). A message with a new
+//                   geometry (origin, cell, size, levels) starts a new mirror.
+//   TRACK           track_t: planned tracks (a repeated track_id replaces the
+//                   earlier one; id -1 "stop" is ignored).
+//   NAV             nav_t: the estimated path (x_m, y_m).
+//   TRUTH           truth_t: the true path (simulator only).
+//   NAV_TRAJECTORY  nav_trajectory_t: the end of a track. A Fig. 9 snapshot is
+//                   taken of the mirror once covmap has folded that window: at
+//                   the first complete COVERAGE_TILE publication whose utime is
+//                   >= the window's utime; failing that, just before the next
+//                   NAV_TRAJECTORY or at the end of the log. The snapshot
+//                   carries the latest TRACK received before the
+//                   NAV_TRAJECTORY (the track just followed) and the true and
+//                   estimated paths up to the window's utime.
+// Any other channel is ignored. A message that does not decode (including a
+// negative array length, which the generated code reports by throwing) or
+// fails validation (non-finite values, bad sizes) is skipped and counted.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render.hpp"
+
+extern "C" {
+#include "libcov/grid.h"
+}
+
+namespace cov::render {
+
+struct GridDeleter {
+    void operator()(cov_grid_t *g) const { cov_grid_destroy(g); }
+};
+using GridPtr = std::unique_ptr<cov_grid_t, GridDeleter>;
+
+struct LogChannels {
+    std::string tile = "COVERAGE_TILE";
+    std::string track = "TRACK";
+    std::string nav = "NAV";
+    std::string truth = "TRUTH";
+    std::string trajectory = "NAV_TRAJECTORY";
+};
+
+struct TrackSnapshot {
+    std::int64_t window_id = -1;
+    std::int64_t utime = 0;      // NAV_TRAJECTORY utime (us)
+    std::int64_t map_utime = 0;  // utime of the map state snapshotted (us)
+    bool has_track = false;
+    TrackSeg track;              // the track just followed (if has_track)
+    PolylineM truth;             // true path up to utime
+    PolylineM estimated;         // estimated path up to utime
+    GridPtr grid;                // the mirror at that moment (null if no tile yet)
+};
+
+struct LogCounters {
+    std::int64_t events = 0;          // events read
+    std::int64_t tiles_applied = 0;
+    std::int64_t tiles_rejected = 0;  // decoded but inconsistent (size, index, levels)
+    std::int64_t tile_seq_gaps = 0;   // tiles missing according to seq
+    std::int64_t mirror_resets = 0;   // geometry changes (a new mirror started)
+    std::int64_t decode_failures = 0; // messages on our channels that did not decode
+    std::int64_t invalid = 0;         // decoded but non-finite / out of range, skipped
+};
+
+struct LogData {
+    GridPtr mirror;                   // the map at the end of the log (null if no tile)
+    std::int64_t mirror_utime = 0;
+    std::vector<TrackSeg> tracks;     // planned tracks, in order of first appearance
+    PolylineM estimated;              // NAV
+    std::vector<std::int64_t> estimated_utime;
+    PolylineM truth;                  // TRUTH
+    std::vector<std::int64_t> truth_utime;
+    std::vector<TrackSnapshot> snapshots; // one per NAV_TRAJECTORY
+    LogCounters counters;
+};
+
+// Read a log. Returns false with *err set if the file cannot be opened (a
+// truncated last event ends the read normally). *out is replaced.
+bool read_log(const std::string &path, const LogChannels &ch, LogData *out, std::string *err);
+
+} // namespace cov::render
