@@ -64,3 +64,5 @@ if(COV_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(test)
 endif()
+
+include(CovInstall)

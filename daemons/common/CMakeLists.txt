@@ -29,5 +29,5 @@ target_link_libraries(cov_daemon_common PUBLIC cov_common_core cov::lcmtypes_cpp
                       tomlplusplus::tomlplusplus)
 add_library(cov::daemon_common ALIAS cov_daemon_common)
 
-install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../etc/libcov.toml
-        DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/libcov OPTIONAL)
+# daemons/etc/libcov.toml is installed by cmake/CovInstall.cmake (to /etc/libcov/
+# for the /usr prefix and the .deb, else <prefix>/etc/libcov/).
