@@ -1,7 +1,15 @@
-# Tools: covtool, covmission, covreplay, covrender.
-file(GLOB _daemon_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(d ${_daemon_dirs})
-  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+# Tools: covtool, covrender, covmission, covreplay. covrender first: covmission
+# and covreplay link its rendering library when it is built.
+set(_tool_order covtool covrender covmission covreplay)
+foreach(d ${_tool_order})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
+file(GLOB _tool_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(d ${_tool_dirs})
+  get_filename_component(n ${d} NAME)
+  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt AND NOT n IN_LIST _tool_order)
     add_subdirectory(${d})
   endif()
 endforeach()

@@ -1,4 +1,7 @@
 # Simulator core tests.
+if(NOT TARGET cov_sim)
+  return()
+endif()
 add_executable(test_sim test_sim.cpp)
 target_link_libraries(test_sim PRIVATE cov_sim cov_sim_config GTest::gtest_main)
 target_compile_definitions(test_sim PRIVATE

@@ -1,0 +1,40 @@
+// plan_config.cpp - see plan_config.hpp.
+#include "plan_config.hpp"
+
+#include "cov/common/toml_table.hpp"
+
+namespace cov {
+
+PlanConfig load_plan_config(const toml::table& root, const std::vector<double>& workspace_xy_m,
+                            const cov_objective_t& objective)
+{
+    PlanConfig c;
+    c.workspace_xy_m = workspace_xy_m;
+    c.objective = objective;
+    TomlTable t(root, "plan");
+    std::string planner = planner_name(c.planner), stop = stop_rule_name(c.stop_rule);
+    t.string("planner", &planner);
+    if (!parse_planner(planner, &c.planner))
+        t.error("planner", "'" + planner + "' is not adaptive, lawnmower or overlap");
+    t.string("stop_rule", &stop);
+    if (!parse_stop_rule(stop, &c.stop_rule))
+        t.error("stop_rule", "'" + stop + "' is not expectation or confident");
+    t.number("confidence", &c.confidence, 0.5, 0.9999);
+    t.string("curve", &c.curve);
+    t.number("run_in_m", &c.run_in_m, 0, 500);
+    t.number("sigma0_m", &c.sigma0_m, 0, 100);
+    t.number("sigma_growth", &c.sigma_growth, 0, 1);
+    t.number("candidate_step_m", &c.candidate_step_m, 0.25, 50);
+    t.number("gap_margin", &c.gap_margin, 0, 0.5);
+    t.number("gap_min_width_m", &c.gap_min_width_m, 0, 1000);
+    int64_t mt = c.max_tracks, rs = c.eval_row_step;
+    t.integer("max_tracks", &mt, 1, 10000);
+    t.integer("eval_row_step", &rs, 1, 64);
+    c.max_tracks = static_cast<int>(mt);
+    c.eval_row_step = static_cast<int>(rs);
+    t.number("overlap_drift_m", &c.overlap_drift_m, 0, 1000);
+    t.finish();
+    return c;
+}
+
+}  // namespace cov

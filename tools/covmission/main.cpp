@@ -1,0 +1,413 @@
+// covmission - closed-loop survey missions on a virtual clock (deterministic
+// for a seed): simulator + covnav + covmap + covplan cores in one process.
+#include <getopt.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cov/common/toml_table.hpp"
+#include "covnav/nav_config.hpp"
+#include "covsim/sim_config.hpp"
+#include "libcov/mapfile.h"
+#include "map_config.hpp"
+#include "mission.hpp"
+#include "plan_config.hpp"
+#ifdef COV_HAVE_RENDER
+namespace cov {
+/// mission_png.cpp: Fig. 1 panels, Fig. 9 sequence and the map images.
+bool render_mission_pngs(const Mission& m, const MissionConfig& mc, const std::string& dir);
+}  // namespace cov
+#endif
+
+#ifndef COV_VERSION
+#define COV_VERSION "0.1.0"
+#endif
+
+namespace {
+
+void usage(FILE* f)
+{
+    std::fprintf(
+        f,
+        "usage: covmission [options]\n"
+        "Runs closed-loop survey missions: simulated vehicle + navigation (EKF + RTS) +\n"
+        "coverage map + track planner, on a virtual clock, deterministic for a seed.\n"
+        "\n"
+        "  --planner P        adaptive | lawnmower | overlap, or a comma list (default adaptive)\n"
+        "  --stop-rule R      expectation (criterion 17) | confident (default from [plan])\n"
+        "  --seed N           first seed (default 1)\n"
+        "  --runs N           N seeded missions per planner (default 1); summary.json then\n"
+        "                     holds every run and the aggregates per planner\n"
+        "  --jobs N           missions run in parallel with --runs (default 1)\n"
+        "  --seabed X         seabed curve: cobble-10m | sand-10m | clay-10m (default [map])\n"
+        "  --config FILE      libcov.toml (default: the repository's daemons/etc/libcov.toml\n"
+        "                     if present, else built-in defaults)\n"
+        "  --out DIR          output folder (default out/mission)\n"
+        "  --no-log           do not write the LCM log (single run)\n"
+        "  --no-images        do not render PNGs (single run)\n"
+        "  --quiet            no progress bar\n"
+        "  -h, --help         this help      --version   print the version\n"
+        "\n"
+        "Single run writes: DIR/mission.lcmlog (every channel, lcm-logplayer readable),\n"
+        "DIR/map.covmap (estimated), desired/believed/actual.covmap, DIR/summary.json and\n"
+        "the PNGs (fig1.png, fig9.png, mean.png, ...). wall_time_s and planner_ms are wall-\n"
+        "clock measurements: they are the only fields that differ between two runs of a seed.\n");
+}
+
+bool mkdirs(const std::string& p)
+{
+    std::string cur;
+    std::stringstream ss(p);
+    std::string part;
+    if (!p.empty() && p[0] == '/') cur = "/";
+    while (std::getline(ss, part, '/')) {
+        if (part.empty()) continue;
+        cur += part + "/";
+        if (mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST) return false;
+    }
+    return true;
+}
+
+std::string jnum(double v)
+{
+    if (!std::isfinite(v)) return "null";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6f", v);
+    return b;
+}
+
+std::string jstr(const std::string& s)
+{
+    std::string o = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') o += '\\';
+        if (static_cast<unsigned char>(c) < 0x20) continue;
+        o += c;
+    }
+    return o + "\"";
+}
+
+std::string run_json(const cov::MissionResult& r, const std::string& ind)
+{
+    std::ostringstream o;
+    o << ind << "\"planner\": " << jstr(r.planner) << ",\n"
+      << ind << "\"stop_rule\": " << jstr(r.stop_rule) << ",\n"
+      << ind << "\"seed\": " << r.seed << ",\n"
+      << ind << "\"complete\": " << (r.complete ? "true" : "false") << ",\n"
+      << ind << "\"end_reason\": " << jstr(r.end_reason) << ",\n"
+      << ind << "\"tracks\": " << r.tracks << ",\n"
+      << ind << "\"path_length_m\": " << jnum(r.path_length_m) << ",\n"
+      << ind << "\"mission_time_s\": " << jnum(r.mission_time_s) << ",\n"
+      << ind << "\"wall_time_s\": " << jnum(r.wall_time_s) << ",\n"
+      << ind << "\"coverage\": {\"desired\": " << jnum(r.cov_desired)
+      << ", \"believed\": " << jnum(r.cov_believed) << ", \"estimated\": " << jnum(r.cov_estimated)
+      << ", \"actual\": " << jnum(r.cov_actual) << "},\n"
+      << ind << "\"criterion16\": {\"estimated\": " << jnum(r.c16_estimated)
+      << ", \"actual\": " << jnum(r.c16_actual) << "},\n"
+      << ind << "\"confident_mean_estimated\": " << jnum(r.confident_estimated) << ",\n"
+      << ind << "\"max_track_deviation_m\": " << jnum(r.max_track_deviation_m) << ",\n"
+      << ind << "\"max_nav_error_m\": " << jnum(r.max_nav_error_m) << ",\n"
+      << ind << "\"planner_ms\": {\"mean\": " << jnum(r.planner_ms_mean)
+      << ", \"max\": " << jnum(r.planner_ms_max) << "}";
+    return o.str();
+}
+
+struct Options {
+    std::vector<std::string> planners{"adaptive"};
+    std::string stop_rule, seabed, config, out = "out/mission";
+    uint64_t seed = 1;
+    int runs = 1, jobs = 1;
+    bool log = true, images = true, quiet = false;
+};
+
+cov::MissionConfig load_config(const Options& o)
+{
+    toml::table root;
+    std::string path = o.config, dir = ".";
+#ifdef COV_SOURCE_CONFIG
+    if (path.empty() && access(COV_SOURCE_CONFIG, R_OK) == 0) path = COV_SOURCE_CONFIG;
+#endif
+    if (!path.empty()) {
+        root = cov::parse_toml_file(path);
+        size_t slash = path.rfind('/');
+        if (slash != std::string::npos) dir = path.substr(0, slash);
+    }
+    cov::MissionConfig mc;
+    mc.sim = cov::sim::load_sim_config(root);
+    cov::nav::NavConfig nc = cov::nav::load_nav_config(root);
+    mc.nav = nc.params;
+    mc.origin = nc.origin;
+    mc.sim.origin = nc.origin;
+    cov::MapDaemonConfig md = cov::load_map_config(root, dir);
+    mc.map = md.core;
+    if (mc.map.workspace_xy_m.empty()) {  // the simulator's survey box
+        const double x0 = mc.sim.box_x_m, y0 = mc.sim.box_y_m;
+        const double x1 = x0 + mc.sim.box_width_m, y1 = y0 + mc.sim.box_height_m;
+        mc.map.workspace_xy_m = {x0, y0, x1, y0, x1, y1, x0, y1};
+    }
+    if (!o.seabed.empty()) mc.map.default_curve = o.seabed;
+    mc.plan = cov::load_plan_config(root, mc.map.workspace_xy_m, mc.map.objective);
+    mc.plan.curve = mc.map.default_curve;
+    if (!o.stop_rule.empty() && !cov::parse_stop_rule(o.stop_rule, &mc.plan.stop_rule))
+        throw cov::ConfigError("--stop-rule '" + o.stop_rule + "' is not expectation or confident");
+    {
+        cov::TomlTable t(root, "mission");
+        t.number("max_mission_s", &mc.max_mission_s, 60, 7 * 86400);
+        t.finish();
+    }
+    return mc;
+}
+
+bool save_map(const std::string& path, const cov_grid_t* g, const cov::MissionConfig& mc)
+{
+    cov_mapfile_meta_t meta{0, -1, mc.origin.lat_deg, mc.origin.lon_deg};
+    char err[256] = {0};
+    if (cov_mapfile_save(path.c_str(), g, &meta, err, sizeof err) != COV_OK) {
+        std::fprintf(stderr, "covmission: %s\n", err);
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    Options o;
+    enum { O_PLANNER = 256, O_STOP, O_SEED, O_RUNS, O_JOBS, O_SEABED, O_CONFIG, O_OUT, O_NOLOG,
+           O_NOIMG, O_QUIET, O_VERSION };
+    static const option opts[] = {{"planner", required_argument, nullptr, O_PLANNER},
+                                  {"stop-rule", required_argument, nullptr, O_STOP},
+                                  {"seed", required_argument, nullptr, O_SEED},
+                                  {"runs", required_argument, nullptr, O_RUNS},
+                                  {"jobs", required_argument, nullptr, O_JOBS},
+                                  {"seabed", required_argument, nullptr, O_SEABED},
+                                  {"config", required_argument, nullptr, O_CONFIG},
+                                  {"out", required_argument, nullptr, O_OUT},
+                                  {"no-log", no_argument, nullptr, O_NOLOG},
+                                  {"no-images", no_argument, nullptr, O_NOIMG},
+                                  {"quiet", no_argument, nullptr, O_QUIET},
+                                  {"help", no_argument, nullptr, 'h'},
+                                  {"version", no_argument, nullptr, O_VERSION},
+                                  {nullptr, 0, nullptr, 0}};
+    int c;
+    auto int_arg = [](const char* name, const char* v, long lo, long hi, long* out) {
+        char* end = nullptr;
+        errno = 0;
+        long x = std::strtol(v, &end, 10);
+        if (errno || end == v || *end || x < lo || x > hi) {
+            std::fprintf(stderr, "covmission: --%s '%s' must be an integer in %ld..%ld\n", name, v,
+                         lo, hi);
+            return false;
+        }
+        *out = x;
+        return true;
+    };
+    long v;
+    while ((c = getopt_long(argc, argv, "h", opts, nullptr)) != -1) {
+        switch (c) {
+        case O_PLANNER: {
+            o.planners.clear();
+            std::stringstream ss(optarg);
+            std::string p;
+            while (std::getline(ss, p, ',')) {
+                cov::PlannerKind k;
+                if (!cov::parse_planner(p, &k)) {
+                    std::fprintf(stderr,
+                                 "covmission: --planner '%s' is not adaptive, lawnmower or overlap\n",
+                                 p.c_str());
+                    return 2;
+                }
+                o.planners.push_back(p);
+            }
+            if (o.planners.empty()) return 2;
+            break;
+        }
+        case O_STOP: o.stop_rule = optarg; break;
+        case O_SEED:
+            if (!int_arg("seed", optarg, 0, 1L << 40, &v)) return 2;
+            o.seed = static_cast<uint64_t>(v);
+            break;
+        case O_RUNS:
+            if (!int_arg("runs", optarg, 1, 100000, &v)) return 2;
+            o.runs = static_cast<int>(v);
+            break;
+        case O_JOBS:
+            if (!int_arg("jobs", optarg, 1, 64, &v)) return 2;
+            o.jobs = static_cast<int>(v);
+            break;
+        case O_SEABED: o.seabed = optarg; break;
+        case O_CONFIG: o.config = optarg; break;
+        case O_OUT: o.out = optarg; break;
+        case O_NOLOG: o.log = false; break;
+        case O_NOIMG: o.images = false; break;
+        case O_QUIET: o.quiet = true; break;
+        case 'h': usage(stdout); return 0;
+        case O_VERSION: std::printf("covmission %s\n", COV_VERSION); return 0;
+        default: usage(stderr); return 2;
+        }
+    }
+    if (optind < argc) {
+        std::fprintf(stderr, "covmission: unexpected argument '%s'\n", argv[optind]);
+        return 2;
+    }
+    cov::MissionConfig base;
+    try {
+        base = load_config(o);
+        cov_curve_t* test = nullptr;
+        if (cov_curve_preset(base.map.default_curve.c_str(), &test) != COV_OK)
+            throw cov::ConfigError("--seabed '" + base.map.default_curve +
+                                   "' is not cobble-10m, sand-10m or clay-10m");
+        cov_curve_destroy(test);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "covmission: %s\n", e.what());
+        return 2;
+    }
+    if (!mkdirs(o.out)) {
+        std::fprintf(stderr, "covmission: cannot create --out '%s': %s\n", o.out.c_str(),
+                     std::strerror(errno));
+        return 1;
+    }
+    const bool single = o.runs == 1 && o.planners.size() == 1;
+    const bool tty = !o.quiet && isatty(STDERR_FILENO);
+
+    if (single) {
+        cov::MissionConfig mc = base;
+        cov::parse_planner(o.planners[0], &mc.plan.planner);
+        mc.sim.seed = o.seed;
+        if (o.log) mc.log_path = o.out + "/mission.lcmlog";
+        cov::Mission m(mc);
+        m.keep_snapshots(o.images);
+        cov::MissionResult r;
+        try {
+            r = m.run();
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "covmission: %s\n", e.what());
+            return 1;
+        }
+        bool ok = save_map(o.out + "/map.covmap", m.estimated(), mc) &&
+                  save_map(o.out + "/desired.covmap", m.desired(), mc) &&
+                  save_map(o.out + "/believed.covmap", m.believed(), mc) &&
+                  save_map(o.out + "/actual.covmap", m.actual(), mc);
+        std::ofstream js(o.out + "/summary.json");
+        js << "{\n" << run_json(r, "  ") << ",\n  \"tracks_list\": [\n";
+        for (size_t i = 0; i < r.track_list.size(); i++) {
+            const auto& t = r.track_list[i];
+            js << "    {\"id\": " << t.id << ", \"start_m\": [" << jnum(t.start_x_m) << ", "
+               << jnum(t.start_y_m) << "], \"end_m\": [" << jnum(t.end_x_m) << ", "
+               << jnum(t.end_y_m) << "], \"reason\": " << jstr(t.reason) << "}"
+               << (i + 1 < r.track_list.size() ? "," : "") << "\n";
+        }
+        js << "  ]\n}\n";
+#ifdef COV_HAVE_RENDER
+        if (o.images) ok = cov::render_mission_pngs(m, mc, o.out) && ok;
+#endif
+        std::printf("covmission: %s seed %llu: %s after %d tracks; coverage desired %.4f believed "
+                    "%.4f estimated %.4f actual %.4f; outputs in %s/\n",
+                    r.planner.c_str(), static_cast<unsigned long long>(r.seed),
+                    r.complete ? "complete" : "NOT complete", r.tracks, r.cov_desired,
+                    r.cov_believed, r.cov_estimated, r.cov_actual, o.out.c_str());
+        return ok ? 0 : 1;
+    }
+
+    // many runs
+    struct Job {
+        std::string planner;
+        uint64_t seed;
+        cov::MissionResult r;
+        std::string error;
+    };
+    std::vector<Job> jobs;
+    for (const auto& p : o.planners)
+        for (int i = 0; i < o.runs; i++) jobs.push_back({p, o.seed + static_cast<uint64_t>(i), {}, ""});
+    std::mutex mu;
+    size_t next = 0, finished = 0;
+    auto worker = [&]() {
+        while (true) {
+            size_t i;
+            {
+                std::lock_guard<std::mutex> l(mu);
+                if (next >= jobs.size()) return;
+                i = next++;
+            }
+            cov::MissionConfig mc = base;
+            cov::parse_planner(jobs[i].planner, &mc.plan.planner);
+            mc.sim.seed = jobs[i].seed;
+            try {
+                cov::Mission m(mc);
+                jobs[i].r = m.run();
+            } catch (const std::exception& e) {
+                jobs[i].error = e.what();
+            }
+            std::lock_guard<std::mutex> l(mu);
+            finished++;
+            if (tty) {
+                const int w = 40, filled = static_cast<int>(w * finished / jobs.size());
+                std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu missions", filled,
+                             "########################################", w - filled, "", finished,
+                             jobs.size());
+            }
+        }
+    };
+    std::vector<std::thread> th;
+    for (int j = 0; j < o.jobs; j++) th.emplace_back(worker);
+    for (auto& t : th) t.join();
+    if (tty) std::fprintf(stderr, "\n");
+    for (const auto& j : jobs)
+        if (!j.error.empty()) {
+            std::fprintf(stderr, "covmission: %s seed %llu: %s\n", j.planner.c_str(),
+                         static_cast<unsigned long long>(j.seed), j.error.c_str());
+            return 1;
+        }
+    std::ofstream js(o.out + "/summary.json");
+    js << "{\n  \"runs\": [\n";
+    for (size_t i = 0; i < jobs.size(); i++)
+        js << "    {\n" << run_json(jobs[i].r, "      ") << "\n    }"
+           << (i + 1 < jobs.size() ? "," : "") << "\n";
+    js << "  ],\n  \"aggregates\": {\n";
+    const double w_avg = base.map.objective.w_avg;
+    for (size_t pi = 0; pi < o.planners.size(); pi++) {
+        const std::string& p = o.planners[pi];
+        double n = 0, succ = 0, honest = 0, tracks = 0, len = 0, est = 0, act = 0, complete = 0;
+        double pm = 0, pmax = 0, actual_min = 1;
+        for (const auto& j : jobs) {
+            if (j.planner != p) continue;
+            n++;
+            succ += j.r.cov_actual >= w_avg;
+            honest += j.r.cov_estimated <= j.r.cov_actual + 0.005;
+            tracks += j.r.tracks;
+            len += j.r.path_length_m;
+            est += j.r.cov_estimated;
+            act += j.r.cov_actual;
+            complete += j.r.complete;
+            pm += j.r.planner_ms_mean;
+            pmax = std::max(pmax, j.r.planner_ms_max);
+            actual_min = std::min(actual_min, j.r.cov_actual);
+        }
+        js << "    " << jstr(p) << ": {\"runs\": " << n << ", \"success_rate\": " << jnum(succ / n)
+           << ", \"honest_rate\": " << jnum(honest / n) << ", \"complete_rate\": "
+           << jnum(complete / n) << ", \"mean_tracks\": " << jnum(tracks / n)
+           << ", \"mean_path_length_m\": " << jnum(len / n) << ", \"mean_estimated\": "
+           << jnum(est / n) << ", \"mean_actual\": " << jnum(act / n) << ", \"min_actual\": "
+           << jnum(actual_min) << ", \"planner_ms_mean\": " << jnum(pm / n)
+           << ", \"planner_ms_max\": " << jnum(pmax) << "}" << (pi + 1 < o.planners.size() ? "," : "")
+           << "\n";
+        std::printf("%-10s runs %3.0f  success %.2f  honest %.2f  tracks %.1f  path %.0f m  "
+                    "estimated %.4f  actual %.4f (min %.4f)\n",
+                    p.c_str(), n, succ / n, honest / n, tracks / n, len / n, est / n, act / n,
+                    actual_min);
+    }
+    js << "  }\n}\n";
+    std::printf("covmission: summary in %s/summary.json\n", o.out.c_str());
+    return 0;
+}

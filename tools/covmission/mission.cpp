@@ -1,0 +1,371 @@
+// mission.cpp - see mission.hpp.
+#include "mission.hpp"
+
+#include <lcm/eventlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "cov/common/lcm_convert.hpp"
+#include "cov/mission_t.hpp"
+#include "covnav/nav_shell.hpp"
+#include "mirror.hpp"
+
+namespace cov {
+
+struct Mission::Impl : public sim::SimSink, public nav::NavSink {
+    Mission& m;
+    MissionConfig cfg;
+    std::unique_ptr<sim::Sim> sim;
+    std::unique_ptr<nav::NavCore> nav;
+    std::unique_ptr<MapCore> est, bel, act;
+    std::unique_ptr<PlanCore> plan;
+    TileMirror mirror;
+    lcm_eventlog_t* log = nullptr;
+    int64_t eventnum = 0;
+    std::vector<uint8_t> buf;
+
+    bool sonar_on = false;
+    bool awaiting = true;      // waiting for a decision
+    int64_t finished_utime = 0;
+    bool done = false;
+    int64_t next_track_id = 0;
+    MissionResult res;
+    std::vector<double> decision_ms;
+    bool have_truth = false;
+    double last_tx = 0, last_ty = 0;
+    int64_t last_path_utime = 0, last_nav_path_utime = 0;
+    bool on_track = false;
+
+    Impl(Mission& mm, const MissionConfig& c) : m(mm), cfg(c) {}
+
+    template <class M>
+    void write(const char* ch, const M& msg, int64_t utime)
+    {
+        if (!log) return;
+        const int n = msg.getEncodedSize();
+        buf.resize(static_cast<size_t>(n));
+        msg.encode(buf.data(), 0, n);
+        lcm_eventlog_event_t ev;
+        std::memset(&ev, 0, sizeof ev);
+        ev.eventnum = eventnum++;
+        ev.timestamp = utime;
+        ev.channellen = static_cast<int32_t>(std::strlen(ch));
+        ev.datalen = n;
+        ev.channel = const_cast<char*>(ch);
+        ev.data = buf.data();
+        if (lcm_eventlog_write_event(log, &ev) != 0) throw std::runtime_error("cannot write the LCM log");
+        res.log_events++;
+    }
+
+    void drain(MapCore& c) { (void)c.take_output(); }
+
+    void flush_est()
+    {
+        MapCore::Output out = est->take_output();
+        for (const auto& t : out.tiles) {
+            write("COVERAGE_TILE", t, t.utime);
+            mirror.apply(t);
+        }
+        if (out.has_status) {
+            write("COVERAGE_STATUS", out.status, out.status.utime);
+            mirror.check_status(out.status.tile_seq_next);
+        }
+    }
+
+    void set_sonar(bool on, int64_t utime)
+    {
+        if (on == sonar_on) return;
+        sonar_on = on;
+        sonar_t s;
+        s.utime = utime;
+        s.on = on;
+        s.range_m = 50.0;
+        s.curve = cfg.map.default_curve;
+        write("SONAR", s, utime);
+        est->on_sonar(s);
+        bel->on_sonar(s);
+        act->on_sonar(s);
+        flush_est();
+        drain(*bel);
+        drain(*act);
+    }
+
+    // ---- simulator outputs
+    void on_heading(const HeadingSample& s) override
+    {
+        write("HEADING", to_lcm(s), s.utime);
+        nav->add_heading(s);
+    }
+    void on_dvl(const DvlSample& s) override
+    {
+        write("DVL", to_lcm(s), s.utime);
+        nav->add_dvl(s, this);
+    }
+    void on_gps(const GpsSample& s, bool) override
+    {
+        write("GPS", to_lcm(s), s.utime);
+        nav->add_gps(s, this);
+    }
+    void on_vehicle(const VehicleSample& s) override
+    {
+        vehicle_t v = to_lcm(s);
+        write("VEHICLE", v, s.utime);
+        nav->add_vehicle(s);
+        const bool was_on = on_track;
+        on_track = s.mode == VehicleMode::kOnTrack;
+        if (!on_track) set_sonar(false, s.utime);
+        est->on_vehicle(v);
+        bel->on_vehicle(v);
+        act->on_vehicle(v);
+        flush_est();
+        drain(*bel);
+        drain(*act);
+        if (on_track && !was_on) set_sonar(true, s.utime);
+        if (s.event == VehicleEvent::kTrackFinished) {
+            awaiting = true;
+            finished_utime = s.utime;
+        }
+    }
+    void on_truth(const TruthSample& s) override
+    {
+        write("TRUTH", to_lcm(s), s.utime);
+        if (have_truth) res.path_length_m += std::hypot(s.x_m - last_tx, s.y_m - last_ty);
+        have_truth = true;
+        last_tx = s.x_m;
+        last_ty = s.y_m;
+        if (on_track && std::fabs(s.cross_track_m) > res.max_track_deviation_m)
+            res.max_track_deviation_m = std::fabs(s.cross_track_m);
+        if (s.utime - last_path_utime >= 1000000) {
+            m.true_path_.emplace_back(s.x_m, s.y_m);
+            last_path_utime = s.utime;
+        }
+        nav_t t{};
+        t.utime = s.utime;
+        t.x_m = s.x_m;
+        t.y_m = s.y_m;
+        t.heading_rad = s.heading_rad;
+        t.window_id = 0;
+        act->on_nav(t);
+        drain(*act);
+    }
+
+    // ---- navigation outputs
+    void on_nav(const nav::NavEstimate& e) override
+    {
+        nav_t msg = nav::to_nav_msg(e);
+        write("NAV", msg, msg.utime);
+        est->on_nav(msg);
+        flush_est();
+        nav_t b = msg;
+        b.pos_cov[0] = b.pos_cov[1] = b.pos_cov[2] = b.pos_cov[3] = 0.0;
+        b.window_id = 0;
+        bel->on_nav(b);
+        drain(*bel);
+        if (e.status != nav::NavStatus::kUninitialised) {
+            const TruthSample tr = sim->truth();
+            const double err = std::hypot(msg.x_m - tr.x_m, msg.y_m - tr.y_m);
+            if (err > res.max_nav_error_m) res.max_nav_error_m = err;
+            if (msg.utime - last_nav_path_utime >= 1000000) {
+                m.nav_path_.emplace_back(msg.x_m, msg.y_m);
+                last_nav_path_utime = msg.utime;
+            }
+        }
+    }
+    void on_trajectory(const nav::Trajectory& t) override
+    {
+        nav_trajectory_t msg = nav::to_trajectory_msg(t);
+        write("NAV_TRAJECTORY", msg, msg.utime);
+        est->on_trajectory(msg);
+        flush_est();
+        if (awaiting && !done && finished_utime > 0 && t.window_end_utime >= finished_utime)
+            decide(msg.utime);
+    }
+
+    void decide(int64_t utime)
+    {
+        if (mirror.needs_resync()) {  // cannot happen in-process; keep the planner honest anyway
+            est->request_resync();
+            est->publish_now();
+            flush_est();
+        }
+        const nav::NavEstimate e = nav->estimate();
+        const double vx = nav->initialised() ? e.x[0] : cfg.sim.start_x_m;
+        const double vy = nav->initialised() ? e.x[1] : cfg.sim.start_y_m;
+        const auto t0 = std::chrono::steady_clock::now();
+        PlanDecision d = plan->decide(mirror.grid() ? mirror.grid() : est->live(), vx, vy);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        decision_ms.push_back(ms);
+        if (m.keep_snapshots_ && finished_utime > 0) {
+            cov_grid_t* g = nullptr;
+            if (cov_grid_clone(est->live(), &g) == COV_OK)
+                m.snapshots_.push_back({g, m.true_path_.size(), res.tracks});
+        }
+        mission_t mm;
+        mm.utime = utime;
+        mm.planner = planner_name(cfg.plan.planner);
+        mm.stop_rule = stop_rule_name(cfg.plan.stop_rule);
+        mm.tracks_done = res.tracks + (d.done ? 0 : 1);
+        mm.track_id = d.done ? -1 : next_track_id;
+        mm.offset_m = d.offset_m;
+        mm.benefit_bits = d.benefit_bits;
+        mm.predicted_area_mean = d.predicted_area_mean;
+        mm.mean_confidence = d.criteria.mean;
+        mm.frac16 = d.criteria.frac16;
+        mm.confident_mean = d.confident_mean;
+        mm.confidence = cfg.plan.confidence;
+        mm.met16 = d.criteria.met16;
+        mm.met17 = d.criteria.met17;
+        mm.done = d.done;
+        mm.decision_ms = 0.0;  // wall-clock: kept out of the deterministic log
+        mm.reason = d.reason;
+        mm.state = d.done ? mission_t::STATE_DONE : mission_t::STATE_TRACKING;
+        write("MISSION", mm, utime);
+        awaiting = false;
+        if (d.done) {
+            done = true;
+            res.complete = d.objective_met || cfg.plan.planner != PlannerKind::kAdaptive;
+            res.end_reason = d.reason;
+            return;
+        }
+        TrackCommand tc;
+        tc.utime = utime;
+        tc.track_id = next_track_id++;
+        tc.start_x_m = d.start_x_m;
+        tc.start_y_m = d.start_y_m;
+        tc.end_x_m = d.end_x_m;
+        tc.end_y_m = d.end_y_m;
+        tc.reason = d.reason;
+        sim->command_track(tc);
+        write("TRACK", to_lcm(tc), utime);
+        res.tracks++;
+        res.track_list.push_back(
+            {tc.track_id, tc.start_x_m, tc.start_y_m, tc.end_x_m, tc.end_y_m, tc.reason, utime});
+    }
+};
+
+Mission::Mission(const MissionConfig& cfg) : impl_(new Impl(*this, cfg)), cfg_(cfg) {}
+
+Mission::~Mission()
+{
+    if (impl_ && impl_->log) lcm_eventlog_destroy(impl_->log);
+    cov_grid_destroy(desired_);
+    for (auto& s : snapshots_) cov_grid_destroy(s.grid);
+}
+
+const cov_grid_t* Mission::estimated() const { return impl_->est ? impl_->est->live() : nullptr; }
+const cov_grid_t* Mission::believed() const { return impl_->bel ? impl_->bel->live() : nullptr; }
+const cov_grid_t* Mission::actual() const { return impl_->act ? impl_->act->live() : nullptr; }
+const cov_region_t* Mission::region() const { return impl_->est ? impl_->est->region() : nullptr; }
+
+MissionResult Mission::run()
+{
+    Impl& I = *impl_;
+    const auto wall0 = std::chrono::steady_clock::now();
+    I.sim.reset(new sim::Sim(cfg_.sim));
+    I.nav.reset(new nav::NavCore(cfg_.nav, cfg_.origin));
+    std::string err;
+    I.est = MapCore::create(cfg_.map, {}, &err);
+    if (!I.est) throw std::runtime_error(err);
+    MapConfig eval = cfg_.map;
+    eval.publish_period_s = 1e9;  // evaluation maps publish nothing of use
+    I.bel = MapCore::create(eval, {}, &err);
+    I.act = MapCore::create(eval, {}, &err);
+    if (!I.bel || !I.act) throw std::runtime_error(err);
+    I.plan = PlanCore::create(cfg_.plan, &err);
+    if (!I.plan) throw std::runtime_error(err);
+    if (!cfg_.log_path.empty()) {
+        I.log = lcm_eventlog_create(cfg_.log_path.c_str(), "w");
+        if (!I.log) throw std::runtime_error("cannot create LCM log " + cfg_.log_path);
+    }
+    I.res.planner = planner_name(cfg_.plan.planner);
+    I.res.stop_rule = stop_rule_name(cfg_.plan.stop_rule);
+    I.res.seed = cfg_.sim.seed;
+
+    const int64_t t_start = I.sim->utime();
+    I.est->on_vehicle(to_lcm(VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced,
+                                           -1, 0.0, 0.0}));
+    I.est->publish_now();  // a full first publication: the planner's mirror starts exact
+    I.flush_est();
+    I.decide(t_start);
+    const int64_t step = 100000;  // 0.1 s of simulated time per loop
+    const int64_t t_max = t_start + static_cast<int64_t>(cfg_.max_mission_s * 1e6);
+    int64_t t = t_start;
+    int64_t idle_since = -1;
+    while (true) {
+        t += step;
+        I.sim->step_to(t, I);
+        if (I.sim->idle()) {
+            if (idle_since < 0) idle_since = t;
+        } else {
+            idle_since = -1;
+        }
+        if (I.done && I.sim->idle()) break;
+        // no smoothed window after a track (all fixes refused): decide after 60 s idle
+        if (!I.done && I.awaiting && idle_since >= 0 && t - idle_since > 60000000) I.decide(t);
+        if (t >= t_max) {
+            I.res.end_reason = "max mission time reached";
+            I.res.complete = false;
+            break;
+        }
+    }
+    I.est->publish_now();
+    I.flush_est();
+    I.res.mission_time_s = static_cast<double>(t - t_start) * 1e-6;
+
+    // desired map: the planned tracks followed exactly
+    cov_grid_create(cov_grid_config(I.est->live()), &desired_);
+    {
+        cov_curve_t* c = nullptr;
+        cov_curve_preset(cfg_.map.default_curve.c_str(), &c);
+        cov_lookmodel_t* lm = nullptr;
+        if (c) cov_lookmodel_create(c, &cov_grid_config(desired_)->levels, &lm);
+        for (const auto& tr : I.res.track_list) {
+            const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
+            const int n = std::max(2, static_cast<int>(len / 2.0) + 1);
+            const double hdg = std::atan2(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
+            std::vector<cov_pose_sample_t> s(static_cast<size_t>(n));
+            for (int i = 0; i < n; i++) {
+                const double f = static_cast<double>(i) / (n - 1);
+                s[static_cast<size_t>(i)] = {tr.utime + i, tr.start_x_m + f * (tr.end_x_m - tr.start_x_m),
+                                             tr.start_y_m + f * (tr.end_y_m - tr.start_y_m), hdg, 0, 0, 0};
+            }
+            if (lm) cov_pass_apply(desired_, lm, s.data(), s.size(), nullptr);
+        }
+        cov_lookmodel_destroy(lm);
+        cov_curve_destroy(c);
+    }
+    const cov_region_t* reg = I.est->region();
+    const cov_objective_t& obj = cfg_.map.objective;
+    cov_criteria_t c;
+    cov_criteria_eval(desired_, reg, &obj, &c);
+    I.res.cov_desired = c.mean;
+    cov_criteria_eval(I.bel->live(), reg, &obj, &c);
+    I.res.cov_believed = c.mean;
+    cov_criteria_eval(I.est->live(), reg, &obj, &c);
+    I.res.cov_estimated = c.mean;
+    I.res.c16_estimated = c.frac16;
+    cov_criteria_eval(I.act->live(), reg, &obj, &c);
+    I.res.cov_actual = c.mean;
+    I.res.c16_actual = c.frac16;
+    cov_criteria_confident_mean(I.est->live(), reg, 1.0 - cfg_.plan.confidence,
+                                &I.res.confident_estimated);
+    double sum = 0;
+    for (double ms : I.decision_ms) {
+        sum += ms;
+        I.res.planner_ms_max = std::max(I.res.planner_ms_max, ms);
+    }
+    I.res.planner_ms_mean = I.decision_ms.empty() ? 0 : sum / I.decision_ms.size();
+    if (I.log) {
+        lcm_eventlog_destroy(I.log);
+        I.log = nullptr;
+    }
+    I.res.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return I.res;
+}
+
+}  // namespace cov
