@@ -9,6 +9,20 @@
 
 #define MAX_IV 64 /* intervals per level kept in a look model */
 #define COV_SQRT1_2 0.70710678118654752440 /* 1/sqrt(2) */
+#define COV_INV_SQRT2PI 0.39894228040143267794 /* 1/sqrt(2 pi) */
+
+/* ---- fast normal CDF of the fixed-point path ---------------------------------
+ * Phi on [-FC_ZMAX, FC_ZMAX] as FC_N cubic Hermite pieces of width
+ * FC_H = 1/FC_INV_H (nodes z_i = -FC_ZMAX + i FC_H, values and slopes exact to
+ * double rounding); outside, Phi is clamped to the end node. Error bound
+ * COV_LOOK_FASTCDF_EPS: see look.h for the derivation. */
+#define FC_ZMAX 8.5
+#define FC_INV_H 128.0
+#define FC_N 2176 /* 2 * FC_ZMAX * FC_INV_H pieces */
+/* Beyond this many sigmas from every point of a level's superlevel set, the
+ * level's hit probability is below Phi(-4.5) = 3.40e-6 < 2^-16, so its miss
+ * rounds to COV_Q16_ONE whatever the rounding (see cov_look_miss_q16). */
+#define FAR_SIGMAS 4.5
 
 struct cov_lookmodel {
     cov_levels_t levels;
@@ -17,9 +31,52 @@ struct cov_lookmodel {
     int n_iv[COV_K_MAX];
     double lo[COV_K_MAX][MAX_IV];
     double hi[COV_K_MAX][MAX_IV];
+    double hull_lo[COV_K_MAX], hull_hi[COV_K_MAX]; /* hull of each level's set */
+    int k_active; /* levels 0 .. k_active-1 have a non-empty superlevel set */
+    double fc[FC_N][4]; /* Horner coefficients of each piece, t in [0, 1] */
 };
 
 double cov_normal_cdf(double z) { return 0.5 * erfc(-z * COV_SQRT1_2); }
+
+static void fastcdf_build(cov_lookmodel_t *lm)
+{
+    const double h = 1.0 / FC_INV_H;
+    double p0 = cov_normal_cdf(-FC_ZMAX);
+    double d0 = h * COV_INV_SQRT2PI * exp(-0.5 * FC_ZMAX * FC_ZMAX);
+    for (int i = 0; i < FC_N; i++) {
+        const double z1 = -FC_ZMAX + (double)(i + 1) * h; /* exact: h is a power of 2 */
+        const double p1 = cov_normal_cdf(z1);
+        const double d1 = h * COV_INV_SQRT2PI * exp(-0.5 * z1 * z1);
+        /* H(t) = p0 h00 + d0 h10 + p1 h01 + d1 h11, expanded in powers of t */
+        lm->fc[i][0] = p0;
+        lm->fc[i][1] = d0;
+        lm->fc[i][2] = 3.0 * (p1 - p0) - 2.0 * d0 - d1;
+        lm->fc[i][3] = 2.0 * (p0 - p1) + d0 + d1;
+        p0 = p1;
+        d0 = d1;
+    }
+}
+
+/* The tabulated Phi: |fast_phi(z) - Phi(z)| <= COV_LOOK_FASTCDF_EPS for every
+ * finite z (and for +-inf). z must not be NaN. */
+static inline double fast_phi(const cov_lookmodel_t *lm, double z)
+{
+    if (z < -FC_ZMAX) z = -FC_ZMAX;
+    if (z > FC_ZMAX) z = FC_ZMAX;
+    /* z * 128 is exact; s in [0, FC_N] exactly at the ends (monotone rounding) */
+    const double s = z * FC_INV_H + FC_ZMAX * FC_INV_H;
+    int i = (int)s; /* s >= 0: truncation = floor */
+    if (i > FC_N - 1) i = FC_N - 1;
+    const double t = s - (double)i; /* exact (Sterbenz), in [0, 1] */
+    const double *c = lm->fc[i];
+    return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+}
+
+double cov_lookmodel_phi_fast(const cov_lookmodel_t *lm, double z)
+{
+    if (!lm || isnan(z)) return NAN;
+    return fast_phi(lm, z);
+}
 
 /* P(Y in [a, b]) for Y ~ N(mu, sigma^2), sigma > 0. Uses the tail that keeps
  * precision: both ends above the mean -> upper tails. */
@@ -57,7 +114,19 @@ cov_status_t cov_lookmodel_create(const cov_curve_t *curve, const cov_levels_t *
             return COV_EINVAL;
         }
         lm->n_iv[k] = (int)n;
+        lm->hull_lo[k] = n ? lm->lo[k][0] : 0.0;
+        lm->hull_hi[k] = n ? lm->hi[k][0] : 0.0;
+        for (size_t j = 1; j < n; j++) {
+            if (lm->lo[k][j] < lm->hull_lo[k]) lm->hull_lo[k] = lm->lo[k][j];
+            if (lm->hi[k][j] > lm->hull_hi[k]) lm->hull_hi[k] = lm->hi[k][j];
+        }
     }
+    /* Levels are increasing, so superlevel sets are nested: once one is empty,
+     * all above are (k_active is only a shortcut: a level past it gets M = 1,
+     * the conservative value, even if that ever failed numerically). */
+    lm->k_active = 0;
+    while (lm->k_active < check.k && lm->n_iv[lm->k_active] > 0) lm->k_active++;
+    fastcdf_build(lm);
     *out = lm;
     return COV_OK;
 }
@@ -75,6 +144,20 @@ const cov_curve_t *cov_lookmodel_curve(const cov_lookmodel_t *lm) { return lm->c
 double cov_lookmodel_extent_m(const cov_lookmodel_t *lm, double sigma_m)
 {
     return lm->reach_m + COV_LOOK_TAIL_SIGMAS * sigma_m;
+}
+
+/* cov_q16_from_miss (hist.c) for m in [0, 1], bit for bit, without calling
+ * ceil (not an instruction on baseline x86-64): x > 0, so ceil(x) is the
+ * truncation plus one when x is not an integer. */
+static inline cov_q16_t q16_up(double m)
+{
+    const double x = m * COV_Q16_SCALE + 1e-9;
+    long c = (long)x;
+    c += (double)c < x; /* branch-free: the comparison is unpredictable */
+    c -= 1;
+    if (c < 0) c = 0;
+    if (c > 65535) c = 65535;
+    return (cov_q16_t)c;
 }
 
 static int bad_args(double mu, double sigma)
@@ -109,11 +192,49 @@ cov_status_t cov_look_miss_exact(const cov_lookmodel_t *lm, double mu_m, double 
 cov_status_t cov_look_miss_q16(const cov_lookmodel_t *lm, double mu_m, double sigma_m,
                                cov_q16_t *out)
 {
-    double miss[COV_K_MAX];
-    if (!out) return COV_EINVAL;
-    cov_status_t st = cov_look_miss_exact(lm, mu_m, sigma_m, miss);
-    if (st != COV_OK) return st;
-    for (int k = 0; k < lm->levels.k; k++) out[k] = cov_q16_from_miss(miss[k]);
+    if (!lm || !out || bad_args(mu_m, sigma_m)) return COV_EINVAL;
+    const int K = lm->levels.k;
+    if (sigma_m < COV_SIGMA_CERTAIN_M) { /* certain pose: exact 0 / 1, as cov_look_miss_exact */
+        const double w = cov_curve_eval(lm->curve, mu_m);
+        for (int k = 0; k < K; k++) out[k] = w >= lm->levels.w[k] ? 0 : COV_Q16_ONE;
+        return COV_OK;
+    }
+    /* Conservative fast path (look.h: COV_LOOK_FASTCDF_EPS). For every level
+     *   hit_lo = sum_j max(0, Phi~(zb_j) - Phi~(za_j) - 2 eps) <= P(Y in S_k)
+     * so M_hi = 1 - hit_lo >= the exact miss, then rounded up to q16. */
+    const double eps2 = 2.0 * COV_LOOK_FASTCDF_EPS;
+    const double inv_s = 1.0 / sigma_m;
+    const double far = FAR_SIGMAS * sigma_m;
+    double run = 0.0; /* running maximum of M over the levels so far */
+    int k = 0;
+    for (; k < lm->k_active; k++) {
+        /* Far from the level's hull: P(Y in S_k) <= Phi(-4.5) < 2^-16, i.e.
+         * M_k > 1 - 2^-16 rounds to COV_Q16_ONE (the exact path too); the sets
+         * above are nested inside, so all remaining levels are ONE as well. */
+        if (mu_m - lm->hull_hi[k] > far || lm->hull_lo[k] - mu_m > far) break;
+        const double *lo = lm->lo[k], *hi = lm->hi[k];
+        double hit = 0.0;
+        for (int j = 0; j < lm->n_iv[k]; j++) {
+            /* An interval wholly beyond +-8.5 sigma has both ends clamped to the
+             * same node, so d = -2 eps < 0: it adds nothing; skip it unevaluated. */
+            const double za = (lo[j] - mu_m) * inv_s;
+            if (za >= FC_ZMAX) continue;
+            const double zb = (hi[j] - mu_m) * inv_s;
+            if (zb <= -FC_ZMAX) continue;
+            const double d = (fast_phi(lm, zb) - fast_phi(lm, za)) - eps2;
+            if (d > 0.0) hit += d;
+        }
+        double m = 1.0 - hit;
+        if (m < 0.0) m = 0.0;
+        if (m > run) run = m; /* M_k non-decreasing in k (raising M is conservative) */
+        out[k] = q16_up(run); /* == cov_q16_from_miss(run) */
+        /* q16 is monotone in M and M is a running maximum: once ONE, always ONE */
+        if (out[k] == COV_Q16_ONE) {
+            k++;
+            break;
+        }
+    }
+    for (; k < K; k++) out[k] = COV_Q16_ONE;
     return COV_OK;
 }
 

@@ -109,10 +109,29 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
     return cov_pass_traverse_range(geom, reach_m, s, n, &axis, -INFINITY, INFINITY, fn, ctx);
 }
 
+/* Optional pre-filter of traverse(): called with a cell's index before its
+ * pose is interpolated; non-zero means "this cell needs no visit" (the
+ * visitor would do nothing with it). Pure speed: the visits made are the same
+ * subset, in the same order, with the same (mu, sigma). */
+typedef int (*skip_fn)(void *ctx, int32_t ix, int32_t iy);
+
+static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
+                             const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
+                             double a_from_m, double a_to_m, cov_pass_visit_fn fn, skip_fn skip,
+                             void *ctx);
+
 cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach_m,
                                      const cov_pose_sample_t *s, size_t n,
                                      const cov_pass_axis_t *axis, double a_from_m,
                                      double a_to_m, cov_pass_visit_fn fn, void *ctx)
+{
+    return traverse(geom, reach_m, s, n, axis, a_from_m, a_to_m, fn, NULL, ctx);
+}
+
+static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
+                             const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
+                             double a_from_m, double a_to_m, cov_pass_visit_fn fn, skip_fn skip,
+                             void *ctx)
 {
     if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 ||
         !(geom->cell_m > 0.0) || isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) ||
@@ -186,6 +205,11 @@ cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach
      * large for an int32_t, so never cast it). */
     if (!(fy0 <= fy1)) goto done;
 
+    /* Per-traversal caches; every cached value is the same function of its
+     * key as the uncached computation, so results do not depend on the order
+     * or the range of the traversal (cov_pass_apply_range stays bit-exact). */
+    size_t seg_j = (size_t)-1;
+    double seg_dpsi = 0.0, last_psi = NAN, nx = 0.0, ny = 0.0;
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
         const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
         /* x-interval of the row inside the band: intersect the two slabs
@@ -220,6 +244,7 @@ cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach
             const double xc = geom->origin_x_m + ((double)ix + 0.5) * cell;
             const double ac = ux * (xc - x0) + uy * (yc - y0);
             if (ac < a0 || !(ac < a1)) continue;
+            if (skip && skip(ctx, ix, iy)) continue;
             if (!j_valid) {
                 size_t lo_i = 0, hi_i = m - 1; /* a[lo_i] <= ac < a[hi_i] */
                 while (hi_i - lo_i > 1) {
@@ -237,12 +262,18 @@ cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach
             const double t = (ac - a[j]) / (a[j + 1] - a[j]);
             const double px = p->x_m + t * (q->x_m - p->x_m);
             const double py = p->y_m + t * (q->y_m - p->y_m);
-            const double psi = p->heading_rad + t * wrap_pi(q->heading_rad - p->heading_rad);
+            if (j != seg_j) { /* the segment's heading change, once per segment */
+                seg_j = j;
+                seg_dpsi = wrap_pi(q->heading_rad - p->heading_rad);
+            }
+            const double psi = p->heading_rad + t * seg_dpsi;
             const double sxx = p->cov_xx_m2 + t * (q->cov_xx_m2 - p->cov_xx_m2);
             const double sxy = p->cov_xy_m2 + t * (q->cov_xy_m2 - p->cov_xy_m2);
             const double syy = p->cov_yy_m2 + t * (q->cov_yy_m2 - p->cov_yy_m2);
-            double nx, ny;
-            cov_frames_starboard(psi, &nx, &ny);
+            if (!(psi == last_psi)) { /* same heading -> same normal: reuse it */
+                last_psi = psi;
+                cov_frames_starboard(psi, &nx, &ny);
+            }
             const double mu = nx * (xc - px) + ny * (yc - py);
             double var = nx * nx * sxx + 2.0 * nx * ny * sxy + ny * ny * syy;
             const double sigma = var > 0.0 ? sqrt(var) : 0.0;
@@ -271,6 +302,14 @@ static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double s
     (void)sigma;
     apply_ctx_t *c = vctx;
     return cov_grid_tile_reserve(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
+}
+
+/* A cell whose tile is already allocated needs no reservation: skip it before
+ * its pose is computed. The set of tiles reserved is unchanged. */
+static int reserve_skip(void *vctx, int32_t ix, int32_t iy)
+{
+    apply_ctx_t *c = vctx;
+    return cov_grid_tile(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != NULL;
 }
 
 static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma)
@@ -302,9 +341,9 @@ cov_status_t cov_pass_apply_range(cov_grid_t *g, const cov_lookmodel_t *lm,
     apply_ctx_t c = {g, lm, 0};
     uint64_t gen0 = cov_grid_generation(g);
     cov_status_t st =
-        cov_pass_traverse_range(geom, reach, s, n, axis, a_from_m, a_to_m, reserve_visit, &c);
+        traverse(geom, reach, s, n, axis, a_from_m, a_to_m, reserve_visit, reserve_skip, &c);
     if (st != COV_OK) return st;
-    st = cov_pass_traverse_range(geom, reach, s, n, axis, a_from_m, a_to_m, apply_visit, &c);
+    st = traverse(geom, reach, s, n, axis, a_from_m, a_to_m, apply_visit, NULL, &c);
     if (stats) {
         stats->cells_looked = c.looked;
         stats->tiles_touched = 0;

@@ -91,6 +91,36 @@ void BM_PassDouble(benchmark::State &state)
     cov_refgrid_destroy(r);
 }
 
+// One look alone (no traversal, no fusion), K = 16: the fast-CDF fixed-point
+// look (cov_look_miss_q16) against the erfc-exact double look
+// (cov_look_miss_exact), on the (mu, sigma) of the pass fixture's geometry:
+// sigma 1 .. 11 m, mu across the swath and its tails.
+void BM_LookOnly(benchmark::State &state)
+{
+    const bool fixed = state.range(0) != 0;
+    Fixture f(16);
+    std::vector<std::pair<double, double>> ms;
+    for (int i = 0; i < 4096; i++) {
+        const double sd = 1.0 + 10.0 * ((i * 37) % 101) / 100.0;
+        const double mu = -(36.0 + 4.5 * sd) + (72.0 + 9.0 * sd) * ((i * 61) % 257) / 256.0;
+        ms.emplace_back(mu, sd);
+    }
+    cov_q16_t q[COV_K_MAX];
+    double m[COV_K_MAX];
+    size_t n = 0;
+    for (auto _ : state) {
+        for (const auto &p : ms) {
+            if (fixed) cov_look_miss_q16(f.lm.get(), p.first, p.second, q);
+            else cov_look_miss_exact(f.lm.get(), p.first, p.second, m);
+        }
+        benchmark::DoNotOptimize(q);
+        benchmark::DoNotOptimize(m);
+        n += ms.size();
+    }
+    state.SetItemsProcessed(static_cast<int64_t>(n));
+    state.SetLabel(fixed ? "q16 (fast CDF)" : "exact (erfc)");
+}
+
 // Copy bandwidth on a buffer far larger than the caches; bytes counted as
 // read + written.
 void BM_CopyBandwidth(benchmark::State &state)
@@ -108,6 +138,7 @@ void BM_CopyBandwidth(benchmark::State &state)
 BENCHMARK(BM_CopyBandwidth)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PassFixed)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PassDouble)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LookOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 class SummaryReporter : public benchmark::ConsoleReporter {
   public:
@@ -156,5 +187,13 @@ int main(int argc, char **argv)
         std::printf("%4d %16.3e %16.3e %12.2f %16.3e %9.2f%%\n", K, fx, db, db > 0 ? fx / db : 0.0,
                     bound, bound > 0 ? 100.0 * fx / bound : 0.0);
     }
+    double lq = 0, le = 0;
+    for (const auto &kv : g_rates) {
+        if (kv.first == "BM_LookOnly/1") lq = kv.second;
+        if (kv.first == "BM_LookOnly/0") le = kv.second;
+    }
+    if (lq > 0 && le > 0)
+        std::printf("look only, K=16: q16 %.3e looks/s, exact %.3e looks/s, q16/exact %.2f\n", lq,
+                    le, lq / le);
     return 0;
 }

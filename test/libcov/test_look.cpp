@@ -410,4 +410,132 @@ TEST(LookModel, OwnsItsCurveCopy)
     for (int k = 0; k < lv.k; k++) EXPECT_EQ(before[k], after[k]);
 }
 
+
+// ---- fast normal CDF of the fixed-point path (look.h: COV_LOOK_FASTCDF_EPS) ----------
+
+// GIVEN a look model's tabulated normal CDF
+// WHEN it is evaluated on a dense grid over [-9.5, 9.5] (step 2^-12, so every
+//      table piece is sampled at 32 points, offset off the nodes), at 2e5
+//      random points, and at the clamped ends (+-8.5, +-20, +-inf)
+// THEN |Phi~(z) - Phi(z)| <= COV_LOOK_FASTCDF_EPS (the proven bound, look.h)
+//      everywhere, and NaN / NULL give NaN.
+TEST(FastCdf, TableWithinProvenBound)
+{
+    Curve c = preset("cobble-10m");
+    LookModel lm = make_lookmodel(c.get(), default_levels());
+    ASSERT_TRUE(lm);
+    double worst = 0.0, worst_z = 0.0;
+    auto check = [&](double z) {
+        const double e = std::fabs(cov_lookmodel_phi_fast(lm.get(), z) - cov_normal_cdf(z));
+        if (e > worst) {
+            worst = e;
+            worst_z = z;
+        }
+        return e <= COV_LOOK_FASTCDF_EPS;
+    };
+    for (double z = -9.5 + 1.0 / 8192.0; z <= 9.5; z += 1.0 / 4096.0) ASSERT_TRUE(check(z)) << "z=" << z;
+    std::mt19937_64 rng(0xFA57CDFu);
+    std::uniform_real_distribution<double> u(-10.0, 10.0);
+    for (int i = 0; i < 200000; i++) {
+        const double z = u(rng);
+        ASSERT_TRUE(check(z)) << "z=" << z;
+    }
+    for (double z : {-(double)INFINITY, -20.0, -8.5, -8.5 + 1e-12, 0.0, 8.5 - 1e-12, 8.5, 20.0, (double)INFINITY})
+        EXPECT_TRUE(check(z)) << "z=" << z;
+    EXPECT_TRUE(std::isnan(cov_lookmodel_phi_fast(lm.get(), NAN)));
+    EXPECT_TRUE(std::isnan(cov_lookmodel_phi_fast(nullptr, 0.0)));
+    std::printf("[ MEASURE  ] fast Phi: max |Phi~ - Phi| = %.3g at z = %.4f (bound %.3g, %.0f%% of it)\n",
+                worst, worst_z, COV_LOOK_FASTCDF_EPS, 100.0 * worst / COV_LOOK_FASTCDF_EPS);
+}
+
+// GIVEN 1e5 random looks (never scaled down): 250 look models (the presets,
+//      the two CSVs and random tables, symmetric and signed, with random level
+//      sets) x 400 looks each, sigma log-uniform over three bands (tiny 1e-10
+//      .. 1e-3 m, including certain poses below COV_SIGMA_CERTAIN_M; moderate
+//      1e-3 .. 30 m; huge 30 .. 1e5 m), mu uniform past the reach or placed
+//      within a few sigma of a superlevel endpoint (where Phi is mid-range)
+// WHEN the fast q16 look (cov_look_miss_q16) is compared with the erfc-exact
+//      reference (cov_look_miss_exact)
+// THEN at every level q16 miss >= exact miss (never more coverage), q16 is
+//      non-decreasing in k, and the loss q16 miss - exact miss is at most
+//      2^-16 + 4 n eps + 1e-13 (n the largest interval count of the levels
+//      up to k; look.h) -- for n <= 2 that is < 1.53e-5 + 5e-11.
+TEST(FastCdf, Q16NeverBelowExactAndLossBounded)
+{
+    std::mt19937_64 rng(0xC0FFEE5EEDull);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    const char *const *names = cov_curve_preset_names();
+    const double eps = COV_LOOK_FASTCDF_EPS;
+    long looks = 0, levels_checked = 0, same_as_exact_q16 = 0;
+    double worst_loss = 0.0, worst_excess = -1.0; // excess = loss - the bound (must stay < 0)
+    for (int model = 0; model < 250; model++) {
+        Curve c;
+        const int pick = model % 5;
+        if (pick < 2) c = random_curve(rng);
+        else if (pick == 2) c = preset(names[rng() % 3]);
+        else c = load_csv(pick == 3 ? "symmetric_rock.csv" : "signed_pdetect.csv");
+        ASSERT_TRUE(c);
+        const int k = COV_K_MIN + (int)(rng() % (COV_K_MAX - COV_K_MIN + 1));
+        std::vector<double> must;
+        for (int j = (int)(rng() % 4); j > 0; j--) must.push_back(0.5 + 0.5 * u(rng));
+        if (u(rng) < 0.5) must.push_back(cov_curve_peak(c.get()));
+        cov_levels_t lv{};
+        ASSERT_EQ(cov_levels_default(k, must.data(), must.size(), &lv), COV_OK);
+        LookModel lm = make_lookmodel(c.get(), lv);
+        if (!lm) continue; // a random table too ragged for the model (refused, tested elsewhere)
+        // endpoints and the running maximum interval count per level
+        std::vector<double> ends;
+        std::vector<int> nmax((size_t)k, 0);
+        for (int i = 0, run = 0; i < k; i++) {
+            double lo[COV_CURVE_MAX_POINTS], hi[COV_CURVE_MAX_POINTS];
+            const size_t n = cov_curve_superlevel(c.get(), lv.w[i], lo, hi, COV_CURVE_MAX_POINTS);
+            for (size_t j = 0; j < n && j < COV_CURVE_MAX_POINTS; j++) {
+                ends.push_back(lo[j]);
+                ends.push_back(hi[j]);
+            }
+            run = std::max(run, (int)n);
+            nmax[(size_t)i] = run;
+        }
+        const double R = std::max(cov_curve_reach_m(c.get()), 1.0);
+        for (int it = 0; it < 400; it++) {
+            const double band = u(rng);
+            double sigma;
+            if (band < 1.0 / 3.0) sigma = std::exp(std::log(1e-10) + u(rng) * std::log(1e7));
+            else if (band < 2.0 / 3.0) sigma = std::exp(std::log(1e-3) + u(rng) * std::log(3e4));
+            else sigma = std::exp(std::log(30.0) + u(rng) * std::log(1e5 / 30.0));
+            double mu;
+            if (!ends.empty() && u(rng) < 0.4)
+                mu = ends[rng() % ends.size()] + gauss(rng) * 3.0 * sigma;
+            else
+                mu = (u(rng) < 0.8 ? -1.5 + 3.0 * u(rng) : -50.0 + 100.0 * u(rng)) * R;
+            double m[COV_K_MAX];
+            cov_q16_t q[COV_K_MAX];
+            ASSERT_EQ(cov_look_miss_exact(lm.get(), mu, sigma, m), COV_OK);
+            ASSERT_EQ(cov_look_miss_q16(lm.get(), mu, sigma, q), COV_OK);
+            std::ostringstream where;
+            where << "model " << model << " k=" << k << " mu=" << mu << " sigma=" << sigma;
+            ASSERT_TRUE(Q16NotAboveExact(q, m, k, where.str()));
+            for (int i = 0; i < k; i++) {
+                if (i > 0) {
+                    ASSERT_LE(q[i - 1], q[i]) << where.str() << " level " << i << ": not monotone";
+                }
+                const double loss = cov_q16_to_miss(q[i]) - m[i];
+                const double bound = 1.0 / COV_Q16_SCALE + 4.0 * nmax[(size_t)i] * eps + 1e-13;
+                ASSERT_LE(loss, bound) << where.str() << " level " << i;
+                worst_loss = std::max(worst_loss, loss);
+                worst_excess = std::max(worst_excess, loss - bound);
+                same_as_exact_q16 += q[i] == cov_q16_from_miss(m[i]);
+                levels_checked++;
+            }
+            looks++;
+        }
+    }
+    EXPECT_GE(looks, 100000L);
+    std::printf("[ MEASURE  ] fast q16 vs exact: %ld looks, %ld levels; max loss %.4g (bound 2^-16 + 4 n eps + 1e-13, "
+                "closest approach %.3g below it); %.5f%% of levels identical to q16(exact)\n",
+                looks, levels_checked, worst_loss, -worst_excess,
+                100.0 * (double)same_as_exact_q16 / (double)std::max(levels_checked, 1L));
+}
+
 } // namespace

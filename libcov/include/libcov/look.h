@@ -52,9 +52,55 @@ cov_status_t cov_look_miss_exact(const cov_lookmodel_t *lm, double mu_m, double 
                                  double *miss);
 
 /* Fixed-point miss probabilities of one look, each rounded up (conservative):
- * cov_q16_to_miss(out[k]) >= the exact value. Same contract as above. */
+ * cov_q16_to_miss(out[k]) >= the exact value. Same contract as above.
+ *
+ * It does not call erfc: Phi comes from the model's table (fast normal CDF
+ * below) with a proven error bound eps = COV_LOOK_FASTCDF_EPS, and every
+ * interval's probability is taken at its lower bound,
+ *     hit_lo = max(0, Phi~(zb) - Phi~(za) - 2 eps) <= Phi(zb) - Phi(za),
+ *     M_hi   = 1 - sum_j hit_lo  >=  M_exact,
+ * then out[k] = cov_q16_from_miss(running max of M_hi over levels <= k).
+ * Loss: to_miss(out[k]) - M_exact_k <= 2^-16 + 4 n eps + 1e-13 (n the largest
+ * interval count of the levels <= k); out[k] equals the q16 of the exact miss
+ * unless M is within that slack of a q16 step. Shortcuts, all exact in q16:
+ * sigma < COV_SIGMA_CERTAIN_M as cov_look_miss_exact (0 / ONE); a level whose
+ * superlevel hull is more than 4.5 sigma from mu has P(Y in S_k) <=
+ * Phi(-4.5) = 3.4e-6 < 2^-16, so it and every level above (nested sets) is
+ * COV_Q16_ONE; an empty superlevel set gives COV_Q16_ONE. */
 cov_status_t cov_look_miss_q16(const cov_lookmodel_t *lm, double mu_m, double sigma_m,
                                cov_q16_t *out);
+
+/* ---- fast normal CDF (tabulated; used by cov_look_miss_q16 only) -------------
+ * Table, per look model (built by cov_lookmodel_create, no globals): cubic
+ * Hermite interpolation of Phi on [-8.5, 8.5] with step h = 1/128 (2176
+ * pieces, 70 KB; node values Phi(z_i) from erfc, node slopes phi(z_i));
+ * outside, z is clamped to +-8.5.
+ *
+ * Proof of |Phi~(z) - Phi(z)| <= eps for every z:
+ *  (1) interpolation: for f in C^4 the cubic Hermite interpolant on [z0, z0+h]
+ *      satisfies f - H = f''''(xi)/4! (z - z0)^2 (z - z0 - h)^2, and
+ *      max (z - z0)^2 (z - z0 - h)^2 = (h/2)^4, so |f - H| <= h^4/384 max|f''''|.
+ *      Here f'''' = phi''' = (3z - z^3) phi(z), whose maximum modulus is at
+ *      z^2 = 3 - sqrt(6) (roots of phi'''' = (z^4 - 6z^2 + 3) phi): 0.55059.
+ *      h = 2^-7: h^4/384 * 0.5506 = 5.342e-12.
+ *  (2) clamping: for |z| > 8.5 the error is at most Phi(-8.5) = 9.5e-18.
+ *  (3) rounding: node values (glibc erfc, <= 5 ulp documented; 8 ulp allowed)
+ *      perturb H by <= 9e-16 (h00 + h01 = 1, both >= 0 on [0, 1]); Horner with
+ *      t in [0, 1], |c1| <= h/sqrt(2 pi), |c2|, |c3| < 1e-4: <= 3e-16; the
+ *      index/t split s = 128 z + 1088 (z * 128 exact, one rounding of s <=
+ *      2^-42, t = s - floor(s) exact) moves z by <= 1.8e-15, i.e. Phi by
+ *      <= 7e-16; z = (a - mu) / sigma computed as (a - mu) * (1/sigma)
+ *      (relative error <= 4 ulp, |z| <= 8.5) moves Phi by <= 1.5e-15.
+ *      Total rounding < 4e-15; the sum of the <= 64 hit_lo terms and 1 - sum
+ *      add <= 8e-15 per level. All of it, and the rounding error of the erfc
+ *      reference itself (so that the q16 path is also >= cov_look_miss_exact
+ *      as computed), is covered by an allowance of 1e-13 per evaluation.
+ *  eps = 5.342e-12 + 1e-13 < 5.5e-12 = COV_LOOK_FASTCDF_EPS. */
+#define COV_LOOK_FASTCDF_EPS 5.5e-12
+
+/* The table's Phi~(z) (for tests): |Phi~(z) - Phi(z)| <= COV_LOOK_FASTCDF_EPS.
+ * NAN if lm is NULL or z is NaN. */
+double cov_lookmodel_phi_fast(const cov_lookmodel_t *lm, double z);
 
 /* Exact P(P(Y) < w) for any w (not only a level), Y ~ N(mu, sigma^2), straight
  * from the curve. Returns NAN on a bad argument. Used by the references. */
