@@ -1,6 +1,8 @@
 // map_core.cpp - see map_core.hpp.
 #include "map_core.hpp"
 
+#include "tile_codec.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -202,10 +204,45 @@ bool MapCore::on_sonar(const sonar_t& m)
         return reject(&counters_.sonar_rejected, "SONAR curve '" + m.curve + "' unknown");
     ++counters_.sonar_accepted;
     if (m.utime > last_utime_) last_utime_ = m.utime;
-    if (!m.on || m.curve != curve_) close_leg();
-    sonar_on_ = m.on;
+    SonarState st{m.utime, m.on != 0, m.on ? m.curve : curve_};
+    auto it = std::upper_bound(sonar_hist_.begin(), sonar_hist_.end(), m.utime,
+                               [](int64_t t, const SonarState& x) { return t < x.utime; });
+    sonar_hist_.insert(it, st);
     if (m.on) curve_ = m.curve;
     return true;
+}
+
+const MapCore::SonarState* MapCore::sonar_at(int64_t utime) const
+{
+    const SonarState* best = nullptr;
+    for (const auto& s : sonar_hist_) {
+        if (s.utime > utime) break;
+        best = &s;
+    }
+    return best;
+}
+
+int8_t MapCore::mode_at(int64_t utime) const
+{
+    int8_t mode = -1;
+    for (const auto& m : mode_hist_) {
+        if (m.utime > utime) break;
+        mode = m.mode;
+    }
+    return mode;
+}
+
+void MapCore::prune_history(int64_t utime)
+{
+    // keep the entry in force at utime and everything after it
+    auto prune = [utime](auto& v) {
+        size_t keep_from = 0;
+        for (size_t i = 0; i < v.size(); i++)
+            if (v[i].utime <= utime) keep_from = i;
+        if (keep_from > 0) v.erase(v.begin(), v.begin() + static_cast<long>(keep_from));
+    };
+    prune(sonar_hist_);
+    prune(mode_hist_);
 }
 
 bool MapCore::on_vehicle(const vehicle_t& m)
@@ -217,8 +254,9 @@ bool MapCore::on_vehicle(const vehicle_t& m)
                                                        " unknown");
     ++counters_.vehicle_accepted;
     if (m.utime > last_utime_) last_utime_ = m.utime;
-    if (m.mode != vehicle_t::MODE_ON_TRACK) close_leg();
-    vehicle_mode_ = m.mode;
+    auto it = std::upper_bound(mode_hist_.begin(), mode_hist_.end(), m.utime,
+                               [](int64_t t, const ModeState& x) { return t < x.utime; });
+    mode_hist_.insert(it, ModeState{m.utime, m.mode});
     return true;
 }
 
@@ -274,15 +312,17 @@ bool MapCore::on_nav(const nav_t& m)
     s.cov_xy_m2 = 0.5 * (m.pos_cov[1] + m.pos_cov[2]);
     s.cov_yy_m2 = m.pos_cov[3];
 
-    const bool surveying = sonar_on_ && vehicle_mode_ == vehicle_t::MODE_ON_TRACK &&
+    const SonarState* sonar = sonar_at(m.utime);
+    const bool surveying = sonar && sonar->on && mode_at(m.utime) == vehicle_t::MODE_ON_TRACK &&
                            m.window_id > last_window_;
+    const std::string& curve = sonar ? sonar->curve : cfg_.default_curve;
     double turn_rate = 0;
     if (have_prev_nav_)
         turn_rate = std::fabs(wrap_pi(s.heading_rad - prev_nav_.heading_rad)) /
                     (static_cast<double>(s.utime - prev_nav_.utime) * 1e-6);
     if (surveying) {
         Leg* open = (!legs_.empty() && legs_.back().open) ? &legs_.back() : nullptr;
-        if (open && (open->window_id != m.window_id || open->curve != curve_ ||
+        if (open && (open->window_id != m.window_id || open->curve != curve ||
                      std::fabs(wrap_pi(s.heading_rad - open->axis_heading_rad)) >
                          cfg_.straight_tol_deg * kDeg)) {
             close_leg();
@@ -293,7 +333,7 @@ bool MapCore::on_nav(const nav_t& m)
         } else if (!have_prev_nav_ || turn_rate <= cfg_.max_turn_rate_deg_s * kDeg) {
             Leg leg;
             leg.window_id = m.window_id;
-            leg.curve = curve_;
+            leg.curve = curve;
             leg.samples.push_back(s);
             leg.axis_heading_rad = s.heading_rad;
             cov_pass_axis_from_heading(s.x_m, s.y_m, s.heading_rad, &leg.axis);
@@ -305,6 +345,7 @@ bool MapCore::on_nav(const nav_t& m)
     }
     prev_nav_ = s;
     have_prev_nav_ = true;
+    prune_history(m.utime);
     if (m.utime >= next_publish_utime_) publish(m.utime);
     return true;
 }
@@ -450,9 +491,7 @@ void MapCore::publish(int64_t utime)
         t.levels.assign(gc->levels.w, gc->levels.w + K);
         t.tx = tx;
         t.ty = ty;
-        t.n_values = static_cast<int32_t>(nv);
-        t.values.resize(nv);
-        std::memcpy(t.values.data(), av, bytes);  // uint16 bit patterns in int16
+        encode_tile_values(av, nv, &t);
         out_.tiles.push_back(std::move(t));
         cov_grid_tile_set(shadow_, tx, ty, av);
     }

@@ -164,10 +164,24 @@ class MapCore {
     std::map<std::string, cov_curve_t*> curves_;
     std::map<std::string, cov_lookmodel_t*> models_;
 
-    // inputs state
-    bool sonar_on_ = false;
-    std::string curve_;
-    int8_t vehicle_mode_ = -1;
+    // inputs state. SONAR and VEHICLE changes are kept by their utime and
+    // looked up at each NAV's utime, so the result does not depend on the
+    // order in which the channels arrive (live over UDP vs replayed log).
+    struct SonarState {
+        int64_t utime;
+        bool on;
+        std::string curve;
+    };
+    struct ModeState {
+        int64_t utime;
+        int8_t mode;
+    };
+    std::vector<SonarState> sonar_hist_;
+    std::vector<ModeState> mode_hist_;
+    const SonarState* sonar_at(int64_t utime) const;
+    int8_t mode_at(int64_t utime) const;
+    void prune_history(int64_t utime);
+    std::string curve_;  ///< curve of the latest SONAR (for new legs' defaults)
     bool have_prev_nav_ = false;
     cov_pose_sample_t prev_nav_{};
     std::vector<Leg> legs_;  ///< provisional legs of windows > last folded, time order

@@ -1,6 +1,8 @@
 // mirror.cpp - see mirror.hpp.
 #include "mirror.hpp"
 
+#include "tile_codec.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -22,7 +24,7 @@ bool TileMirror::same_geometry(const coverage_tile_t& t) const
 TileMirror::Result TileMirror::apply(const coverage_tile_t& t)
 {
     if (t.k < COV_K_MIN || t.k > COV_K_MAX || static_cast<size_t>(t.k) != t.levels.size() ||
-        t.n_values != COV_TILE_CELLS * t.k || static_cast<size_t>(t.n_values) != t.values.size() ||
+        t.n_values != COV_TILE_CELLS * t.k ||
         t.batch_index < 0 || t.batch_index >= t.batch_size || t.seq < 0) {
         needs_resync_ = true;
         return Result::kInvalid;
@@ -71,8 +73,11 @@ TileMirror::Result TileMirror::apply(const coverage_tile_t& t)
         batch_next_ = t.batch_index + 1 == t.batch_size ? 0 : t.batch_index + 1;
         return Result::kInvalid;
     }
-    std::vector<cov_q16_t> v(t.values.size());
-    std::memcpy(v.data(), t.values.data(), v.size() * sizeof(cov_q16_t));
+    std::vector<cov_q16_t> v;
+    if (!decode_tile_values(t, &v, nullptr)) {
+        needs_resync_ = true;
+        return Result::kInvalid;
+    }
     if (cov_grid_tile_set(grid_, t.tx, t.ty, v.data()) != COV_OK) {
         needs_resync_ = true;
         return Result::kInvalid;

@@ -297,3 +297,22 @@ TEST(MapCore, BadInputIsRejectedCountedAndLeavesTheMapUnchanged)
     EXPECT_EQ(core->last_window_id(), 0);
     cov_grid_destroy(ref);
 }
+
+TEST(MapCore, ArrivalOrderOfSonarAndVehicleDoesNotChangeTheMap)
+{
+    // GIVEN a survey, and the same survey where every SONAR / VEHICLE message
+    // arrives before the NAV that precedes it in time (as over UDP, where the
+    // navigation output comes one hop later than the sensor events)
+    Survey sv = make_survey(17, 2);
+    std::vector<Event> swapped = sv.events;
+    for (size_t i = 1; i < swapped.size(); i++)
+        if ((swapped[i].kind == Event::kSonar || swapped[i].kind == Event::kVehicle) &&
+            swapped[i - 1].kind == Event::kNav)
+            std::swap(swapped[i], swapped[i - 1]);
+    auto a = make_core(), b = make_core();
+    for (const auto& e : sv.events) ASSERT_TRUE(feed(*a, e));
+    for (const auto& e : swapped) ASSERT_TRUE(feed(*b, e)) << b->last_error();
+    // THEN the maps are identical: the state at each NAV's utime is used
+    EXPECT_TRUE(cov_grid_equal(a->live(), b->live()));
+    EXPECT_GT(grid_mean(a->live()), 0.55);
+}

@@ -97,6 +97,29 @@ TEST(Mirror, ALostLastTileIsDetectedFromTheStatus)
     EXPECT_TRUE(mirror.needs_resync());
 }
 
+TEST(Mirror, CorruptCompressedPayloadIsRefused)
+{
+    // GIVEN a real compressed tile from covmap, with its zlib stream damaged
+    Survey sv = make_survey(24, 1);
+    auto core = make_core();
+    std::vector<cov::coverage_tile_t> tiles;
+    for (const auto& e : sv.events) {
+        feed(*core, e);
+        for (auto& t : core->take_output().tiles) tiles.push_back(t);
+    }
+    ASSERT_FALSE(tiles.empty());
+    size_t zipped = 0;
+    for (const auto& t : tiles) zipped += t.encoding == cov::coverage_tile_t::ENCODING_ZLIB_LE16;
+    EXPECT_GT(zipped, 0u);
+    cov::TileMirror mirror;
+    auto bad = tiles.front();
+    ASSERT_EQ(bad.encoding, cov::coverage_tile_t::ENCODING_ZLIB_LE16);
+    bad.data[bad.data.size() / 2] ^= 0xFF;
+    // THEN it is refused and the mirror asks for a resync
+    EXPECT_EQ(mirror.apply(bad), cov::TileMirror::Result::kInvalid);
+    EXPECT_TRUE(mirror.needs_resync());
+}
+
 TEST(Mirror, InconsistentTileIsRefused)
 {
     cov::TileMirror mirror;
@@ -105,7 +128,9 @@ TEST(Mirror, InconsistentTileIsRefused)
     t.levels.assign(3, 0.9);  // wrong length
     t.batch_size = 1;
     t.n_values = 1024 * 16;
-    t.values.resize(1024 * 16);
+    t.encoding = cov::coverage_tile_t::ENCODING_RAW_LE16;
+    t.n_bytes = 2 * 1024 * 16;
+    t.data.resize(2 * 1024 * 16);
     EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kInvalid);
     EXPECT_TRUE(mirror.needs_resync());
 }

@@ -16,6 +16,7 @@
 // Everything depends only on the config (seeded std::mt19937_64).
 #pragma once
 
+#include "tile_codec.hpp"
 #include <lcm/eventlog.h>
 
 #include <cov/coverage_tile_t.hpp>
@@ -291,9 +292,7 @@ inline int publish_tiles(LogWriter &w, const cov_grid_t *g, std::int64_t utime, 
         m.levels.assign(cfg->levels.w, cfg->levels.w + k);
         m.tx = changed[i].first;
         m.ty = changed[i].second;
-        m.n_values = COV_TILE_CELLS * k;
-        m.values.resize(static_cast<size_t>(m.n_values));
-        std::memcpy(m.values.data(), cov_grid_tile(g, m.tx, m.ty), m.values.size() * sizeof(int16_t));
+        cov::encode_tile_values(cov_grid_tile(g, m.tx, m.ty), static_cast<size_t>(COV_TILE_CELLS * k), &m);
         w.msg(channel, utime, m);
     }
     *last_gen = cov_grid_generation(g);

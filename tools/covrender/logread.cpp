@@ -1,6 +1,8 @@
 // logread.cpp — see logread.hpp.
 #include "logread.hpp"
 
+#include "tile_codec.hpp"
+
 #include <lcm/eventlog.h>
 
 #include <cov/coverage_tile_t.hpp>
@@ -77,7 +79,7 @@ private:
         cfg.height_cells = m.height_cells;
         if (m.k < COV_K_MIN || m.k > COV_K_MAX || static_cast<int>(m.levels.size()) != m.k ||
             cov_levels_make(m.k, m.levels.data(), &cfg.levels) != COV_OK ||
-            m.n_values != COV_TILE_CELLS * m.k || static_cast<int>(m.values.size()) != m.n_values) {
+            m.n_values != COV_TILE_CELLS * m.k) {
             ++d_->counters.tiles_rejected;
             return;
         }
@@ -93,9 +95,11 @@ private:
         if (have_seq_ && m.seq > last_seq_ + 1) d_->counters.tile_seq_gaps += m.seq - last_seq_ - 1;
         have_seq_ = true;
         last_seq_ = m.seq;
-        std::vector<cov_q16_t> q(m.values.size());
-        static_assert(sizeof(cov_q16_t) == sizeof(int16_t), "uint16 bit pattern in int16");
-        std::memcpy(q.data(), m.values.data(), q.size() * sizeof(cov_q16_t));
+        std::vector<cov_q16_t> q;
+        if (!cov::decode_tile_values(m, &q, nullptr)) {
+            ++d_->counters.tiles_rejected;
+            return;
+        }
         if (cov_grid_tile_set(d_->mirror.get(), m.tx, m.ty, q.data()) != COV_OK) {
             ++d_->counters.tiles_rejected;
             return;
