@@ -52,8 +52,9 @@ PlanCore::~PlanCore()
 namespace {
 
 // Mean over one period of an infinite lawnmower with spacing s followed
-// exactly (deterministic looks, continuous levels).
-double lawnmower_mean(const cov_curve_t* c, double s)
+// exactly (deterministic looks), each cell's value taken at the map level just
+// below it, as the map's conservative mean counts it.
+double lawnmower_mean(const cov_curve_t* c, double s, const cov_levels_t& lv)
 {
     const double reach = cov_curve_reach_m(c);
     const int kmax = static_cast<int>(std::ceil(reach / s)) + 1;
@@ -63,7 +64,10 @@ double lawnmower_mean(const cov_curve_t* c, double s)
         const double x = (i + 0.5) * s / n;
         double best = 0.5;
         for (int k = -kmax; k <= kmax; k++) best = std::max(best, cov_curve_eval(c, x - k * s));
-        sum += best;
+        double q = 0.5;
+        for (int k = 0; k < lv.k; k++)
+            if (lv.w[k] <= best) q = lv.w[k];
+        sum += q;
     }
     return sum / n;
 }
@@ -95,9 +99,12 @@ std::unique_ptr<PlanCore> PlanCore::create(const PlanConfig& cfg, std::string* e
     cov_workspace_bounds(p->ws_, &p->xmin_, &p->ymin_, &p->xmax_, &p->ymax_);
     // lawnmower spacing: the largest spacing whose exact following reaches w_avg
     const double reach = cov_curve_reach_m(p->curve_);
+    const double must[] = {cfg.objective.w_thresh, cfg.objective.w_avg, cov_curve_peak(p->curve_)};
+    cov_levels_t lv;
+    cov_levels_default(COV_K_DEFAULT, must, 3, &lv);
     p->lawn_spacing_m_ = 0;
     for (double s = 2.0 * reach; s >= 0.5; s -= 0.1)
-        if (lawnmower_mean(p->curve_, s) >= cfg.objective.w_avg) {
+        if (lawnmower_mean(p->curve_, s, lv) >= cfg.objective.w_avg + 0.006) {  // margin: workspace edges
             p->lawn_spacing_m_ = s;
             break;
         }
@@ -148,19 +155,78 @@ bool PlanCore::prepare(const cov_grid_t* map)
     return true;
 }
 
+double PlanCore::drift_offset_m(bool north, int b) const
+{
+    const Drift& d = drift_[north ? 0 : 1];
+    return d.n > 0 ? d.mean[static_cast<size_t>(b)] : 0.0;
+}
+
+double PlanCore::drift_sigma_m(bool north, int b) const
+{
+    const Drift& d = drift_[north ? 0 : 1];
+    const double L = (ymax_ - ymin_) + 2 * cfg_.run_in_m;
+    const double model = sigma_at((b + 0.5) * L / bands_);
+    if (d.n < 2) return model;  // one observation says nothing of the variability
+    // observed track-to-track variability, never below the start uncertainty
+    return std::max(cfg_.sigma0_m, std::sqrt(d.var[static_cast<size_t>(b)] + cfg_.sigma0_m * cfg_.sigma0_m));
+}
+
+void PlanCore::observe_trajectory(const std::vector<cov_pose_sample_t>& smoothed)
+{
+    if (!have_last_ || smoothed.empty()) return;
+    const double L = (ymax_ - ymin_) + 2 * cfg_.run_in_m;
+    const double ys = ymin_ - cfg_.run_in_m, ye = ymax_ + cfg_.run_in_m;
+    std::vector<double> sum(static_cast<size_t>(bands_), 0.0), cnt(static_cast<size_t>(bands_), 0.0);
+    for (const auto& p : smoothed) {
+        if (p.y_m < ys || p.y_m >= ye) continue;
+        const double s = last_north_ ? p.y_m - ys : ye - p.y_m;
+        const int b = std::min(bands_ - 1, std::max(0, static_cast<int>(s / L * bands_)));
+        const double e = p.x_m - last_offset_;
+        if (std::fabs(e) > 3.0 * cov_curve_reach_m(curve_)) continue;  // not on this track
+        sum[static_cast<size_t>(b)] += e;
+        cnt[static_cast<size_t>(b)] += 1;
+    }
+    Drift& d = drift_[last_north_ ? 0 : 1];
+    if (d.mean.empty()) {
+        d.mean.assign(static_cast<size_t>(bands_), 0.0);
+        d.var.assign(static_cast<size_t>(bands_), 0.0);
+    }
+    bool any = false;
+    for (int b = 0; b < bands_; b++) {
+        const size_t i = static_cast<size_t>(b);
+        if (cnt[i] <= 0) continue;
+        any = true;
+        const double e = sum[i] / cnt[i];
+        if (d.n == 0) {
+            d.mean[i] = e;
+        } else {  // running mean and mean squared deviation from the prediction
+            const double dev = e - d.mean[i];
+            d.var[i] = (d.var[i] * (d.n - 1) + dev * dev) / d.n;
+            d.mean[i] += dev / (d.n + 1);
+        }
+    }
+    if (any) d.n++;
+    looks_valid_ = false;
+}
+
 void PlanCore::build_looks(bool north)
 {
     if (looks_valid_ && looks_north_ == north) return;
     const int K = levels_.k;
-    const double L = (ymax_ - ymin_) + 2 * cfg_.run_in_m;
-    const double smax = sigma_at(L);
-    R_ = static_cast<int>(std::ceil((cov_curve_reach_m(curve_) + 3.0 * smax) / geom_.cell_m));
+    double smax = 0, emax = 0;
+    for (int b = 0; b < bands_; b++) {
+        smax = std::max(smax, drift_sigma_m(north, b));
+        const double e = drift_offset_m(north, b);
+        shift_[north ? 0 : 1][b] = static_cast<int>(std::lround(e / geom_.cell_m));
+        emax = std::max(emax, std::fabs(e));
+    }
+    R_ = static_cast<int>(std::ceil((cov_curve_reach_m(curve_) + 3.0 * smax + emax) / geom_.cell_m));
     const int W = 2 * R_ + 1;
     look_q_.assign(static_cast<size_t>(bands_) * W * K, COV_Q16_ONE);
     look_d_.assign(static_cast<size_t>(bands_) * W * K, 1.0);
     look_nonzero_.assign(static_cast<size_t>(bands_) * W, 0);
     for (int b = 0; b < bands_; b++) {
-        const double sigma = sigma_at((b + 0.5) * L / bands_);
+        const double sigma = drift_sigma_m(north, b);
         for (int o = -R_; o <= R_; o++) {
             // heading north: starboard is east, mu = x_cell - d; south: mu = d - x_cell
             const double mu = (north ? 1.0 : -1.0) * o * geom_.cell_m;
@@ -182,6 +248,18 @@ bool PlanCore::evaluate(const cov_grid_t* map, double d_m, bool north, double* b
                         double* area_mean, double* area_cells)
 {
     if (!prepare(map)) return false;
+    const double cell = geom_.cell_m;
+    const int jd = static_cast<int>(std::floor((d_m - geom_.origin_x_m) / cell));
+    const double x_behind = geom_.origin_x_m + (jd + 0.5) * cell - behind_m_;
+    const double x_from = have_frontier_ ? frontier_ - behind_m_ : -INFINITY;
+    return evaluate_strip(map, d_m, north, x_from, x_behind, benefit, area_mean, area_cells);
+}
+
+bool PlanCore::evaluate_strip(const cov_grid_t* map, double d_m, bool north, double x_from,
+                              double x_behind, double* benefit, double* area_mean,
+                              double* area_cells)
+{
+    if (!prepare(map)) return false;
     build_looks(north);
     const int K = levels_.k;
     const double cell = geom_.cell_m;
@@ -189,12 +267,17 @@ bool PlanCore::evaluate(const cov_grid_t* map, double d_m, bool north, double* b
     if (jd < -R_ || jd >= geom_.width_cells + R_) return false;
     const double L = (ymax_ - ymin_) + 2 * cfg_.run_in_m;
     const double ys = ymin_ - cfg_.run_in_m, ye = ymax_ + cfg_.run_in_m;
-    const double x_behind = geom_.origin_x_m + (jd + 0.5) * cell - behind_m_;
     const int W = 2 * R_ + 1;
-    const int step = cfg_.eval_row_step, eer_step = 2 * cfg_.eval_row_step;
+    const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
     double area_sum = 0, area_n = 0, B = 0;
     cov_q16_t fused[COV_K_MAX];
-    for (int32_t iy = 0; iy < geom_.height_cells; iy++) {
+    // only the columns of the strip A(d) and of the swath, only the rows of the workspace
+    auto col_of = [&](double x) { return static_cast<int>(std::floor((x - geom_.origin_x_m) / cell)); };
+    const int c0 = std::max(0, std::min(jd - R_, std::isfinite(x_from) ? col_of(x_from) : col_of(xmin_)) - 1);
+    const int c1 = std::min(geom_.width_cells - 1, std::max(jd + R_, col_of(x_behind)) + 1);
+    const int r0 = std::max(0, static_cast<int>(std::floor((ymin_ - geom_.origin_y_m) / cell)) - 1);
+    const int r1 = std::min(geom_.height_cells - 1, static_cast<int>(std::ceil((ymax_ - geom_.origin_y_m) / cell)) + 1);
+    for (int32_t iy = r0; iy <= r1; iy++) {
         const double y = geom_.origin_y_m + (iy + 0.5) * cell;
         const bool on_leg = y >= ys && y < ye;
         const double s = north ? y - ys : ye - y;
@@ -202,10 +285,10 @@ bool PlanCore::evaluate(const cov_grid_t* map, double d_m, bool north, double* b
         band = std::min(std::max(band, 0), bands_ - 1);
         const bool predict_row = on_leg && iy % step == 0;
         const bool eer_row = on_leg && iy % eer_step == 0;
-        for (int32_t ix = 0; ix < geom_.width_cells; ix++) {
+        for (int32_t ix = c0; ix <= c1; ix++) {
             const double x = geom_.origin_x_m + (ix + 0.5) * cell;
-            const bool in_a = x <= x_behind;
-            const int o = ix - jd;
+            const bool in_a = x <= x_behind && x > x_from;
+            const int o = ix - jd - shift_[north ? 0 : 1][band];
             const bool affected = on_leg && o >= -R_ && o <= R_;
             if (!in_a && !(affected && eer_row)) continue;
             if (!cov_region_contains_cell(region_, ix, iy)) continue;
@@ -245,19 +328,20 @@ void PlanCore::fill_track(PlanDecision* d, double offset, double vx, double vy)
     tracks_++;
     last_offset_ = offset;
     have_last_ = true;
+    last_north_ = north;
 }
 
-PlanDecision PlanCore::baseline(const cov_grid_t* map, double vx, double vy, double spacing)
+PlanDecision PlanCore::baseline(PlanDecision d, double vx, double vy, double spacing)
 {
-    (void)map;
-    PlanDecision d;
-    const int n = std::max(1, static_cast<int>(std::ceil((xmax_ - xmin_) / spacing - 1e-9)));
+    // legs on both edges and every `spacing` between: each edge strip is then
+    // covered by the plateau of the second leg, as inside an endless lawnmower
+    const int n = std::max(1, static_cast<int>(std::ceil((xmax_ - xmin_) / spacing - 1e-9))) + 1;
     if (tracks_ >= n) {
         d.done = true;
         d.reason = "all " + std::to_string(n) + " planned legs flown";
         return d;
     }
-    const double offset = xmin_ + 0.5 * spacing + tracks_ * spacing;
+    const double offset = std::min(xmin_ + tracks_ * spacing, xmax_);
     fill_track(&d, offset, vx, vy);
     char buf[96];
     std::snprintf(buf, sizeof buf, "%s leg %d/%d spacing %.1f m", planner_name(cfg_.planner),
@@ -279,8 +363,8 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
     d.objective_met = cfg_.stop_rule == StopRule::kExpectation
                           ? d.criteria.met17 != 0
                           : d.confident_mean > cfg_.objective.w_avg;
-    if (cfg_.planner == PlannerKind::kLawnmower) return baseline(map, vx, vy, lawn_spacing_m_);
-    if (cfg_.planner == PlannerKind::kOverlap) return baseline(map, vx, vy, overlap_spacing_m());
+    if (cfg_.planner == PlannerKind::kLawnmower) return baseline(d, vx, vy, lawn_spacing_m_);
+    if (cfg_.planner == PlannerKind::kOverlap) return baseline(d, vx, vy, overlap_spacing_m());
     if (d.objective_met) {
         d.done = true;
         d.reason = std::string("objective met (") + stop_rule_name(cfg_.stop_rule) + ")";
@@ -300,10 +384,14 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
         double d, B, area;
         bool feasible;
     };
+    double gap_lo = 0, gap_hi = 0;
+    bool gap_mode = false;
     auto eval = [&](double off) {
         Cand c{off, 0, 0, false};
         double n = 0;
-        if (evaluate(map, off, north, &c.B, &c.area, &n)) c.feasible = c.area >= w_avg;
+        const bool ok = gap_mode ? evaluate_strip(map, off, north, gap_lo, gap_hi, &c.B, &c.area, &n)
+                                 : evaluate(map, off, north, &c.B, &c.area, &n);
+        if (ok) c.feasible = c.area >= w_avg;
         d.candidates++;
         return c;
     };
@@ -315,7 +403,7 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
     std::string mode;
     double lo = 0, hi = 0;
     bool need_feasible = true;
-    if (have_last_ && !sweep_done_) {
+    if (have_frontier_ && !sweep_done_) {
         const int nx = geom_.width_cells;
         std::vector<double> sum(static_cast<size_t>(nx), 0.0), cnt(static_cast<size_t>(nx), 0.0);
         for (int32_t iy = 0; iy < geom_.height_cells; iy += 2)
@@ -325,7 +413,7 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
                 sum[static_cast<size_t>(ix)] += c ? cov_hist_mean(&levels_, c) : 0.5;
                 cnt[static_cast<size_t>(ix)] += 1;
             }
-        const double x_front = last_offset_ - behind_m_;
+        const double x_front = frontier_ - behind_m_;
         int best_len = 0, best_start = -1, run = 0;
         for (int32_t ix = 0; ix < nx; ix++) {
             const double x = geom_.origin_x_m + (ix + 0.5) * cell;
@@ -341,15 +429,18 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
         if (best_len * cell >= cfg_.gap_min_width_m) {
             const double gc = geom_.origin_x_m + (best_start + 0.5 * best_len) * cell;
             mode = "gap revisit";
-            lo = gc - 0.5 * reach;
-            hi = gc + 0.5 * reach;
+            gap_mode = true;
+            gap_lo = geom_.origin_x_m + best_start * cell;
+            gap_hi = gap_lo + best_len * cell;
+            lo = gc - reach;
+            hi = gc + reach;
             need_feasible = false;
         }
     }
     if (mode.empty() && !sweep_done_) {
         mode = "sweep";
-        lo = have_last_ ? last_offset_ + cfg_.candidate_step_m : xmin_ - 0.5 * reach;
-        hi = (have_last_ ? last_offset_ : xmin_) + 2.0 * reach;
+        lo = have_frontier_ ? frontier_ + cfg_.candidate_step_m : xmin_ - 0.5 * reach;
+        hi = (have_frontier_ ? frontier_ : xmin_) + 2.0 * reach;
     }
     std::vector<Cand> cands;
     if (!mode.empty()) {
@@ -364,13 +455,29 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
         }
         return best;
     };
-    const Cand* best = mode.empty() ? nullptr : pick(cands, need_feasible);
-    if (mode == "sweep" && (!best || best->B <= 1e-9 || best->d > xmax_ + reach)) {
+    const Cand* best = nullptr;
+    if (gap_mode) {  // the track that best fills the gap (predicted mean over it)
+        for (const auto& c : cands)
+            if (c.B > 1e-9 && (!best || c.area > best->area + 1e-9 ||
+                               (std::fabs(c.area - best->area) <= 1e-9 && c.B > best->B)))
+                best = &c;
+    } else if (!mode.empty()) {
+        best = pick(cands, need_feasible);
+    }
+    if (mode == "sweep" && !best) {
+        // no candidate meets (33): advance as little as needed, to the candidate
+        // whose strip comes closest to the objective
+        for (const auto& c : cands)
+            if (c.B > 1e-9 && (!best || c.area > best->area + 1e-12)) best = &c;
+        if (best) mode = "sweep (33 relaxed)";
+    }
+    if (mode.rfind("sweep", 0) == 0 && (!best || best->B <= 1e-9)) {
         sweep_done_ = true;
         best = nullptr;
     }
     if (!best) {
         mode = "cleanup";
+        gap_mode = false;
         cands.clear();
         for (double off = xmin_; off <= xmax_ + 1e-9; off += 2.0 * cfg_.candidate_step_m)
             cands.push_back(eval(snap(off)));
@@ -387,14 +494,31 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
     for (double off = chosen.d - cfg_.candidate_step_m; off <= chosen.d + cfg_.candidate_step_m + 1e-9;
          off += std::max(cell, cfg_.candidate_step_m / 4))
         fine.push_back(eval(snap(off)));
-    if (const Cand* f = pick(fine, need_feasible && mode == "sweep"))
-        if (f->B > chosen.B && (mode != "sweep" || f->d > last_offset_ || !have_last_)) chosen = *f;
+    if (mode == "sweep") {
+        if (const Cand* f = pick(fine, true))
+            if (f->B > chosen.B && (!have_frontier_ || f->d > frontier_)) chosen = *f;
+    } else if (mode == "cleanup") {
+        if (const Cand* f = pick(fine, false))
+            if (f->B > chosen.B) chosen = *f;
+    } else if (mode == "gap revisit") {
+        for (const auto& f : fine)
+            if (f.B > 1e-9 && f.area > chosen.area + 1e-9) chosen = f;
+    }
     fill_track(&d, chosen.d, vx, vy);
+    if (mode.rfind("sweep", 0) == 0) {
+        frontier_ = chosen.d;
+        have_frontier_ = true;
+        if (frontier_ - behind_m_ >= xmax_) sweep_done_ = true;  // the strips reached the east edge
+    }
     d.benefit_bits = chosen.B;
     d.predicted_area_mean = chosen.area;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%s: max EER d=%.1f m, B=%.0f bits, area-behind mean %.4f",
-                  mode.c_str(), chosen.d, chosen.B, chosen.area);
+    char buf[200];
+    if (mode == "gap revisit")
+        std::snprintf(buf, sizeof buf, "gap revisit: x %.1f..%.1f m, d=%.1f m, predicted gap mean %.4f, B=%.0f bits",
+                      gap_lo, gap_hi, chosen.d, chosen.area, chosen.B);
+    else
+        std::snprintf(buf, sizeof buf, "%s: max EER d=%.1f m, B=%.0f bits, area-behind mean %.4f",
+                      mode.c_str(), chosen.d, chosen.B, chosen.area);
     d.reason = buf;
     return d;
 }

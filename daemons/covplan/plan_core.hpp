@@ -16,12 +16,21 @@
 // estimate, so this is where the vehicle may really go), and evaluate
 //   B(d)  = expected entropy reduction summed over the cells the pass looks
 //           at (eq. 30, 32),
-//   A(d)  = workspace cells west of d - behind_m (the area behind the track;
-//           behind_m spans the new track's own nadir gap and ramp, which the
-//           next track covers),
+//   A(d)  = the strip of workspace cells between the previous track and the
+//           new one: x in (d_prev - behind_m, d - behind_m] (all cells west of
+//           d - behind_m for the first track); behind_m spans a track's own
+//           nadir gap and ramp, which the next track covers (Fig. 8),
 //   (33)    predicted mean confidence over A(d) >= w_avg.
 // The next track is the feasible d ahead of the last one with the largest
-// B(d). A gap that smoothing revealed behind the frontier (a band of columns
+// B(d).
+//
+// Drift feed-forward (an addition to the paper): after each track the
+// smoothed trajectory tells where the vehicle really went relative to the
+// commanded line. A compass bias makes that offset repeat, track after
+// track, for the same direction of travel, so the planner predicts the next
+// pass at d + e(s) (e the mean observed offset profile for that direction)
+// with the observed track-to-track variability as its uncertainty, instead of
+// the blind dead-reckoning growth. A gap that smoothing revealed behind the frontier (a band of columns
 // below w_avg - gap_margin at least gap_min_width_m wide) is revisited first
 // (reason "gap revisit"); when the sweep has passed the east edge and the
 // objective is not met, the d with the largest B(d) anywhere is taken
@@ -60,10 +69,10 @@ struct PlanConfig {
     std::string curve = "cobble-10m";  ///< seabed curve assumed for planning
     double run_in_m = 20.0;            ///< leg extension beyond the box at each end
     double sigma0_m = 2.0;             ///< predicted cross-track std at the start of a leg
-    double sigma_growth = 0.05;        ///< its growth per metre along the leg (m/m)
+    double sigma_growth = 0.005;       ///< its growth per metre along the leg (m/m)
     double candidate_step_m = 2.0;     ///< coarse candidate spacing
     double gap_margin = 0.02;          ///< a column below w_avg - this is a gap
-    double gap_min_width_m = 3.0;      ///< narrower gaps are left to the cleanup
+    double gap_min_width_m = 5.0;      ///< narrower gaps are left to the cleanup
     int max_tracks = 40;               ///< hard stop
     double overlap_drift_m = 6.0;      ///< overlap baseline: worst expected drift per side
     int eval_row_step = 4;             ///< rows skipped when predicting (speed)
@@ -100,8 +109,16 @@ class PlanCore {
     bool evaluate(const cov_grid_t* map, double d_m, bool heading_north, double* benefit_bits,
                   double* area_mean, double* area_cells);
 
-    /// The predicted cross-track std at distance s along a leg.
+    /// The predicted cross-track std at distance s along a leg (no drift
+    /// observations yet: the dead-reckoning model).
     double sigma_at(double s_m) const;
+    /// Feed the smoothed trajectory of the track just flown (samples of its
+    /// window, local frame). Updates the drift model of that direction.
+    void observe_trajectory(const std::vector<cov_pose_sample_t>& smoothed);
+    /// Predicted mean offset and std of the actual path from the commanded
+    /// line, for a direction, at along-track band b (0..bands-1).
+    double drift_offset_m(bool north, int band) const;
+    double drift_sigma_m(bool north, int band) const;
     /// Leg spacing of the lawnmower baseline: the largest spacing at which a
     /// lawnmower followed exactly reaches w_avg (desired coverage).
     double lawnmower_spacing_m() const { return lawn_spacing_m_; }
@@ -115,8 +132,10 @@ class PlanCore {
   private:
     explicit PlanCore(const PlanConfig& cfg);
     bool prepare(const cov_grid_t* map);
+    bool evaluate_strip(const cov_grid_t* map, double d_m, bool heading_north, double x_from,
+                        double x_to, double* benefit_bits, double* area_mean, double* area_cells);
     void build_looks(bool heading_north);
-    PlanDecision baseline(const cov_grid_t* map, double vx, double vy, double spacing);
+    PlanDecision baseline(PlanDecision d, double vx, double vy, double spacing);
     void fill_track(PlanDecision* d, double offset, double vx, double vy);
 
     PlanConfig cfg_;
@@ -130,12 +149,21 @@ class PlanCore {
     double xmin_ = 0, xmax_ = 0, ymin_ = 0, ymax_ = 0;
     double lawn_spacing_m_ = 0, behind_m_ = 0;
     int tracks_ = 0;
-    double last_offset_ = 0;
+    double last_offset_ = 0;     ///< offset of the last track (any mode)
+    double frontier_ = 0;        ///< offset of the last sweep track
     bool have_last_ = false;
+    bool have_frontier_ = false;
+    bool last_north_ = true;
+    // drift model per direction (0 north, 1 south) and band
+    struct Drift {
+        int n = 0;
+        std::vector<double> mean, var;
+    } drift_[2];
     bool sweep_done_ = false;
 
     // look table for the current direction: [band][offset + R] -> K values
     int bands_ = 8, R_ = 0;
+    int shift_[2][16] = {};  ///< per band: drift offset in cells
     bool looks_north_ = true;
     bool looks_valid_ = false;
     std::vector<cov_q16_t> look_q_;

@@ -1,0 +1,310 @@
+// plan_shell.cpp - see plan_shell.hpp.
+#include "plan_shell.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "cov/common/daemon.hpp"
+#include "cov/common/lcm_convert.hpp"
+#include "cov/coverage_status_t.hpp"
+#include "cov/coverage_tile_t.hpp"
+#include "cov/nav_t.hpp"
+#include "cov/nav_trajectory_t.hpp"
+#include "cov/vehicle_t.hpp"
+
+namespace cov {
+namespace {
+RateLimitedLog g_log;
+}
+
+PlanShell::PlanShell(lcm::LCM* lcm, std::unique_ptr<PlanCore> core, PlanChannels ch,
+                     PlanShellOptions opt)
+    : lcm_(lcm), core_(std::move(core)), ch_(std::move(ch)), opt_(opt)
+{
+    mission_.utime = 0;
+    mission_.planner = planner_name(core_->config().planner);
+    mission_.stop_rule = stop_rule_name(core_->config().stop_rule);
+    mission_.state = mission_t::STATE_WAITING;
+    mission_.tracks_done = 0;
+    mission_.track_id = -1;
+    mission_.offset_m = mission_.benefit_bits = mission_.predicted_area_mean = 0;
+    mission_.mean_confidence = mission_.frac16 = mission_.confident_mean = 0;
+    mission_.confidence = core_->config().confidence;
+    mission_.met16 = mission_.met17 = mission_.done = false;
+    mission_.decision_ms = 0;
+    mission_.reason = "waiting for the map";
+    track_ = track_t();
+    subs_.push_back(lcm_->subscribe(ch_.tile, &PlanShell::on_tile, this));
+    subs_.push_back(lcm_->subscribe(ch_.status, &PlanShell::on_status, this));
+    subs_.push_back(lcm_->subscribe(ch_.nav, &PlanShell::on_nav, this));
+    subs_.push_back(lcm_->subscribe(ch_.vehicle, &PlanShell::on_vehicle, this));
+    subs_.push_back(lcm_->subscribe(ch_.trajectory, &PlanShell::on_trajectory, this));
+}
+
+PlanShell::~PlanShell()
+{
+    for (auto* s : subs_) lcm_->unsubscribe(s);
+}
+
+void PlanShell::bad_message(const std::string& ch, const char* type)
+{
+    counters_.decode_failures++;
+    g_log.log("%s: message does not decode as %s (wrong type or corrupt): dropped", ch.c_str(),
+              type);
+}
+
+void PlanShell::reject(const std::string& ch, const char* why)
+{
+    counters_.rejected++;
+    g_log.log("%s rejected: %s", ch.c_str(), why);
+}
+
+// ---- map -------------------------------------------------------------------
+
+void PlanShell::request_resync()
+{
+    if (resync_outstanding_) return;  // tick() repeats it while unanswered
+    mission_t m = mission_;
+    m.utime = std::max({status_utime_, nav_utime_, vehicle_utime_});
+    m.state = mission_t::STATE_WAITING;
+    m.reason = "resync";
+    lcm_->publish(ch_.resync, &m);
+    counters_.resync_requests++;
+    resync_outstanding_ = true;
+    resync_sent_us_ = -1;  // the next tick() stamps it
+}
+
+void PlanShell::on_tile(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    coverage_tile_t t;
+    if (!decode_lcm(rb->data, rb->data_size, &t)) {
+        bad_message(ch, "cov.coverage_tile_t");
+        status_ok_ = false;
+        request_resync();  // a tile may be lost in it
+        return;
+    }
+    const bool was_out = mirror_.needs_resync();
+    const TileMirror::Result r = mirror_.apply(t);
+    counters_.tiles++;
+    status_ok_ = false;  // the map changed: wait for the status of this publication
+    if (r == TileMirror::Result::kGap) counters_.tile_gaps++;
+    if (r == TileMirror::Result::kInvalid) counters_.tiles_invalid++;
+    if (r != TileMirror::Result::kApplied) {
+        if (r == TileMirror::Result::kGap)
+            g_log.log("%s: tiles lost before seq %lld: requesting a resync", ch.c_str(),
+                      static_cast<long long>(t.seq));
+        else
+            g_log.log("%s: inconsistent tile dropped: requesting a resync", ch.c_str());
+        request_resync();
+    } else if (was_out && !mirror_.needs_resync() && resync_outstanding_) {
+        counters_.resyncs_completed++;  // the full batch we asked for
+        resync_outstanding_ = false;
+    }
+}
+
+void PlanShell::on_status(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    coverage_status_t s;
+    if (!decode_lcm(rb->data, rb->data_size, &s)) return bad_message(ch, "cov.coverage_status_t");
+    counters_.statuses++;
+    status_utime_ = std::max(status_utime_, s.utime);
+    status_window_ = s.last_window_id;
+    const bool agrees = mirror_.check_status(s.tile_seq_next);
+    if (!agrees) counters_.status_mismatches++;
+    status_ok_ = agrees && !mirror_.needs_resync() && mirror_.grid();
+    if (!status_ok_) {
+        if (!agrees && mirror_.next_seq() >= 0)
+            g_log.log("%s: tile_seq_next %lld but the mirror expects %lld: requesting a resync",
+                      ch.c_str(), static_cast<long long>(s.tile_seq_next),
+                      static_cast<long long>(mirror_.next_seq()));
+        request_resync();
+        return;
+    }
+    try_decide();
+}
+
+// ---- vehicle ---------------------------------------------------------------
+
+void PlanShell::on_nav(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    nav_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) return bad_message(ch, "cov.nav_t");
+    if (!std::isfinite(m.x_m) || !std::isfinite(m.y_m)) return reject(ch, "non-finite position");
+    if (m.utime < nav_utime_) return reject(ch, "time went backwards");
+    counters_.nav++;
+    nav_utime_ = m.utime;
+    if (m.status == nav_t::STATUS_UNINITIALISED) return;
+    nav_x_ = m.x_m;
+    nav_y_ = m.y_m;
+    have_nav_ = true;
+    if (initial_pending_) try_decide();
+}
+
+void PlanShell::on_vehicle(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    vehicle_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) return bad_message(ch, "cov.vehicle_t");
+    if (m.utime < vehicle_utime_) return reject(ch, "time went backwards");
+    counters_.vehicle++;
+    vehicle_utime_ = m.utime;
+    vehicle_track_ = m.track_id;
+    if (done_) return;
+    if (m.event == vehicle_t::EVENT_TRACK_FINISHED && have_track_ &&
+        m.track_id == track_.track_id) {
+        after_track_ = true;
+        armed_ = false;
+        finished_utime_ = m.utime;
+        mission_.state = mission_t::STATE_WAITING;
+        return;
+    }
+    if (after_track_ && m.utime - finished_utime_ > opt_.no_window_timeout_us) {
+        // every fix refused: decide on the map as it is, like covmission
+        after_track_ = false;
+        armed_ = true;
+        armed_window_ = -1;
+        armed_utime_ = m.utime;
+        g_log.log("no smoothed window %.0f s after track %lld: deciding on the map as it is",
+                  opt_.no_window_timeout_us * 1e-6, static_cast<long long>(track_.track_id));
+        try_decide();
+    }
+}
+
+void PlanShell::on_trajectory(const lcm::ReceiveBuffer* rb, const std::string& ch)
+{
+    nav_trajectory_t m;
+    if (!decode_lcm(rb->data, rb->data_size, &m)) return bad_message(ch, "cov.nav_trajectory_t");
+    if (m.window_end_utime < m.window_start_utime || m.window_id < 0)
+        return reject(ch, "window ends before it starts or has a negative id");
+    if (m.utime < traj_utime_) return reject(ch, "time went backwards");
+    counters_.trajectories++;
+    traj_utime_ = m.utime;
+    last_traj_.clear();
+    for (const auto& p : m.samples)
+        last_traj_.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
+                              0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
+    if (after_track_ && !done_ && finished_utime_ > 0 && m.window_end_utime >= finished_utime_) {
+        after_track_ = false;
+        armed_ = true;
+        armed_window_ = m.window_id;
+        armed_utime_ = m.utime;
+        armed_traj_ = last_traj_;
+        try_decide();  // covmap may already have folded it
+    }
+}
+
+// ---- decisions -------------------------------------------------------------
+
+void PlanShell::try_decide()
+{
+    if (done_ || !status_ok_ || !mirror_.grid() || mirror_.needs_resync()) return;
+    if (initial_pending_) {
+        if (!have_nav_ && !initial_wait_over_) return;
+        initial_pending_ = false;
+        decide(std::max(status_utime_, nav_utime_));
+        return;
+    }
+    if (!armed_) return;
+    if (armed_window_ >= 0 && status_window_ < armed_window_) return;  // not folded yet
+    armed_ = false;
+    decide(armed_utime_);
+}
+
+void PlanShell::decide(int64_t utime)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    // as covmission: the drift model learns from the window of the track just flown
+    if (finished_utime_ > 0)
+        core_->observe_trajectory(armed_window_ >= 0 ? armed_traj_ : last_traj_);
+    PlanDecision d = core_->decide(mirror_.grid(), nav_x_, nav_y_);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    counters_.decisions++;
+    mission_t& mm = mission_;
+    mm.utime = utime;
+    mm.tracks_done = static_cast<int32_t>(next_track_id_ + (d.done ? 0 : 1));
+    mm.track_id = d.done ? -1 : next_track_id_;
+    mm.offset_m = d.offset_m;
+    mm.benefit_bits = d.benefit_bits;
+    mm.predicted_area_mean = d.predicted_area_mean;
+    mm.mean_confidence = d.criteria.mean;
+    mm.frac16 = d.criteria.frac16;
+    mm.confident_mean = d.confident_mean;
+    mm.confidence = core_->config().confidence;
+    mm.met16 = d.criteria.met16;
+    mm.met17 = d.criteria.met17;
+    mm.done = d.done;
+    mm.decision_ms = ms;
+    mm.reason = d.reason;
+    mm.state = d.done ? mission_t::STATE_DONE : mission_t::STATE_TRACKING;
+    lcm_->publish(ch_.mission, &mm);
+    track_t t;
+    t.utime = utime;
+    t.speed_mps = opt_.speed_mps;
+    t.reason = d.reason;
+    if (d.done) {
+        done_ = true;
+        have_track_ = false;
+        t.track_id = -1;  // cancel anything pending
+        t.start_x_m = t.start_y_m = t.end_x_m = t.end_y_m = 0.0;
+    } else {
+        t.track_id = next_track_id_++;
+        t.start_x_m = d.start_x_m;
+        t.start_y_m = d.start_y_m;
+        t.end_x_m = d.end_x_m;
+        t.end_y_m = d.end_y_m;
+        have_track_ = true;
+        track_ = t;
+    }
+    lcm_->publish(ch_.track, &t);
+    if (opt_.log_decisions)
+        std::fprintf(stderr,
+                     "covplan: %s track %lld d=%.1f m mean=%.4f confident=%.4f (%.1f ms): %s\n",
+                     d.done ? "done after" : "->",
+                     static_cast<long long>(d.done ? next_track_id_ : t.track_id), d.offset_m,
+                     d.criteria.mean, d.confident_mean, ms, d.reason.c_str());
+    decisions_.push_back(std::move(d));
+}
+
+void PlanShell::tick(int64_t now_us)
+{
+    if (first_tick_us_ < 0) first_tick_us_ = now_us;
+    if (initial_pending_ && !initial_wait_over_ &&
+        now_us - first_tick_us_ >= opt_.initial_nav_wait_us) {
+        initial_wait_over_ = true;
+        if (!have_nav_)
+            g_log.log("no NAV position %.0f s after start: the first track assumes the vehicle "
+                      "at (0, 0)",
+                      opt_.initial_nav_wait_us * 1e-6);
+        try_decide();
+    }
+    if (resync_outstanding_) {
+        if (!mirror_.needs_resync()) {
+            resync_outstanding_ = false;
+        } else if (resync_sent_us_ < 0) {
+            resync_sent_us_ = now_us;
+        } else if (now_us - resync_sent_us_ >= opt_.resync_retry_us) {
+            resync_outstanding_ = false;
+            request_resync();
+            resync_sent_us_ = now_us;
+        }
+    }
+    if (last_heartbeat_us_ >= 0 && now_us - last_heartbeat_us_ < opt_.heartbeat_us) return;
+    last_heartbeat_us_ = now_us;
+    // re-send the current track until the vehicle shows it started (UDP may lose it)
+    if (have_track_ && !done_ && vehicle_track_ < track_.track_id) {
+        lcm_->publish(ch_.track, &track_);
+        counters_.track_resends++;
+    }
+    mission_t hb = mission_;
+    hb.utime = std::max({mission_.utime, status_utime_, nav_utime_, vehicle_utime_});
+    if (hb.utime <= 0) return;  // no message time yet: a heartbeat would carry no time
+    hb.state = done_ ? mission_t::STATE_DONE
+                     : (awaiting() || after_track_) ? mission_t::STATE_WAITING
+                                                    : mission_t::STATE_TRACKING;
+    lcm_->publish(ch_.mission, &hb);
+    counters_.heartbeats++;
+}
+
+}  // namespace cov

@@ -1,0 +1,158 @@
+// plan_shell.hpp - the covplan LCM shell: keeps an exact mirror of covmap's map
+// from COVERAGE_TILE, follows the vehicle (NAV, VEHICLE) and the navigation
+// windows (NAV_TRAJECTORY), asks PlanCore for the next track at the same
+// points as covmission does, and publishes TRACK and MISSION. Used by the
+// covplan daemon and by the tests over memq://.
+//
+// When it decides (the same rule as tools/covmission/mission.cpp):
+//  - once at start, as soon as the mirror holds a complete full batch and a
+//    NAV message with a position has arrived (or options.initial_nav_wait_us
+//    of tick() time has passed: the vehicle is then assumed at the origin);
+//  - after each track: the first NAV_TRAJECTORY whose window_end_utime >= the
+//    time of the VEHICLE EVENT_TRACK_FINISHED arms a decision, which is taken
+//    on the first COVERAGE_STATUS that reports that window folded
+//    (last_window_id >= its window_id) and agrees with the mirror
+//    (check_status(tile_seq_next)), i.e. on the map recomputed with the
+//    smoothed window, as covmission decides after covmap's fold; that
+//    window's smoothed samples go to PlanCore::observe_trajectory() first;
+//  - if no window comes (every fix refused), after no_window_timeout_us of
+//    VEHICLE message time since the track finished, on the map as it is.
+// It never decides on a mirror that has lost tiles: a seq gap, an incomplete
+// batch, an invalid tile or a COVERAGE_STATUS whose tile_seq_next disagrees
+// with the mirror publishes a request on COVERAGE_RESYNC (a cov::mission_t with
+// state WAITING and reason "resync", repeated every resync_retry_us of tick()
+// time while unanswered) and the decision waits for the full batch.
+//
+// UDP may lose a TRACK: the current track is re-sent at every heartbeat until
+// a VEHICLE message shows it started. MISSION is re-sent at 1 Hz (heartbeat)
+// with the state of the moment (WAITING while a decision waits for the map).
+// When PlanCore says done: MISSION done=true (state DONE) and a TRACK with
+// track_id -1 (cancel any pending track, covsim's convention).
+//
+// Handlers decode, validate (finite, time not going backwards), update and
+// return; a bad message is dropped, counted and logged at a limited rate.
+#ifndef COV_COVPLAN_PLAN_SHELL_HPP
+#define COV_COVPLAN_PLAN_SHELL_HPP
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "cov/mission_t.hpp"
+#include "cov/track_t.hpp"
+#include "mirror.hpp"
+#include "plan_core.hpp"
+
+namespace cov {
+
+struct PlanChannels {
+    std::string tile = "COVERAGE_TILE";
+    std::string status = "COVERAGE_STATUS";
+    std::string resync = "COVERAGE_RESYNC";  ///< output: request a full batch from covmap
+    std::string nav = "NAV";
+    std::string trajectory = "NAV_TRAJECTORY";
+    std::string vehicle = "VEHICLE";
+    std::string track = "TRACK";
+    std::string mission = "MISSION";
+};
+
+struct PlanShellOptions {
+    int64_t initial_nav_wait_us = 5000000;   ///< tick() time to wait for a NAV position at start
+    int64_t resync_retry_us = 2000000;       ///< tick() time between resync requests
+    int64_t heartbeat_us = 1000000;          ///< tick() time between MISSION heartbeats
+    int64_t no_window_timeout_us = 60000000; ///< VEHICLE time after a track with no window
+    double speed_mps = 0.0;                  ///< TRACK speed (<= 0: the vehicle's default)
+    bool log_decisions = false;              ///< one line per decision on stderr
+};
+
+struct PlanShellCounters {
+    int64_t tiles = 0, tile_gaps = 0, tiles_invalid = 0;
+    int64_t statuses = 0, status_mismatches = 0;
+    int64_t resync_requests = 0, resyncs_completed = 0;
+    int64_t nav = 0, vehicle = 0, trajectories = 0;
+    int64_t rejected = 0, decode_failures = 0;
+    int64_t decisions = 0, track_resends = 0;
+    int64_t heartbeats = 0;
+};
+
+class PlanShell {
+  public:
+    /// lcm must outlive the shell; subscribes in the constructor.
+    PlanShell(lcm::LCM* lcm, std::unique_ptr<PlanCore> core, PlanChannels ch,
+              PlanShellOptions opt = PlanShellOptions());
+    ~PlanShell();
+    PlanShell(const PlanShell&) = delete;
+    PlanShell& operator=(const PlanShell&) = delete;
+
+    /// Periodic work (now_us: CLOCK_MONOTONIC, or any steady clock in tests):
+    /// resync retries, the initial NAV wait, TRACK re-sends, MISSION heartbeat.
+    void tick(int64_t now_us);
+
+    bool done() const { return done_; }
+    /// The decision currently waits for the map (after a track, or at start).
+    bool awaiting() const { return armed_ || initial_pending_; }
+    const TileMirror& mirror() const { return mirror_; }
+    const PlanShellCounters& counters() const { return counters_; }
+    PlanCore& core() { return *core_; }
+    /// Every decision taken, in order, with the MISSION message sent for it.
+    const std::vector<PlanDecision>& decisions() const { return decisions_; }
+    const mission_t& last_mission() const { return mission_; }
+
+  private:
+    void on_tile(const lcm::ReceiveBuffer* rb, const std::string& ch);
+    void on_status(const lcm::ReceiveBuffer* rb, const std::string& ch);
+    void on_nav(const lcm::ReceiveBuffer* rb, const std::string& ch);
+    void on_vehicle(const lcm::ReceiveBuffer* rb, const std::string& ch);
+    void on_trajectory(const lcm::ReceiveBuffer* rb, const std::string& ch);
+    void bad_message(const std::string& ch, const char* type);
+    void reject(const std::string& ch, const char* why);
+    void request_resync();
+    void try_decide();
+    void decide(int64_t utime);
+    void publish_mission(int8_t state);
+
+    lcm::LCM* lcm_;
+    std::unique_ptr<PlanCore> core_;
+    PlanChannels ch_;
+    PlanShellOptions opt_;
+    std::vector<lcm::Subscription*> subs_;
+    TileMirror mirror_;
+    PlanShellCounters counters_;
+
+    // map state
+    bool status_ok_ = false;          ///< the latest COVERAGE_STATUS agreed with the mirror
+    int64_t status_window_ = -1;      ///< its last_window_id
+    int64_t status_utime_ = 0;
+    bool resync_outstanding_ = false;
+    int64_t resync_sent_us_ = -1;     ///< tick time of the last request (-1: send at next tick)
+    // vehicle state
+    bool have_nav_ = false;
+    double nav_x_ = 0, nav_y_ = 0;
+    int64_t nav_utime_ = 0, vehicle_utime_ = 0, traj_utime_ = 0;
+    int64_t vehicle_track_ = -1;      ///< latest VEHICLE track_id
+    // decision state
+    bool initial_pending_ = true;     ///< the start decision is still to be taken
+    bool initial_wait_over_ = false;
+    int64_t first_tick_us_ = -1;
+    bool after_track_ = false;        ///< a track finished, waiting for its window
+    int64_t finished_utime_ = 0;
+    bool armed_ = false;              ///< a window arrived: decide once covmap folded it
+    int64_t armed_window_ = -1;       ///< window to wait for (-1: none, decide on the map as is)
+    int64_t armed_utime_ = 0;         ///< message time of the decision
+    bool done_ = false;
+    int64_t next_track_id_ = 0;
+    bool have_track_ = false;
+    track_t track_;                   ///< the latest TRACK sent
+    mission_t mission_;               ///< the latest MISSION sent
+    int64_t last_heartbeat_us_ = -1;
+    std::vector<PlanDecision> decisions_;
+    std::vector<cov_pose_sample_t> last_traj_;   ///< smoothed samples of the latest window
+    std::vector<cov_pose_sample_t> armed_traj_;  ///< those of the window that armed the decision
+};
+
+}  // namespace cov
+
+#endif  // COV_COVPLAN_PLAN_SHELL_HPP

@@ -1,0 +1,9 @@
+# covplan: the LCM shell over memq:// (the planner core's own tests are the lead's).
+if(NOT TARGET cov_plan_shell)
+  return()
+endif()
+add_executable(test_plan_shell test_plan_shell.cpp)
+target_include_directories(test_plan_shell PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../covmap)
+target_link_libraries(test_plan_shell PRIVATE cov_plan_shell cov_map GTest::gtest_main)
+gtest_discover_tests(test_plan_shell DISCOVERY_MODE PRE_TEST TEST_PREFIX "covplan."
+                     DISCOVERY_TIMEOUT 60)
