@@ -38,6 +38,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     double last_tx = 0, last_ty = 0;
     int64_t last_path_utime = 0, last_nav_path_utime = 0;
     bool on_track = false;
+    std::vector<cov_pose_sample_t> last_traj;  // smoothed samples of the latest window
 
     Impl(Mission& mm, const MissionConfig& c) : m(mm), cfg(c) {}
 
@@ -178,6 +179,10 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     {
         nav_trajectory_t msg = nav::to_trajectory_msg(t);
         write("NAV_TRAJECTORY", msg, msg.utime);
+        last_traj.clear();
+        for (const auto& p : msg.samples)
+            last_traj.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
+                                 0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
         est->on_trajectory(msg);
         flush_est();
         if (awaiting && !done && finished_utime > 0 && t.window_end_utime >= finished_utime)
@@ -195,6 +200,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         const double vx = nav->initialised() ? e.x[0] : cfg.sim.start_x_m;
         const double vy = nav->initialised() ? e.x[1] : cfg.sim.start_y_m;
         const auto t0 = std::chrono::steady_clock::now();
+        if (finished_utime > 0) plan->observe_trajectory(last_traj);
         PlanDecision d = plan->decide(mirror.grid() ? mirror.grid() : est->live(), vx, vy);
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -363,6 +369,7 @@ MissionResult Mission::run()
         lcm_eventlog_destroy(I.log);
         I.log = nullptr;
     }
+    tracks_ = I.res.track_list;
     I.res.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return I.res;

@@ -79,6 +79,8 @@ class Mission {
         int track;
     };
     const std::vector<Snapshot>& snapshots() const { return snapshots_; }
+    /// The tracks commanded, in order (after run()).
+    const std::vector<MissionTrack>& tracks() const { return tracks_; }
     void keep_snapshots(bool on) { keep_snapshots_ = on; }
 
   private:
@@ -88,6 +90,7 @@ class Mission {
     cov_grid_t* desired_ = nullptr;
     std::vector<std::pair<double, double>> true_path_, nav_path_;
     std::vector<Snapshot> snapshots_;
+    std::vector<MissionTrack> tracks_;
     bool keep_snapshots_ = false;
 };
 
