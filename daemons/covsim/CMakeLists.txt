@@ -5,7 +5,7 @@ target_link_libraries(cov_sim PUBLIC cov_common_core)
 add_library(cov::sim ALIAS cov_sim)
 
 add_library(cov_sim_config STATIC sim_config.cpp)
-target_link_libraries(cov_sim_config PUBLIC cov_sim cov_daemon_common)
+target_link_libraries(cov_sim_config PUBLIC cov_sim cov_daemon_common cov::core)
 
 add_executable(covsim main.cpp)
 target_link_libraries(covsim PRIVATE cov_sim_config cov_daemon_common cov::lcmtypes_cpp)

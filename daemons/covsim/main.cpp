@@ -1,16 +1,24 @@
-// covsim - simulated AUV: publishes DVL, HEADING, GPS, VEHICLE, TRUTH from the
-// seeded simulator core in real time (or N x real time) and follows TRACK commands.
+// covsim - simulated AUV: publishes DVL, HEADING, GPS, VEHICLE, TRUTH and SONAR
+// from the seeded simulator core in real time (or N x real time) and follows
+// TRACK commands. SONAR is the payload's state: on while the vehicle is
+// ON_TRACK, off otherwise, published on every change and at 1 Hz of simulated
+// time; a change is ordered like covmission's (off before the VEHICLE message
+// that leaves ON_TRACK, on after the one that enters it).
 #include <getopt.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <lcm/lcm-cpp.hpp>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include <cov/sim_status_t.hpp>
+#include <cov/sonar_t.hpp>
 
 #include "cov/common/daemon.hpp"
 #include "cov/common/lcm_convert.hpp"
@@ -21,7 +29,7 @@ namespace {
 
 struct Channels {
   std::string dvl = "DVL", heading = "HEADING", gps = "GPS", vehicle = "VEHICLE",
-              truth = "TRUTH", track = "TRACK", status = "SIM_STATUS";
+              truth = "TRUTH", track = "TRACK", status = "SIM_STATUS", sonar = "SONAR";
 };
 
 void usage(FILE* f)
@@ -29,43 +37,112 @@ void usage(FILE* f)
   std::fprintf(f,
       "Usage: covsim [OPTION]...\n"
       "Simulated AUV (seeded, deterministic): follows TRACK commands and publishes DVL,\n"
-      "HEADING, GPS (surfaced only), VEHICLE, TRUTH and SIM_STATUS.\n"
+      "HEADING, GPS (surfaced only), VEHICLE, TRUTH, SONAR (on while ON_TRACK; on change\n"
+      "and at 1 Hz of simulated time) and SIM_STATUS.\n"
       "\n"
       "  -c, --config=FILE          config file ([origin], [sim]) (default %s)\n"
       "  -u, --lcm-url=URL          LCM provider URL\n"
       "  -s, --speedup=N            simulated seconds per wall-clock second (default 1, max 1000)\n"
       "  -d, --duration=S           stop after S simulated seconds (default: run until signalled)\n"
       "      --seed=N               override [sim] seed\n"
+      "      --seabed=CURVE         SONAR seabed curve: cobble-10m | sand-10m | clay-10m or an\n"
+      "                             id of [map.curves] (default [sim] seabed_curve)\n"
+      "      --settle-ms=MS         wall-clock pause before each VEHICLE mode change, so that\n"
+      "                             NAV already due reaches covmap first (default 0: off;\n"
+      "                             covmap orders SONAR/VEHICLE by utime, none is needed)\n"
       "      --auto-tracks          follow the built-in lawnmower over the [sim] box while no\n"
       "                             TRACK command has been received\n"
       "      --dvl-channel=NAME     (default DVL)      --heading-channel=NAME (default HEADING)\n"
       "      --gps-channel=NAME     (default GPS)      --vehicle-channel=NAME (default VEHICLE)\n"
       "      --truth-channel=NAME   (default TRUTH)    --track-channel=NAME   (default TRACK)\n"
-      "      --status-channel=NAME  (default SIM_STATUS)\n"
+      "      --status-channel=NAME  (default SIM_STATUS) --sonar-channel=NAME   (default SONAR)\n"
       "  -h, --help                 this help\n"
       "  -V, --version              version\n",
       COV_DEFAULT_CONFIG);
 }
 
+/** SONAR heartbeat period, simulated time, us (sonar_t: "at 1 Hz"). */
+constexpr int64_t kSonarHeartbeatUs = 1000000;
+
 class Publisher : public cov::sim::SimSink {
  public:
-  Publisher(lcm::LCM* lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {}
-  void on_heading(const cov::HeadingSample& s) override { pub(ch_.heading, cov::to_lcm(s)); }
-  void on_dvl(const cov::DvlSample& s) override { pub(ch_.dvl, cov::to_lcm(s)); }
-  void on_vehicle(const cov::VehicleSample& s) override { pub(ch_.vehicle, cov::to_lcm(s)); }
-  void on_gps(const cov::GpsSample& s, bool) override { pub(ch_.gps, cov::to_lcm(s)); }
-  void on_truth(const cov::TruthSample& s) override { pub(ch_.truth, cov::to_lcm(s)); }
+  Publisher(lcm::LCM* lcm, const Channels& ch, std::string curve, int64_t settle_us)
+      : lcm_(lcm), ch_(ch), curve_(std::move(curve)), settle_us_(settle_us) {}
+  void on_heading(const cov::HeadingSample& s) override
+  {
+    sonar_heartbeat(s.utime);
+    pub(ch_.heading, cov::to_lcm(s));
+  }
+  void on_dvl(const cov::DvlSample& s) override
+  {
+    sonar_heartbeat(s.utime);
+    pub(ch_.dvl, cov::to_lcm(s));
+  }
+  void on_vehicle(const cov::VehicleSample& s) override
+  {
+    const bool on = s.mode == cov::VehicleMode::kOnTrack;
+    if (s.mode != last_mode_) settle();
+    last_mode_ = s.mode;
+    if (!on && sonar_on_) publish_sonar(false, s.utime);  // stop recording first
+    sonar_heartbeat(s.utime);
+    pub(ch_.vehicle, cov::to_lcm(s));
+    if (on && !sonar_on_) publish_sonar(true, s.utime);  // then start after the event
+  }
+  void on_gps(const cov::GpsSample& s, bool) override
+  {
+    sonar_heartbeat(s.utime);
+    pub(ch_.gps, cov::to_lcm(s));
+  }
+  void on_truth(const cov::TruthSample& s) override
+  {
+    sonar_heartbeat(s.utime);
+    pub(ch_.truth, cov::to_lcm(s));
+  }
+  /** Publish the current SONAR state (start-up, heartbeat, change). */
+  void publish_sonar(bool on, int64_t utime)
+  {
+    sonar_on_ = on;
+    last_sonar_us_ = utime;
+    cov::sonar_t m;
+    m.utime = utime;
+    m.on = on;
+    m.range_m = cov::sim::kSonarRangeM;
+    m.curve = curve_;
+    pub(ch_.sonar, m);
+    sonar_published_++;
+  }
+  int64_t sonar_published() const { return sonar_published_; }
 
  private:
+  /** Before a mode change: let covnav's NAV for the DVL already published
+   *  reach the bus first, so that covmap sees NAV, VEHICLE and SONAR in the
+   *  order lcm-logger records (a replay of the log then rebuilds covmap's map
+   *  exactly). Twice per track; --settle-ms 0 turns it off. */
+  void settle() const
+  {
+    if (settle_us_ > 0) std::this_thread::sleep_for(std::chrono::microseconds(settle_us_));
+  }
+  void sonar_heartbeat(int64_t utime)
+  {
+    if (last_sonar_us_ < 0 || utime - last_sonar_us_ >= kSonarHeartbeatUs)
+      publish_sonar(sonar_on_, utime);
+  }
   template <typename M>
   void pub(const std::string& c, const M& m) { lcm_->publish(c, &m); }
   lcm::LCM* lcm_;
   const Channels& ch_;
+  std::string curve_;
+  int64_t settle_us_ = 0;
+  cov::VehicleMode last_mode_ = cov::VehicleMode::kSurfaced;
+  bool sonar_on_ = false;
+  int64_t last_sonar_us_ = -1;
+  int64_t sonar_published_ = 0;
 };
 
 struct TrackInbox {
   cov::sim::Sim* sim = nullptr;
   bool received = false;
+  int64_t duplicates = 0;
   cov::RateLimitedLog log;
   void on_track(const lcm::ReceiveBuffer* rb, const std::string& ch)
   {
@@ -73,6 +150,10 @@ struct TrackInbox {
     if (!cov::decode_lcm(rb->data, rb->data_size, &m)) {
       log.log("%s: decode failed, dropped", ch.c_str());
       return;
+    }
+    if (m.track_id >= 0 && m.track_id == sim->track_id()) {
+      duplicates++;  // a re-send of the track already taken (the planner repeats
+      return;        // TRACK until VEHICLE shows it started): never fly it twice
     }
     if (!sim->command_track(cov::from_lcm(m))) {
       log.log("%s: track %lld refused (non-finite or degenerate)", ch.c_str(),
@@ -93,7 +174,10 @@ int main(int argc, char** argv)
   long long seed = -1;
   bool auto_tracks = false;
   Channels ch;
-  enum { kSeed = 1000, kAuto, kDvl, kHeading, kGps, kVehicle, kTruth, kTrack, kStatus };
+  std::string seabed;
+  double settle_ms = 0.0;
+  enum { kSeed = 1000, kAuto, kDvl, kHeading, kGps, kVehicle, kTruth, kTrack, kStatus, kSeabed,
+         kSonar, kSettle };
   static const struct option opts[] = {
       {"config", required_argument, nullptr, 'c'},
       {"lcm-url", required_argument, nullptr, 'u'},
@@ -101,6 +185,9 @@ int main(int argc, char** argv)
       {"duration", required_argument, nullptr, 'd'},
       {"seed", required_argument, nullptr, kSeed},
       {"auto-tracks", no_argument, nullptr, kAuto},
+      {"seabed", required_argument, nullptr, kSeabed},
+      {"settle-ms", required_argument, nullptr, kSettle},
+      {"sonar-channel", required_argument, nullptr, kSonar},
       {"dvl-channel", required_argument, nullptr, kDvl},
       {"heading-channel", required_argument, nullptr, kHeading},
       {"gps-channel", required_argument, nullptr, kGps},
@@ -146,15 +233,34 @@ int main(int argc, char** argv)
       case kTruth: ch.truth = optarg; break;
       case kTrack: ch.track = optarg; break;
       case kStatus: ch.status = optarg; break;
+      case kSeabed: seabed = optarg; break;
+      case kSettle:
+        settle_ms = std::strtod(optarg, &end);
+        if (*end != '\0' || !(settle_ms >= 0.0 && settle_ms <= 1000.0)) {
+          std::fprintf(stderr, "covsim: --settle-ms must be in [0, 1000]\n");
+          return 1;
+        }
+        break;
+      case kSonar: ch.sonar = optarg; break;
       case 'h': usage(stdout); return 0;
       case 'V': std::printf("covsim %s\n", COV_VERSION); return 0;
       default: usage(stderr); return 1;
     }
   }
   cov::sim::SimParams params;
+  std::string curve;
   try {
-    params = cov::sim::load_sim_config(cov::parse_toml_file(config));
+    const toml::table root = cov::parse_toml_file(config);
+    cov::sim::SimDaemonConfig dc = cov::sim::load_sim_daemon_config(root);
+    params = dc.params;
+    curve = dc.seabed_curve;
     if (seed >= 0) params.seed = static_cast<uint64_t>(seed);
+    if (!seabed.empty()) {
+      std::string why;
+      if (!cov::sim::seabed_curve_known(root, seabed, &why))
+        throw cov::ConfigError("--seabed: " + why);
+      curve = seabed;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "covsim: %s\n", e.what());
     return 1;
@@ -165,7 +271,7 @@ int main(int argc, char** argv)
     return 2;
   }
   cov::sim::Sim sim(params);
-  Publisher pub(&lcm, ch);
+  Publisher pub(&lcm, ch, curve, static_cast<int64_t>(settle_ms * 1000.0));
   TrackInbox inbox;
   inbox.sim = &sim;
   lcm::Subscription* sub = lcm.subscribe(ch.track, &TrackInbox::on_track, &inbox);
@@ -173,6 +279,7 @@ int main(int argc, char** argv)
   size_t next_auto = 0;
   if (!cov::install_shutdown_handlers()) return 2;
 
+  pub.publish_sonar(false, sim.utime());  // the initial state: surfaced, off
   const int64_t wall0 = cov::monotonic_us();
   const int64_t sim0 = sim.utime();
   cov::PeriodicTask tasks[2];

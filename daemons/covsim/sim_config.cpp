@@ -1,12 +1,31 @@
 #include "covsim/sim_config.hpp"
 
 #include "cov/common/toml_table.hpp"
+#include "libcov/curve.h"
 
 namespace cov::sim {
 
-SimParams load_sim_config(const toml::table& root)
+bool seabed_curve_known(const toml::table& root, const std::string& name, std::string* why)
 {
-  SimParams p;
+  std::string presets;
+  for (const char* const* n = cov_curve_preset_names(); *n; ++n) {
+    if (name == *n) return true;
+    presets += presets.empty() ? *n : std::string(", ") + *n;
+  }
+  if (const toml::table* map = root["map"].as_table())
+    if (const toml::table* curves = (*map)["curves"].as_table())
+      if (curves->contains(name)) return true;
+  if (why)
+    *why = "'" + name + "' is neither a preset (" + presets + ") nor an id of [map.curves]";
+  return false;
+}
+
+SimParams load_sim_config(const toml::table& root) { return load_sim_daemon_config(root).params; }
+
+SimDaemonConfig load_sim_daemon_config(const toml::table& root)
+{
+  SimDaemonConfig dc;
+  SimParams& p = dc.params;
   p.origin = cov::load_origin(root);
   TomlTable t(root, "sim");
   int64_t seed = static_cast<int64_t>(p.seed);
@@ -74,13 +93,18 @@ SimParams load_sim_config(const toml::table& root)
   t.number("box_width_m", &p.box_width_m, 1, 1e5);
   t.number("box_height_m", &p.box_height_m, 1, 1e5);
   t.number("track_spacing_m", &p.track_spacing_m, 1, 1e4);
+  t.string("seabed_curve", &dc.seabed_curve);
+  {
+    std::string why;
+    if (!seabed_curve_known(root, dc.seabed_curve, &why)) t.error("seabed_curve", why);
+  }
   t.finish();
   try {
     Sim check(p);  // cross-field checks (rates vs integration step)
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("config: [sim] ") + e.what());
   }
-  return p;
+  return dc;
 }
 
 }  // namespace cov::sim

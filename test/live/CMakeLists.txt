@@ -1,0 +1,34 @@
+# The live system over real UDP multicast LCM (scripts/live.sh, short version),
+# and covsim's [sim] seabed_curve key.
+if(NOT TARGET covsim OR NOT TARGET covnav OR NOT TARGET covmap OR NOT TARGET covplan
+   OR NOT TARGET covwait)
+  return()
+endif()
+find_program(COV_LCM_LOGGER lcm-logger)
+
+add_executable(test_sim_seabed test_sim_seabed.cpp)
+target_link_libraries(test_sim_seabed PRIVATE cov_sim_config GTest::gtest_main)
+target_compile_definitions(test_sim_seabed PRIVATE
+  COV_TEST_CONFIG="${PROJECT_SOURCE_DIR}/daemons/etc/libcov.toml"
+  COV_LIVE_CONFIG="${PROJECT_SOURCE_DIR}/scripts/live-small.toml")
+gtest_discover_tests(test_sim_seabed TEST_PREFIX "live." DISCOVERY_TIMEOUT 30)
+
+if(COV_LCM_LOGGER)
+  set(_live_env
+    "COVSIM=$<TARGET_FILE:covsim>" "COVNAV=$<TARGET_FILE:covnav>"
+    "COVMAP=$<TARGET_FILE:covmap>" "COVPLAN=$<TARGET_FILE:covplan>"
+    "COVWAIT=$<TARGET_FILE:covwait>" "LCM_LOGGER=${COV_LCM_LOGGER}")
+  set(_live_args --random-port --speedup 25 --timeout 45)
+  if(TARGET covreplay)
+    list(APPEND _live_env "COVREPLAY=$<TARGET_FILE:covreplay>")
+    list(APPEND _live_args --require-replay)
+  else()
+    list(APPEND _live_env "COVREPLAY=/nonexistent/covreplay")
+  endif()
+  add_test(NAME live.udpm_short_mission
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/live.sh ${_live_args})
+  # exit 4: no multicast route on this host -> skipped, with the fix in the output
+  set_tests_properties(live.udpm_short_mission PROPERTIES
+    ENVIRONMENT "${_live_env}" TIMEOUT 90 SKIP_RETURN_CODE 4 RUN_SERIAL TRUE
+    LABELS "live;udpm")
+endif()
