@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# GIVEN the short scenario (90 m x 60 m box) and one seed
+# WHEN covmission runs it twice
+# THEN it completes with the objective met in truth, the estimate is not above
+#      the actual coverage (+0.005), and both runs give a byte-identical LCM log,
+#      map files and summary (wall-clock fields excepted)
+set -euo pipefail
+exe=$1 cfg=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+"$exe" --config "$cfg" --seed 3 --out "$work/a" --no-images --quiet
+"$exe" --config "$cfg" --seed 3 --out "$work/b" --no-images --quiet
+for f in mission.lcmlog map.covmap desired.covmap believed.covmap actual.covmap; do
+  cmp "$work/a/$f" "$work/b/$f" || { echo "FAIL: $f differs between two runs of one seed"; exit 1; }
+done
+strip() { grep -v -E '"wall_time_s"|"planner_ms"' "$1"; }
+diff <(strip "$work/a/summary.json") <(strip "$work/b/summary.json") \
+  || { echo "FAIL: summary.json differs"; exit 1; }
+python3 - "$work/a/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+c = s["coverage"]
+print("tracks", s["tracks"], "coverage", c)
+assert s["complete"], "mission did not complete: " + s["end_reason"]
+assert c["estimated"] > 0.985, "objective not met in the estimate"
+assert c["estimated"] <= c["actual"] + 0.005, "estimate above actual + 0.005"
+assert c["actual"] >= 0.985, "objective not met in truth"
+for k in ("planner", "seed", "complete", "tracks", "path_length_m", "mission_time_s",
+          "wall_time_s", "criterion16", "max_track_deviation_m", "max_nav_error_m", "planner_ms"):
+    assert k in s, "summary.json lacks " + k
+print("OK")
+PY
