@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build (Release), run the demo.
+# The main job: install what is missing, build (Release), and run the default
+# paper-like survey (200 m x 300 m box, 200 m tracks, drift > 20 m per track)
+# with the adaptive planner, closed loop on a virtual clock.
+#   OUT=DIR   output folder (default out/mission)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-mkdir -p out
-echo "== one simulated pass over the paper's 200 m x 300 m box (cobble-10m) =="
-./build/tools/covtool/covtool pass --curve cobble-10m | tee out/pass.json
-echo "== two looks on one cell =="
-./build/tools/covtool/covtool look --curve cobble-10m --look 12:3 --look -15:5 --levels 0.9,0.985 \
-  | tee out/look.json
-echo "demo outputs: out/pass.json out/look.json"
+OUT=${OUT:-out/mission}
+./build/tools/covmission/covmission --planner adaptive --seed 1 --out "$OUT"
+echo "demo: summary $OUT/summary.json; images $OUT/fig1.png $OUT/fig9.png" \
+     "$OUT/mean_confidence.png $OUT/criterion16.png $OUT/paths.png;" \
+     "LCM log $OUT/mission.lcmlog; map files $OUT/*.covmap"
