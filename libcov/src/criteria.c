@@ -17,19 +17,14 @@ cov_status_t cov_objective_check(const cov_objective_t *o)
     return COV_OK;
 }
 
-cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
-                               const cov_objective_t *obj, cov_criteria_t *out)
+/* Call fn for every cell of an allocated tile that lies in the region (cells
+ * of unallocated tiles read as "nothing seen" and contribute nothing). */
+typedef void (*region_cell_fn)(void *ctx, const cov_q16_t *cell);
+static void for_each_region_cell(const cov_grid_t *g, const cov_region_t *region,
+                                 region_cell_fn fn, void *ctx)
 {
-    if (!g || !region || !out || cov_objective_check(obj) != COV_OK) return COV_EINVAL;
-    const size_t N = cov_region_cells(region);
-    if (N == 0) return COV_EINVAL;
     const cov_grid_config_t *cfg = cov_grid_config(g);
-    const cov_levels_t *lv = &cfg->levels;
-    const int K = lv->k;
-    const int j16 = cov_levels_index_at_or_above(lv, obj->w_thresh);
-    /* P(W >= w_thresh) >= p2 <=> 1 - M_j >= p2 <=> M_j <= 1 - p2 */
-    double sum_gain = 0.0; /* sum over cells of E[W] - 0.5 */
-    size_t n16 = 0, seen = 0;
+    const int K = cfg->levels.k;
     size_t cur = 0;
     int32_t tx, ty;
     while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
@@ -45,15 +40,42 @@ cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
                 if (ix >= cfg->width_cells) break;
                 unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
                 if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u)) continue;
-                const cov_q16_t *c = t + (size_t)bit * (size_t)K;
-                const double gain = cov_hist_mean(lv, c) - 0.5;
-                if (!(gain > 0.0)) continue; /* nothing seen */
-                seen++;
-                sum_gain += gain;
-                if (j16 >= 0 && 1.0 - cov_q16_to_miss(c[j16]) >= obj->p2) n16++;
+                fn(ctx, t + (size_t)bit * (size_t)K);
             }
         }
     }
+}
+
+typedef struct {
+    const cov_levels_t *lv;
+    int j16;
+    double p2, sum_gain;
+    size_t n16, seen;
+} eval_ctx_t;
+
+static void eval_cell(void *vctx, const cov_q16_t *c)
+{
+    eval_ctx_t *e = vctx;
+    const double gain = cov_hist_mean(e->lv, c) - 0.5;
+    if (!(gain > 0.0)) return; /* nothing seen */
+    e->seen++;
+    e->sum_gain += gain;
+    /* P(W >= w_thresh) >= p2 <=> 1 - M_j >= p2 */
+    if (e->j16 >= 0 && 1.0 - cov_q16_to_miss(c[e->j16]) >= e->p2) e->n16++;
+}
+
+cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
+                               const cov_objective_t *obj, cov_criteria_t *out)
+{
+    if (!g || !region || !out || cov_objective_check(obj) != COV_OK) return COV_EINVAL;
+    const size_t N = cov_region_cells(region);
+    if (N == 0) return COV_EINVAL;
+    const cov_levels_t *lv = &cov_grid_config(g)->levels;
+    eval_ctx_t e = {lv, cov_levels_index_at_or_above(lv, obj->w_thresh), obj->p2, 0.0, 0, 0};
+    for_each_region_cell(g, region, eval_cell, &e);
+    const double sum_gain = e.sum_gain;
+    size_t n16 = e.n16;
+    const size_t seen = e.seen;
     cov_criteria_t r;
     r.cells = N;
     r.cells_seen = seen;
@@ -84,36 +106,26 @@ double cov_hist_lower_shortfall(const cov_levels_t *lv, const cov_q16_t *cell, d
     return integral / alpha;
 }
 
+typedef struct {
+    const cov_levels_t *lv;
+    double alpha, sum_gain;
+} les_ctx_t;
+
+static void les_cell(void *vctx, const cov_q16_t *c)
+{
+    les_ctx_t *e = vctx;
+    if (c[0] == COV_Q16_ONE) return; /* M_1 = 1: the lowest alpha are all 0.5 */
+    e->sum_gain += cov_hist_lower_shortfall(e->lv, c, e->alpha) - 0.5;
+}
+
 cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
                                          double alpha, double *mean_bound)
 {
     if (!g || !region || !mean_bound || !(alpha > 0.0) || alpha > 1.0) return COV_EINVAL;
     const size_t N = cov_region_cells(region);
     if (N == 0) return COV_EINVAL;
-    const cov_grid_config_t *cfg = cov_grid_config(g);
-    const int K = cfg->levels.k;
-    double sum_gain = 0.0;
-    size_t cur = 0;
-    int32_t tx, ty;
-    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
-        const uint64_t *mask = NULL;
-        cov_tile_class_t cls = cov_region_tile(region, tx, ty, &mask);
-        if (cls == COV_TILE_OUT) continue;
-        const cov_q16_t *t = cov_grid_tile(g, tx, ty);
-        for (int cy = 0; cy < COV_TILE_SIDE; cy++) {
-            int32_t iy = ty * COV_TILE_SIDE + cy;
-            if (iy >= cfg->height_cells) break;
-            for (int cx = 0; cx < COV_TILE_SIDE; cx++) {
-                int32_t ix = tx * COV_TILE_SIDE + cx;
-                if (ix >= cfg->width_cells) break;
-                unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
-                if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u)) continue;
-                const cov_q16_t *c = t + (size_t)bit * (size_t)K;
-                if (c[0] == COV_Q16_ONE) continue; /* M_1 = 1: the lowest alpha are all 0.5 */
-                sum_gain += cov_hist_lower_shortfall(&cfg->levels, c, alpha) - 0.5;
-            }
-        }
-    }
-    *mean_bound = 0.5 + sum_gain / (double)N;
+    les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0};
+    for_each_region_cell(g, region, les_cell, &e);
+    *mean_bound = 0.5 + e.sum_gain / (double)N;
     return COV_OK;
 }

@@ -202,3 +202,37 @@ TEST(Criteria, NeverAboveReference)
 }
 
 } // namespace
+
+TEST(ConfidentMean, LowerShortfallBoundsTheQuantileAndNeverExceedsTheMean)
+{
+    // GIVEN a cell that reaches every level with probability 0.9 (M_k = 0.1)
+    const double must[] = {0.9, 0.985};
+    cov_levels_t lv;
+    ASSERT_EQ(cov_levels_default(16, must, 2, &lv), COV_OK);
+    std::vector<cov_q16_t> c(16, cov_q16_from_miss(0.1));
+    // THEN its 5 % lower shortfall is 0.5 (the lowest 5 % are all misses) ...
+    EXPECT_NEAR(cov_hist_lower_shortfall(&lv, c.data(), 0.05), 0.5, 1e-12);
+    // ... its 20 % shortfall mixes 0.5 (half) and 1 (half), from below
+    const double les20 = cov_hist_lower_shortfall(&lv, c.data(), 0.2);
+    EXPECT_LE(les20, 0.75 + 1e-12);
+    EXPECT_GT(les20, 0.74);
+    // AND alpha = 1 is the lower Riemann mean
+    EXPECT_NEAR(cov_hist_lower_shortfall(&lv, c.data(), 1.0), cov_hist_mean(&lv, c.data()), 1e-12);
+    // AND for random cells the shortfall never exceeds the mean and falls with alpha
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int t = 0; t < 2000; t++) {
+        std::vector<double> m(16);
+        for (auto& x : m) x = u(rng);
+        std::sort(m.begin(), m.end());
+        m[15] = std::max(m[15], m[14]);
+        std::vector<cov_q16_t> q(16);
+        for (int k = 0; k < 16; k++) q[static_cast<size_t>(k)] = cov_q16_from_miss(m[static_cast<size_t>(k)]);
+        const double mean = cov_hist_mean(&lv, q.data());
+        const double a10 = cov_hist_lower_shortfall(&lv, q.data(), 0.10);
+        const double a05 = cov_hist_lower_shortfall(&lv, q.data(), 0.05);
+        ASSERT_LE(a10, mean + 1e-12);
+        ASSERT_LE(a05, a10 + 1e-12);
+        ASSERT_GE(a05, 0.5 - 1e-12);
+    }
+}
