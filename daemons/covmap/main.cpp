@@ -42,7 +42,8 @@ void usage(FILE* f)
         "  --nav-channel NAME      (NAV)            --sonar-channel NAME   (SONAR)\n"
         "  --vehicle-channel NAME  (VEHICLE)        --trajectory-channel NAME (NAV_TRAJECTORY)\n"
         "  --tile-channel NAME     (COVERAGE_TILE)  --status-channel NAME  (COVERAGE_STATUS)\n"
-        "  --resync-channel NAME   (COVERAGE_RESYNC)\n"
+        "  --resync-channel NAME   (COVERAGE_RESYNC)  --heartbeat-channel NAME (COVMAP_STATUS:\n"
+        "                          the status at 1 Hz of wall-clock time, counters current)\n"
         "  -h, --help              this help         --version   print the version\n",
         COV_DEFAULT_CONFIG);
 }
@@ -57,7 +58,7 @@ int main(int argc, char** argv)
     cov::MapChannels ch;
     enum {
         O_CONFIG = 256, O_URL, O_CKPT, O_NOCKPT, O_FRESH, O_MAPOUT, O_NAV, O_SONAR, O_VEH, O_TRAJ,
-        O_TILE, O_STATUS, O_RESYNC, O_VERSION
+        O_TILE, O_STATUS, O_RESYNC, O_HEARTBEAT, O_VERSION
     };
     static const option opts[] = {{"config", required_argument, nullptr, O_CONFIG},
                                   {"lcm-url", required_argument, nullptr, O_URL},
@@ -72,6 +73,7 @@ int main(int argc, char** argv)
                                   {"tile-channel", required_argument, nullptr, O_TILE},
                                   {"status-channel", required_argument, nullptr, O_STATUS},
                                   {"resync-channel", required_argument, nullptr, O_RESYNC},
+                                  {"heartbeat-channel", required_argument, nullptr, O_HEARTBEAT},
                                   {"help", no_argument, nullptr, 'h'},
                                   {"version", no_argument, nullptr, O_VERSION},
                                   {nullptr, 0, nullptr, 0}};
@@ -91,6 +93,7 @@ int main(int argc, char** argv)
         case O_TILE: ch.tile = optarg; break;
         case O_STATUS: ch.status = optarg; break;
         case O_RESYNC: ch.resync = optarg; break;
+        case O_HEARTBEAT: ch.heartbeat = optarg; break;
         case 'h': usage(stdout); return 0;
         case O_VERSION: std::printf("covmap %s\n", COV_VERSION); return 0;
         default: usage(stderr); return 2;
@@ -172,7 +175,10 @@ int main(int argc, char** argv)
     int rc;
     {
         cov::MapShell shell(&lcm, std::move(core), ch, cfg.checkpoint_path);
-        rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), nullptr, 0);
+        cov::PeriodicTask tasks[1];
+        tasks[0].period_us = 1000000;
+        tasks[0].fn = [&shell](int64_t) { shell.heartbeat(); };
+        rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 1);
         shell.core().publish_now();
         shell.flush();
         if (!map_out.empty()) {

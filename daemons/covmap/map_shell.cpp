@@ -111,7 +111,28 @@ void MapShell::flush()
         }
     }
     for (const auto& t : out.tiles) lcm_->publish(ch_.tile, &t);
-    if (out.has_status) lcm_->publish(ch_.status, &out.status);
+    if (out.has_status) {
+        lcm_->publish(ch_.status, &out.status);
+        last_status_ = out.status;
+    }
+}
+
+void MapShell::heartbeat()
+{
+    coverage_status_t s = last_status_;
+    const MapCounters& c = core_->counters();
+    s.nav_accepted = c.nav_accepted;
+    s.nav_rejected = c.nav_rejected;
+    s.trajectory_accepted = c.trajectory_accepted;
+    s.trajectory_rejected = c.trajectory_rejected;
+    s.sonar_accepted = c.sonar_accepted;
+    s.sonar_rejected = c.sonar_rejected;
+    s.vehicle_accepted = c.vehicle_accepted;
+    s.vehicle_rejected = c.vehicle_rejected;
+    s.checkpoints_written = c.checkpoints_written;
+    s.checkpoint_failures = c.checkpoint_failures;
+    s.last_error = core_->last_error();
+    lcm_->publish(ch_.heartbeat, &s);
 }
 
 }  // namespace cov

@@ -22,6 +22,8 @@ struct MapChannels {
     std::string tile = "COVERAGE_TILE";
     std::string status = "COVERAGE_STATUS";
     std::string resync = "COVERAGE_RESYNC";  ///< any message here: republish the whole map
+    std::string heartbeat = "COVMAP_STATUS";  ///< 1 Hz wall-clock copy of the status (not logged
+                                              ///< into the deterministic channels)
 };
 
 class MapShell {
@@ -34,6 +36,9 @@ class MapShell {
     /// checkpoint if one is due. Called after every input message.
     void flush();
     MapCore& core() { return *core_; }
+    /// Publish the latest COVERAGE_STATUS, counters refreshed, on the heartbeat
+    /// channel (called at 1 Hz of wall-clock time by the daemon).
+    void heartbeat();
     int64_t decode_failures() const { return decode_failures_; }
 
   private:
@@ -50,6 +55,7 @@ class MapShell {
     std::string checkpoint_path_;
     std::vector<lcm::Subscription*> subs_;
     int64_t decode_failures_ = 0;
+    coverage_status_t last_status_{};
 };
 
 }  // namespace cov
