@@ -11,6 +11,11 @@ add_test(NAME install.downstream
           ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/downstream
           ${CMAKE_CURRENT_BINARY_DIR}/downstream-work ${CMAKE_COMMAND} ${CMAKE_MAKE_PROGRAM})
 set_tests_properties(install.downstream PROPERTIES TIMEOUT 60 LABELS install)
+if(COV_SANITIZE)
+  # the installed static libraries are instrumented: the downstream build must be too
+  set_tests_properties(install.downstream PROPERTIES ENVIRONMENT
+    "COV_DOWNSTREAM_FLAGS=-fsanitize=address,undefined -fno-sanitize=vptr")
+endif()
 
 set(COV_CPACK ${CMAKE_CPACK_COMMAND})
 find_program(COV_DPKG_DEB dpkg-deb)

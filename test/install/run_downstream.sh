@@ -68,6 +68,10 @@ gen=()
 if [ -n "$makeprog" ] && [[ "$(basename "$makeprog")" == ninja* ]]; then
   gen=(-G Ninja "-DCMAKE_MAKE_PROGRAM=$makeprog")
 fi
+sflags=${COV_DOWNSTREAM_FLAGS:-}  # sanitizer flags when the installed build is instrumented
+if [ -n "$sflags" ]; then
+  gen+=("-DCMAKE_C_FLAGS=$sflags" "-DCMAKE_CXX_FLAGS=$sflags" "-DCMAKE_EXE_LINKER_FLAGS=$sflags")
+fi
 step "configure + build the downstream project"
 "$cmake" -S "$src" -B "$work/build" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release \
   "-DCMAKE_PREFIX_PATH=$prefix" -DCMAKE_FIND_PACKAGE_NO_PACKAGE_REGISTRY=ON > "$work/configure.log" 2>&1 \
@@ -98,7 +102,7 @@ if command -v pkg-config > /dev/null; then
   grep -q -- '-lcov' <<< "$flags" && grep -q -- '-lm' <<< "$flags" || fail "libcov.pc: -lcov -lm"
   step "cc main.c \$(pkg-config --cflags --libs libcov)"
   # shellcheck disable=SC2086
-  "$cc" -std=c11 -DDOWNSTREAM_NO_IO "$src/main.c" -o "$work/core_pc" $flags "-Wl,-rpath,$libdir" \
+  "$cc" $sflags -std=c11 -DDOWNSTREAM_NO_IO "$src/main.c" -o "$work/core_pc" $flags "-Wl,-rpath,$libdir" \
     || fail "compile main.c with libcov.pc"
   out=$("$work/core_pc") || fail "core_pc exited non-zero"
   grep -q '^downstream core OK$' <<< "$out" || fail "core_pc output"
@@ -106,14 +110,14 @@ if command -v pkg-config > /dev/null; then
   step "cc main.c \$(pkg-config --cflags --libs libcov-io)"
   flags=$(pkg-config --cflags --libs libcov-io) || fail "pkg-config libcov-io"
   # shellcheck disable=SC2086
-  "$cc" -std=c11 "$src/main.c" -o "$work/io_pc" $flags "-Wl,-rpath,$libdir" || fail "compile main.c with libcov-io.pc"
+  "$cc" $sflags -std=c11 "$src/main.c" -o "$work/io_pc" $flags "-Wl,-rpath,$libdir" || fail "compile main.c with libcov-io.pc"
   out=$("$work/io_pc") || fail "io_pc exited non-zero"
   [ "$out" = "$out_cmake" ] || fail "pkg-config build prints '$out', CMake build '$out_cmake'"
   if [ "$have_daemons" = 1 ]; then
     step "c++ main.cpp \$(pkg-config --cflags --libs libcov-lcmtypes)"
     flags=$(pkg-config --cflags --libs libcov-lcmtypes) || fail "pkg-config libcov-lcmtypes"
     # shellcheck disable=SC2086
-    "$cxx" -std=c++17 "$src/main.cpp" -o "$work/lcm_pc" $flags || fail "compile main.cpp with libcov-lcmtypes.pc"
+    "$cxx" $sflags -std=c++17 "$src/main.cpp" -o "$work/lcm_pc" $flags || fail "compile main.cpp with libcov-lcmtypes.pc"
     "$work/lcm_pc" | grep -q '^downstream lcmtypes OK$' || fail "lcm_pc output"
   fi
 else
