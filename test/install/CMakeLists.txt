@@ -24,7 +24,13 @@ if(COV_CPACK AND COV_DPKG_DEB)
   add_test(NAME install.deb
     COMMAND ${COV_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_deb.sh
             ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/deb-work ${COV_CPACK})
-  set_tests_properties(install.deb PROPERTIES TIMEOUT 60 LABELS install)
+  # instrumented (sanitizer) binaries are several times larger: cpack and
+  # dpkg-shlibdeps take minutes on them
+  if(COV_SANITIZE)
+    set_tests_properties(install.deb PROPERTIES TIMEOUT 900 LABELS install)
+  else()
+    set_tests_properties(install.deb PROPERTIES TIMEOUT 120 LABELS install)
+  endif()
 else()
   message(STATUS "install.deb: skipped (needs cpack and dpkg-deb)")
 endif()
