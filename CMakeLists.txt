@@ -23,6 +23,7 @@ option(COV_BUILD_DAEMONS "Build the LCM daemons and tools"       ON)
 option(COV_WITH_OPENCV   "Build covrender (needs OpenCV)"         ON)
 option(COV_WERROR        "Treat warnings as errors"               OFF)
 option(COV_SANITIZE      "Build with ASan + UBSan"               OFF)
+option(COV_BUILD_FUZZ    "Build the libFuzzer targets (clang)"  OFF)
 
 include(GNUInstallDirs)
 
@@ -63,6 +64,10 @@ if(COV_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(test)
+endif()
+
+if(COV_BUILD_FUZZ)
+  add_subdirectory(test/fuzz)
 endif()
 
 include(CovInstall)

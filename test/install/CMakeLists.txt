@@ -13,7 +13,7 @@ add_test(NAME install.downstream
 set_tests_properties(install.downstream PROPERTIES TIMEOUT 60 LABELS install)
 if(COV_SANITIZE)
   # the installed static libraries are instrumented: the downstream build must be too
-  set_tests_properties(install.downstream PROPERTIES ENVIRONMENT
+  set_tests_properties(install.downstream PROPERTIES TIMEOUT 300 ENVIRONMENT
     "COV_DOWNSTREAM_FLAGS=-fsanitize=address,undefined -fno-sanitize=vptr")
 endif()
 

@@ -18,7 +18,14 @@ if(COV_LCM_LOGGER)
     "COVSIM=$<TARGET_FILE:covsim>" "COVNAV=$<TARGET_FILE:covnav>"
     "COVMAP=$<TARGET_FILE:covmap>" "COVPLAN=$<TARGET_FILE:covplan>"
     "COVWAIT=$<TARGET_FILE:covwait>" "LCM_LOGGER=${COV_LCM_LOGGER}")
-  set(_live_args --random-port --speedup 25 --timeout 45)
+  # the instrumented (ASan + UBSan) daemons cannot keep up with 25x real time
+  if(COV_SANITIZE)
+    set(_live_args --random-port --speedup 5 --timeout 240)
+    set(_live_timeout 300)
+  else()
+    set(_live_args --random-port --speedup 25 --timeout 45)
+    set(_live_timeout 90)
+  endif()
   if(TARGET covreplay)
     list(APPEND _live_env "COVREPLAY=$<TARGET_FILE:covreplay>")
     list(APPEND _live_args --require-replay)
@@ -29,6 +36,6 @@ if(COV_LCM_LOGGER)
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/live.sh ${_live_args})
   # exit 4: no multicast route on this host -> skipped, with the fix in the output
   set_tests_properties(live.udpm_short_mission PROPERTIES
-    ENVIRONMENT "${_live_env}" TIMEOUT 90 SKIP_RETURN_CODE 4 RUN_SERIAL TRUE
+    ENVIRONMENT "${_live_env}" TIMEOUT ${_live_timeout} SKIP_RETURN_CODE 4 RUN_SERIAL TRUE
     LABELS "live;udpm")
 endif()

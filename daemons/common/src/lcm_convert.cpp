@@ -1,5 +1,12 @@
 #include "cov/common/lcm_convert.hpp"
 
+#include <cstddef>
+#include <cstdint>
+
+#include <cov/coverage_tile_t.hpp>
+#include <cov/nav_t.hpp>
+#include <cov/nav_trajectory_t.hpp>
+
 namespace cov {
 
 dvl_t to_lcm(const DvlSample& s)
@@ -140,6 +147,59 @@ TrackCommand from_lcm(const track_t& m)
   s.speed_mps = m.speed_mps;
   s.reason = m.reason;
   return s;
+}
+
+// ---- array-length pre-check ------------------------------------------------
+// Offsets count from the start of the buffer (8-byte fingerprint included);
+// LCM integers are big-endian.
+namespace {
+
+bool be32_at(const void* data, uint32_t size, size_t off, int32_t* v)
+{
+  if (off + 4 > size) return false;
+  const auto* p = static_cast<const uint8_t*>(data) + off;
+  *v = static_cast<int32_t>((static_cast<uint32_t>(p[0]) << 24) | (static_cast<uint32_t>(p[1]) << 16) |
+                            (static_cast<uint32_t>(p[2]) << 8) | p[3]);
+  return true;
+}
+
+// true when `count` elements of `elem` bytes fit in [off + 4, size). A negative
+// count passes: decode() throws std::length_error for it, which decode_lcm catches.
+bool fits(uint32_t size, size_t off, int32_t count, size_t elem)
+{
+  if (count <= 0) return true;
+  return off + 4 <= size && static_cast<uint64_t>(count) * elem <= size - off - 4;
+}
+
+}  // namespace
+
+bool lcm_arrays_fit(const nav_t*, const void* data, uint32_t size)
+{
+  constexpr size_t kNState = 96;  // hash 8, utime 8, x y heading 24, pos_cov 32, var 8, vel 16
+  int32_t ns = 0, nc = 0;
+  if (!be32_at(data, size, kNState, &ns)) return true;  // too short: decode refuses
+  if (!fits(size, kNState, ns, 8)) return false;
+  const size_t kNCov = kNState + 4 + 8 * static_cast<size_t>(ns > 0 ? ns : 0);
+  return !be32_at(data, size, kNCov, &nc) || fits(size, kNCov, nc, 8);
+}
+
+bool lcm_arrays_fit(const nav_trajectory_t*, const void* data, uint32_t size)
+{
+  constexpr size_t kNSamples = 65;   // hash 8, four int64 32, boolean 1, three doubles 24
+  constexpr size_t kSampleBytes = 72;  // nav_sample_t: utime 8, 3 doubles 24, pos_cov 32, var 8
+  int32_t n = 0;
+  return !be32_at(data, size, kNSamples, &n) || fits(size, kNSamples, n, kSampleBytes);
+}
+
+bool lcm_arrays_fit(const coverage_tile_t*, const void* data, uint32_t size)
+{
+  constexpr size_t kK = 73;  // hash 8, 3 int64 24, 2 int32 8, boolean 1, 3 doubles 24, 2 int32 8
+  int32_t k = 0, nb = 0;
+  if (!be32_at(data, size, kK, &k)) return true;
+  if (!fits(size, kK, k, 8)) return false;
+  // levels, then tx, ty, n_values (int32 each) and encoding (int8)
+  const size_t kNBytes = kK + 4 + 8 * static_cast<size_t>(k > 0 ? k : 0) + 13;
+  return !be32_at(data, size, kNBytes, &nb) || fits(size, kNBytes, nb, 1);
 }
 
 }  // namespace cov

@@ -162,6 +162,10 @@ cov_status_t cov_mapfile_decode(const uint8_t *buf, size_t len, cov_grid_t **out
         put_err(err, errlen, "map file header size %u does not match K = %d", header, K);
         return COV_ECORRUPT;
     }
+    if (len < 16u + (size_t)header + 4u) { /* the levels are read before the size check */
+        put_err(err, errlen, "map file size %zu too short for its %u-byte header", len, header);
+        return COV_ECORRUPT;
+    }
     cov_grid_config_t cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.origin_x_m = rf64(buf + 16);

@@ -14,6 +14,10 @@
 
 namespace cov {
 
+class nav_t;
+class nav_trajectory_t;
+class coverage_tile_t;
+
 dvl_t to_lcm(const DvlSample& s);
 heading_t to_lcm(const HeadingSample& s);
 gps_t to_lcm(const GpsSample& s);
@@ -28,13 +32,32 @@ VehicleSample from_lcm(const vehicle_t& m);
 TrackCommand from_lcm(const track_t& m);
 
 /**
+ * Array-length pre-check of an encoded message (fingerprint included): false
+ * when a variable-length array claims more elements than the bytes left in the
+ * buffer could hold. lcm-gen 1.3.1's C++ decode() resizes the std::vector to
+ * the length field BEFORE it checks the buffer, so one 100-byte garbage NAV
+ * claiming n_cov = 3e8 would allocate and zero-fill 2.4 GB and only then fail
+ * (found by test/fuzz, regress/lcm_handlers/nav-huge-array-length.bin). The
+ * check refuses exactly the buffers decode() would refuse after allocating.
+ * One overload per type with arrays; offsets are asserted against the
+ * generated encoders by test/covmap/test_lcm_precheck.cpp.
+ */
+bool lcm_arrays_fit(const nav_t*, const void* data, uint32_t size);
+bool lcm_arrays_fit(const nav_trajectory_t*, const void* data, uint32_t size);
+bool lcm_arrays_fit(const coverage_tile_t*, const void* data, uint32_t size);
+/** Types without variable-length arrays of their own (strings are checked by LCM). */
+inline bool lcm_arrays_fit(const void*, const void*, uint32_t) { return true; }
+
+/**
  * Decode an LCM buffer into a generated C++ message. Returns false on a short
  * or malformed buffer (generated decode returns < 0, or throws
- * std::length_error on a negative array length in LCM 1.3.1).
+ * std::length_error on a negative array length in LCM 1.3.1) and on array
+ * lengths the buffer cannot hold (lcm_arrays_fit, before any allocation).
  */
 template <typename Msg>
 bool decode_lcm(const void* data, uint32_t size, Msg* out)
 {
+  if (!lcm_arrays_fit(static_cast<const Msg*>(out), data, size)) return false;
   try {
     return out->decode(data, 0, static_cast<int>(size)) >= 0;
   } catch (const std::exception&) {
