@@ -53,6 +53,7 @@ void usage(FILE* f)
 int main(int argc, char** argv)
 {
     cov::RateLimitedLog::set_program("covmap");
+    cov::keep_freed_heap();
     std::string config_path, lcm_url, checkpoint, map_out;
     bool no_checkpoint = false, fresh = false, checkpoint_given = false;
     cov::MapChannels ch;

@@ -59,6 +59,7 @@ void usage(FILE* f)
 int main(int argc, char** argv)
 {
     cov::RateLimitedLog::set_program("covplan");
+    cov::keep_freed_heap();
     std::string config_path, lcm_url, planner, stop_rule;
     double speed = 0.0;
     bool quiet = false;

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "cov/common/daemon.hpp"
 #include "cov/common/toml_table.hpp"
 #include "covnav/nav_config.hpp"
 #include "covsim/sim_config.hpp"
@@ -183,6 +184,7 @@ bool save_map(const std::string& path, const cov_grid_t* g, const cov::MissionCo
 
 int main(int argc, char** argv)
 {
+    cov::keep_freed_heap();
     Options o;
     enum { O_PLANNER = 256, O_STOP, O_SEED, O_RUNS, O_JOBS, O_SEABED, O_CONFIG, O_OUT, O_NOLOG,
            O_NOIMG, O_QUIET, O_VERSION };

@@ -1,7 +1,6 @@
 // covreplay - replay an LCM log through the navigation, map and planner cores
 // (deterministically, on the log's own time) and compare with what it recorded.
 #include <getopt.h>
-#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "cov/common/daemon.hpp"
 #include "cov/common/toml_table.hpp"
 #include "lcmlog.hpp"
 #include "msgdiff.hpp"
@@ -166,12 +166,7 @@ int run_info(const std::string& path, const Channels& ch)
 
 int main(int argc, char** argv)
 {
-    // The map core's tile codec allocates and frees a zlib state (~270 KiB)
-    // per tile: with glibc's defaults every free gives the memory back to the
-    // kernel (brk/munmap) and the next allocation faults it in again, which
-    // was half the replay time. Keep freed memory in the process instead.
-    mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    cov::keep_freed_heap();  // half the replay time went to brk/munmap of freed tiles
     Options o;
     enum { O_CHECK = 256, O_INFO, O_OPEN, O_PLANNER, O_STOP, O_SEABED, O_CHANNEL, O_GOLDEN,
            O_NOLOG, O_VERSION };

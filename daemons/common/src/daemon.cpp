@@ -1,6 +1,7 @@
 #include "cov/common/daemon.hpp"
 
 #include <lcm/lcm.h>
+#include <malloc.h>
 #include <poll.h>
 #include <time.h>
 
@@ -37,6 +38,12 @@ int64_t monotonic_us()
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+void keep_freed_heap()
+{
+  (void)mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+  (void)mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
 }
 
 void RateLimitedLog::set_program(const char* name) { g_program = name; }

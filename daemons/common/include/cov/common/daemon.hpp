@@ -30,6 +30,18 @@ void reset_shutdown_flag();
 int64_t monotonic_us();
 
 /**
+ * Keep freed memory in the process instead of returning it to the kernel at
+ * every free: heap-top trim above 256 MB (glibc default 128 KB) and mmap only
+ * for blocks above 64 MB. Every map rebuild frees and reallocates the same
+ * 32 KB tiles and the tile codec a ~270 KB zlib state per tile; with glibc's
+ * defaults each cycle cost a brk/munmap + TLB flush and fresh page faults:
+ * half of covreplay's time and 32 % of a short covmission's CPU (measured).
+ * Peak memory is unchanged. Call once at start of main; a no-op where the
+ * allocator ignores it (sanitizer builds).
+ */
+void keep_freed_heap();
+
+/**
  * At most `burst` messages per `period_us` for one log key; the rest are
  * counted and summarised ("... N suppressed") on the next allowed message.
  * Writes to stderr. Not thread safe (one per loop).
