@@ -22,6 +22,7 @@ MapShell::MapShell(lcm::LCM* lcm, std::unique_ptr<MapCore> core, MapChannels ch,
     subs_.push_back(lcm_->subscribe(ch_.vehicle, &MapShell::on_vehicle, this));
     subs_.push_back(lcm_->subscribe(ch_.trajectory, &MapShell::on_trajectory, this));
     subs_.push_back(lcm_->subscribe(ch_.resync, &MapShell::on_resync, this));
+    for (auto* s : subs_) s->setQueueCapacity(kLcmQueueCapacity);
 }
 
 MapShell::~MapShell()

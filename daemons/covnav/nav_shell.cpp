@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "cov/common/daemon.hpp"
 #include "cov/common/lcm_convert.hpp"
 
 namespace cov::nav {
@@ -66,6 +67,8 @@ NavShell::NavShell(lcm::LCM* lcm, const NavParams& p, const GeoOrigin& origin,
   subs_[1] = lcm_->subscribe(ch_.heading, &NavShell::on_heading, this);
   subs_[2] = lcm_->subscribe(ch_.gps, &NavShell::on_gps, this);
   subs_[3] = lcm_->subscribe(ch_.vehicle, &NavShell::on_vehicle, this);
+  for (auto* s : subs_)
+    if (s != nullptr) s->setQueueCapacity(kLcmQueueCapacity);
 }
 
 NavShell::~NavShell()

@@ -41,6 +41,7 @@ PlanShell::PlanShell(lcm::LCM* lcm, std::unique_ptr<PlanCore> core, PlanChannels
     subs_.push_back(lcm_->subscribe(ch_.nav, &PlanShell::on_nav, this));
     subs_.push_back(lcm_->subscribe(ch_.vehicle, &PlanShell::on_vehicle, this));
     subs_.push_back(lcm_->subscribe(ch_.trajectory, &PlanShell::on_trajectory, this));
+    for (auto* s : subs_) s->setQueueCapacity(kLcmQueueCapacity);
 }
 
 PlanShell::~PlanShell()

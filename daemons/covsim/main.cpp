@@ -275,6 +275,7 @@ int main(int argc, char** argv)
   TrackInbox inbox;
   inbox.sim = &sim;
   lcm::Subscription* sub = lcm.subscribe(ch.track, &TrackInbox::on_track, &inbox);
+  sub->setQueueCapacity(cov::kLcmQueueCapacity);
   const std::vector<cov::TrackCommand> lawnmower = cov::sim::lawnmower_tracks(params);
   size_t next_auto = 0;
   if (!cov::install_shutdown_handlers()) return 2;

@@ -23,8 +23,13 @@ if(COV_LCM_LOGGER)
     set(_live_args --random-port --speedup 5 --timeout 240)
     set(_live_timeout 300)
   else()
-    set(_live_args --random-port --speedup 25 --timeout 45)
-    set(_live_timeout 90)
+    # 10x, not 25x: lcm-logger (LCM 1.3.1) subscribes ".*" through one queue of
+    # 30 messages; at 25x (~800 messages/s) a 40 ms stall of the logger on a
+    # loaded 2-core machine dropped messages from the log (seen once in CI:
+    # HEADING/DVL/NAV missing from the log for 0.4 s of mission time, so the
+    # replay differed from the live map although covnav had received them).
+    set(_live_args --random-port --speedup 10 --timeout 90)
+    set(_live_timeout 150)
   endif()
   if(TARGET covreplay)
     list(APPEND _live_env "COVREPLAY=$<TARGET_FILE:covreplay>")

@@ -26,6 +26,16 @@ void request_shutdown();
 /** Clear the flag (tests that run several loops in one process). */
 void reset_shutdown_flag();
 
+/**
+ * Messages one LCM subscription may queue while its handler is busy. LCM's
+ * default is 30 and it silently drops the rest: at 25x real time a 0.1 s stall
+ * (a window fold, a planner decision, a loaded CPU) lost HEADING and DVL
+ * messages in covnav, and the live map then differed from the replay of the
+ * logger's log. 5000 messages hold > 10 s of every input at 25x; the memory is
+ * only used while a daemon is behind.
+ */
+constexpr int kLcmQueueCapacity = 5000;
+
 /** CLOCK_MONOTONIC in microseconds. */
 int64_t monotonic_us();
 
