@@ -53,6 +53,11 @@ NavConfig load_nav_config(const toml::table& root)
   t.number("window_merge_s", &p.window_merge_s, 0, 3600);
   t.number("aided_timeout_s", &p.aided_timeout_s, 0, 1e6);
   t.integer("window_capacity", &p.window_capacity, 16, 1 << 22);
+  {
+    int64_t n = p.init_fixes;
+    t.integer("init_fixes", &n, 1, 20);
+    p.init_fixes = static_cast<int>(n);
+  }
   t.finish();
   try {
     validate(p);

@@ -65,6 +65,7 @@ void validate(const NavParams& p)
   require(p.window_merge_s >= 0.0 && p.window_merge_s <= 3600.0, "window_merge_s");
   require(p.aided_timeout_s >= 0.0, "aided_timeout_s");
   require(p.window_capacity >= 16 && p.window_capacity <= (1 << 22), "window_capacity");
+  require(p.init_fixes >= 1 && p.init_fixes <= 20, "init_fixes");
 }
 
 NavCore::NavCore(const NavParams& p, const GeoOrigin& origin) : p_(p), frame_(origin)
@@ -278,6 +279,31 @@ GpsResult NavCore::add_gps(const GpsSample& g, NavSink* sink)
   counters_.last_gps_utime = g.utime;
 
   if (!initialised_) {
+    // Initialise only on init_fixes fixes that agree with each other: every
+    // pair within the innovation gate of their two variances plus what the
+    // vehicle can travel between them. The oldest is dropped until they do.
+    init_fixes_.push_back({g.utime, zx, zy, sd * sd});
+    const auto agree = [this](const PendingFix& a, const PendingFix& b) {
+      const double reach = std::sqrt(p_.gps_gate_chi2 * (a.var_m2 + b.var_m2)) +
+                           p_.max_speed_mps * std::fabs(dt_s(a.utime, b.utime));
+      return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) <= reach;
+    };
+    bool consistent = static_cast<int>(init_fixes_.size()) >= p_.init_fixes;
+    for (size_t i = 0; consistent && i < init_fixes_.size(); ++i)
+      for (size_t j = i + 1; consistent && j < init_fixes_.size(); ++j)
+        consistent = agree(init_fixes_[i], init_fixes_[j]);
+    if (!consistent) {
+      // keep the newest init_fixes - 1 that agree with the newest
+      while (!init_fixes_.empty() &&
+             (static_cast<int>(init_fixes_.size()) >= p_.init_fixes ||
+              !agree(init_fixes_.front(), init_fixes_.back())))
+        init_fixes_.erase(init_fixes_.begin());
+      if (init_fixes_.empty()) init_fixes_.push_back({g.utime, zx, zy, sd * sd});
+      r.reason = Reject::kNotInitialised;  // pending: kept as a candidate, not a rejection
+      ++counters_.gps_init_pending;
+      return r;
+    }
+    init_fixes_.clear();
     x_ << zx, zy, 0.0, 1.0;
     P_.setZero();
     P_.block<2, 2>(kX, kX) = R;

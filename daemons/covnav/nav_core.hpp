@@ -63,6 +63,11 @@ struct NavParams {
   double window_merge_s = 30.0;             ///< a fix within this of the previous extends its window, s
   double aided_timeout_s = 30.0;            ///< status AIDED for this long after a fix, s
   int64_t window_capacity = 8192;           ///< filter steps kept for smoothing
+  /// Mutually consistent GPS fixes needed to initialise: a single fix may be one
+  /// of the receiver's outliers (30-200 m off), and a filter initialised on it
+  /// then gates out every true fix (it locked on 58-184 m off in 9 of 100
+  /// seeded missions, and its map claimed coverage it did not have).
+  int init_fixes = 3;
 };
 
 /** Throws std::invalid_argument naming the first bad field. */
@@ -138,6 +143,7 @@ struct NavCounters {
   int64_t dvl_accepted = 0, dvl_rejected = 0, dvl_dropouts = 0, dvl_ignored = 0;
   int64_t heading_accepted = 0, heading_rejected = 0;
   int64_t gps_accepted = 0, gps_rejected = 0, gps_invalid = 0;
+  int64_t gps_init_pending = 0;  ///< fixes held as candidates until init_fixes agree
   int64_t vehicle_msgs = 0, windows_published = 0, window_truncations = 0;
   double last_gps_test_ratio = -1.0;
   bool last_gps_accepted = false;
@@ -187,6 +193,8 @@ class NavCore {
   NavParams p_;
   LocalFrame frame_;
   bool initialised_ = false;
+  struct PendingFix { int64_t utime; double x_m, y_m, var_m2; };
+  std::vector<PendingFix> init_fixes_;  ///< candidate fixes before initialisation
   StateVec x_ = StateVec::Zero();
   StateMat P_ = StateMat::Zero();
   int64_t t_us_ = 0;               // filter time, us

@@ -151,9 +151,9 @@ TEST(NavCore, SimulatedGpsOutliersAreRejected)
   int outliers = 0, good = 0, good_acc = 0;
   bool init_seen = false;
   for (const auto& g : r.gps) {
-    if (!init_seen) {  // the very first fix initialises (no prior to gate against)
+    if (!init_seen) {  // fixes up to the initialising one have no prior to gate against
       init_seen = g.r.initialised;
-      if (g.r.initialised) continue;
+      continue;
     }
     if (g.outlier) {
       ++outliers;
@@ -209,8 +209,10 @@ TEST(NavCore, CompassBiasAfterExactlyTwoSingleFixes)
       fed_surfacing = surfacing;
       return true;
     };
-    // WHEN one track is run with those two fixes
-    const RunResult r = run_scenario(sp, nav::NavParams{}, one_track(), hooks);
+    // WHEN one track is run with those two fixes (a single fix may initialise)
+    nav::NavParams np;
+    np.init_fixes = 1;
+    const RunResult r = run_scenario(sp, np, one_track(), hooks);
     ASSERT_EQ(r.counters.gps_accepted, 2);
     const double e = r.gps.back().state_after(nav::kBias) - deg2rad(3.0);
     sum2 += e * e;
@@ -351,6 +353,45 @@ TEST_F(NavCoreBadInput, GpsOutlierOneKilometreAwayRejected)
   // AND the next good fix is accepted
   sim_->step_to(sim_->utime() + 2000000, sink_);
   EXPECT_TRUE(core_->counters().last_gps_accepted);
+}
+
+TEST(NavCore, AnOutlierAmongTheFirstFixesDoesNotInitialiseTheFilter)
+{
+  // GIVEN a vehicle at rest at the surface at (10, 20) m and a receiver whose
+  // first fix, and one more among the next, are outliers 150 m east
+  const GeoOrigin origin;
+  nav::NavCore core(nav::NavParams{}, origin);
+  const LocalFrame frame(origin);
+  std::vector<double> east = {160.0, 10.0, 10.5, 160.0, 9.5, 10.2, 10.0};
+  const int64_t t0 = 1700000000000000;
+  HeadingSample h;
+  h.utime = t0;
+  h.heading_rad = 0.0;
+  h.std_rad = 0.01;
+  core.add_heading(h);
+  int pending = 0;
+  for (size_t k = 0; k < east.size() && !core.initialised(); ++k) {
+    GpsSample g;
+    g.utime = t0 + static_cast<int64_t>(k) * 1000000;
+    frame.to_geodetic(east[k], 20.0, &g.lat_deg, &g.lon_deg);
+    g.h_std_m = 2.0;
+    g.fix_quality = 1;
+    const nav::GpsResult r = core.add_gps(g, nullptr);
+    if (!core.initialised()) {
+      // WHEN fewer than three consistent fixes have arrived THEN it waits
+      EXPECT_EQ(r.reason, nav::Reject::kNotInitialised);
+      ++pending;
+    } else {
+      // THEN it initialises on three fixes that agree, at the good position
+      EXPECT_TRUE(r.initialised);
+      EXPECT_EQ(k, 6u) << "initialised after fix " << k;
+    }
+  }
+  ASSERT_TRUE(core.initialised());
+  EXPECT_NEAR(core.state()(nav::kX), 10.0, 1.0);
+  EXPECT_NEAR(core.state()(nav::kY), 20.0, 1.0);
+  EXPECT_EQ(core.counters().gps_init_pending, pending);
+  EXPECT_EQ(core.counters().gps_rejected, 0);
 }
 
 TEST(NavCore, DeterministicForTheSameSeed)
