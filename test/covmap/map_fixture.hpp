@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <lcm/lcm-cpp.hpp>
+
 #include "map_core.hpp"
 
 namespace covtest {
@@ -211,6 +213,17 @@ inline double grid_mean(const cov_grid_t* g)
             s += c ? cov_hist_mean(&gc->levels, c) : 0.5;
         }
     return s / (static_cast<double>(gc->width_cells) * gc->height_cells);
+}
+
+/// Publish one survey event on covmap's default input channel for its kind.
+inline void publish_event(lcm::LCM& lcm, const Event& e)
+{
+    switch (e.kind) {
+    case Event::kNav: lcm.publish("NAV", &e.nav); break;
+    case Event::kSonar: lcm.publish("SONAR", &e.sonar); break;
+    case Event::kVehicle: lcm.publish("VEHICLE", &e.vehicle); break;
+    case Event::kTrajectory: lcm.publish("NAV_TRAJECTORY", &e.traj); break;
+    }
 }
 
 }  // namespace covtest

@@ -123,12 +123,7 @@ TEST(CheckpointDisk, FullOrReadOnlyDiskIsReportedMappingGoesOnAndTheLastCheckpoi
     auto run_leg = [&]() {
         for (; next < sv.events.size(); next++) {
             const Event& e = sv.events[next];
-            switch (e.kind) {
-            case Event::kNav: lcm.publish("NAV", &e.nav); break;
-            case Event::kSonar: lcm.publish("SONAR", &e.sonar); break;
-            case Event::kVehicle: lcm.publish("VEHICLE", &e.vehicle); break;
-            case Event::kTrajectory: lcm.publish("NAV_TRAJECTORY", &e.traj); break;
-            }
+            publish_event(lcm, e);
             drain(lcm);
             feed(*direct, e);
             if (e.kind == Event::kTrajectory) {

@@ -47,12 +47,7 @@ TEST(MapShell, OverMemqEqualsTheCoreAndItsTileStreamRebuildsTheMap)
     // of the wrong type on NAV
     Survey sv = make_survey(41, 2);
     for (const auto& e : sv.events) {
-        switch (e.kind) {
-        case Event::kNav: lcm.publish("NAV", &e.nav); break;
-        case Event::kSonar: lcm.publish("SONAR", &e.sonar); break;
-        case Event::kVehicle: lcm.publish("VEHICLE", &e.vehicle); break;
-        case Event::kTrajectory: lcm.publish("NAV_TRAJECTORY", &e.traj); break;
-        }
+        publish_event(lcm, e);
         drain(lcm);
         feed(*direct, e);
     }
