@@ -61,9 +61,10 @@ cov_add_fuzzer(config SOURCES fuzz_config.cpp
 cov_add_fuzzer(lcm_handlers SOURCES fuzz_lcm_handlers.cpp
                LIBS cov_map cov_nav cov_nav_shell cov_daemon_common cov::lcmtypes_cpp)
 # covreplay's reader is one self-contained file: compile it in (instrumented).
-cov_add_fuzzer(lcmlog SOURCES fuzz_lcmlog.cpp ${PROJECT_SOURCE_DIR}/tools/covreplay/lcmlog.cpp
+cov_add_fuzzer(lcmlog SOURCES fuzz_lcmlog.cpp ${PROJECT_SOURCE_DIR}/daemons/common/src/lcmlog.cpp
                LIBS)
-target_include_directories(fuzz_lcmlog PRIVATE ${PROJECT_SOURCE_DIR}/tools/covreplay)
+target_include_directories(fuzz_lcmlog PRIVATE ${PROJECT_SOURCE_DIR}/tools/covreplay
+                           ${PROJECT_SOURCE_DIR}/daemons/common/include)
 
 # Corpus replay (no fuzzing): each input once. Only when tests are enabled in
 # this build; CI can also call the binaries directly (see README.md).
@@ -78,8 +79,9 @@ if(COV_BUILD_TESTS)
 endif()
 
 # Seed generator (not a fuzzer): fuzz_make_seeds <source dir> <corpus dir>.
-add_executable(fuzz_make_seeds make_seeds.cpp ${PROJECT_SOURCE_DIR}/tools/covreplay/lcmlog.cpp)
-target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tools/covreplay)
+add_executable(fuzz_make_seeds make_seeds.cpp ${PROJECT_SOURCE_DIR}/daemons/common/src/lcmlog.cpp)
+target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tools/covreplay
+                           ${PROJECT_SOURCE_DIR}/daemons/common/include)
 target_link_libraries(fuzz_make_seeds PRIVATE cov_map cov::io cov::lcmtypes_cpp)
 target_compile_options(fuzz_make_seeds PRIVATE ${_fz_san})
 target_link_options(fuzz_make_seeds PRIVATE ${_fz_san})

@@ -5,7 +5,7 @@ if(NOT TARGET cov_map OR NOT TARGET cov_plan OR NOT TARGET cov_nav OR NOT TARGET
   return()
 endif()
 
-add_library(cov_replay STATIC lcmlog.cpp msgdiff.cpp replay.cpp replay_config.cpp)
+add_library(cov_replay STATIC msgdiff.cpp replay.cpp replay_config.cpp)
 target_include_directories(cov_replay PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(cov_replay PUBLIC cov_map cov_plan cov_nav cov_nav_shell cov_tile_codec
                       cov::io cov::lcmtypes_cpp cov_daemon_common

@@ -1,5 +1,5 @@
 // lcmlog.cpp - see lcmlog.hpp.
-#include "lcmlog.hpp"
+#include "cov/common/lcmlog.hpp"
 
 #include <fcntl.h>
 #include <sys/mman.h>
