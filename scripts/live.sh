@@ -25,6 +25,11 @@ out=
 keep=0
 require_replay=0
 random_port=0
+lockstep=0
+recover=0
+kill_names=
+kills=0
+kill_seed=1
 
 usage() {
     cat <<EOF
@@ -46,6 +51,16 @@ checked), then replays the log with covreplay and compares the final maps.
                      unless --keep): live.lcmlog, live.covmap, replay/, *.log
   --keep             keep the temporary folder
   --require-replay   fail (exit 5) if covreplay is not available
+  --lockstep         covsim --lockstep: simulated time waits for the planner, so the
+                     same seed gives the same mission whatever the wall-clock delays
+  --recover          run covmap, covnav and covplan as systemd would (restart 0.2 s
+                     after any failure) with --recover-log on the log being recorded
+  --kill NAMES       kill -9 these daemons (comma list of covmap, covnav, covplan) at
+                     random moments, in turn; implies --recover. Every third kill of
+                     covmap is timed to land while it writes its checkpoint
+                     (test/live/kill_on_create, given as KILL_ON_CREATE)
+  --kills N          number of kills (default 6)
+  --kill-seed S      seed of the kill times (default 1)
   -h, --help         this help
 EOF
 }
@@ -61,6 +76,11 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --keep) keep=1; shift ;;
     --require-replay) require_replay=1; shift ;;
+    --lockstep) lockstep=1; shift ;;
+    --recover) recover=1; shift ;;
+    --kill) kill_names=$2; recover=1; [ "$kills" = 0 ] && kills=6; shift 2 ;;
+    --kills) kills=$2; shift 2 ;;
+    --kill-seed) kill_seed=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "live.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -75,6 +95,7 @@ COVMAP=${COVMAP:-$build/daemons/covmap/covmap}
 COVPLAN=${COVPLAN:-$build/daemons/covplan/covplan}
 COVWAIT=${COVWAIT:-$build/tools/covwait/covwait}
 COVREPLAY=${COVREPLAY:-$build/tools/covreplay/covreplay}
+KILL_ON_CREATE=${KILL_ON_CREATE:-$build/test/live/kill_on_create}
 LCM_LOGGER=${LCM_LOGGER:-$(command -v lcm-logger || true)}
 
 for p in "$COVSIM" "$COVNAV" "$COVMAP" "$COVPLAN" "$COVWAIT"; do
@@ -119,7 +140,15 @@ if [ -z "$out" ]; then
 else
     mkdir -p "$out" || exit 1
 fi
-rm -f "$out/live.lcmlog" "$out/live.covmap" "$out/covmap.checkpoint"
+rm -f "$out/live.lcmlog" "$out/live.covmap" "$out/covmap.checkpoint" "$out/kills.log"
+for n in $(echo "$kill_names" | tr ',' ' '); do
+    case "$n" in covmap|covnav|covplan) ;; *)
+        echo "live.sh: --kill '$n': only covmap, covnav and covplan can be killed" >&2; exit 2 ;;
+    esac
+done
+if [ -n "$kill_names" ] && [ ! -x "$KILL_ON_CREATE" ]; then
+    echo "live.sh: --kill needs $KILL_ON_CREATE (build target kill_on_create)" >&2; exit 2
+fi
 
 # ---- start (by PID; only what this script started is ever signalled) ----------
 declare -A pid=()
@@ -142,6 +171,45 @@ start() {  # name, command...
     order+=("$n")
 }
 
+supervise() {  # name, command...: restart after any failure, as systemd Restart=on-failure
+    local n=$1; shift
+    local child=0 rc restarts=0 stopping=0
+    trap 'stopping=1; [ "$child" != 0 ] && kill -TERM "$child" 2>/dev/null' TERM
+    while :; do
+        "$@" &
+        child=$!
+        echo "$child" >"$out/$n.pid"
+        while :; do
+            wait "$child"; rc=$?
+            kill -0 "$child" 2>/dev/null || break
+        done
+        if [ "$stopping" = 1 ] || [ "$rc" = 0 ]; then exit "$rc"; fi
+        restarts=$((restarts + 1))
+        echo "supervise: $n exited with status $rc: restart $restarts in 0.2 s" >&2
+        sleep 0.2
+    done
+}
+
+killer() {  # kill -9 the daemons of --kill in turn at random moments
+    local i=0 n p names
+    read -r -a names <<<"$(echo "$kill_names" | tr ',' ' ')"
+    RANDOM=$kill_seed
+    sleep 8  # past the start-up (covplan's first decision waits 5 s for NAV)
+    while [ "$i" -lt "$kills" ]; do
+        n=${names[$((i % ${#names[@]}))]}
+        sleep "$(awk -v r=$RANDOM 'BEGIN { printf "%.2f", 0.8 + 2.4 * r / 32767 }')"
+        p=$(cat "$out/$n.pid" 2>/dev/null) || continue
+        kill -0 "$p" 2>/dev/null || continue
+        if [ "$n" = covmap ] && [ $((i / ${#names[@]} % 3)) = 2 ]; then
+            if "$KILL_ON_CREATE" "$out/covmap.checkpoint.tmp" "$p" 30 >>"$out/kills.log"; then
+                i=$((i + 1))
+            fi
+            continue
+        fi
+        kill -KILL "$p" 2>/dev/null && echo "killed $p ($n)" >>"$out/kills.log" && i=$((i + 1))
+    done
+}
+
 stop() {  # name, signal: signal it, wait, check the exit status
     local n=$1 sig=$2 p=${pid[$1]} rc
     kill "-$sig" "$p" 2>/dev/null
@@ -157,12 +225,28 @@ stop() {  # name, signal: signal it, wait, check the exit status
 echo "live.sh: LCM $url, config $config, speedup ${speedup}x, outputs in $out"
 t0=$(date +%s.%N)
 start lcm-logger "$LCM_LOGGER" --lcm-url="$url" -q -f "$out/live.lcmlog"
-start covmap "$COVMAP" --config "$config" --lcm-url "$url" \
-      --checkpoint "$out/covmap.checkpoint" --map-out "$out/live.covmap"
-start covnav "$COVNAV" --config "$config" --lcm-url "$url"
-start covplan "$COVPLAN" --config "$config" --lcm-url "$url"
+sv=()
+rec=()
+if [ "$recover" = 1 ]; then
+    rec=(--recover-log "$out/live.lcmlog")
+    sleep 0.2  # the logger's file exists before the daemons look for it
+fi
+for n in covmap covnav covplan; do
+    [ "$recover" = 1 ] && sv=(supervise "$n")
+    case $n in
+    covmap) start covmap "${sv[@]}" "$COVMAP" --config "$config" --lcm-url "$url" \
+                --checkpoint "$out/covmap.checkpoint" --map-out "$out/live.covmap" "${rec[@]}" ;;
+    covnav) start covnav "${sv[@]}" "$COVNAV" --config "$config" --lcm-url "$url" "${rec[@]}" ;;
+    covplan) start covplan "${sv[@]}" "$COVPLAN" --config "$config" --lcm-url "$url" "${rec[@]}" ;;
+    esac
+done
 sleep 0.3  # let them subscribe before the vehicle starts publishing
-start covsim "$COVSIM" --config "$config" --lcm-url "$url" --speedup "$speedup"
+lock=()
+[ "$lockstep" = 1 ] && lock=(--lockstep)
+start covsim "$COVSIM" --config "$config" --lcm-url "$url" --speedup "$speedup" "${lock[@]}"
+if [ -n "$kill_names" ] && [ "$kills" -gt 0 ]; then
+    start killer killer
+fi
 
 failed=0
 "$COVWAIT" --lcm-url "$url" --timeout "$timeout" >"$out/covwait.out" 2>"$out/covwait.log"
@@ -177,6 +261,15 @@ fi
 t1=$(date +%s.%N)
 
 # ---- stop: producers first, covmap after the last NAV, the logger last --------
+if [ -n "${pid[killer]:-}" ]; then
+    kill -TERM "${pid[killer]}" 2>/dev/null; wait "${pid[killer]}" 2>/dev/null; pid[killer]=
+    pkill -KILL -f "$KILL_ON_CREATE $out/" 2>/dev/null || true
+    echo "live.sh: $(grep -c . "$out/kills.log" 2>/dev/null) kills" \
+         "($(grep -c 'during the write' "$out/kills.log" 2>/dev/null) during a checkpoint write);" \
+         "starts with --recover-log (covmap covnav covplan):" \
+         "$(grep -h -c 'recovery from' "$out"/cov{map,nav,plan}.log 2>/dev/null | paste -sd' ')"
+    grep -h "NOT EXACT" "$out"/cov{map,nav,plan}.log >&2 && failed=1
+fi
 stop covsim TERM
 stop covplan TERM
 stop covnav TERM
@@ -205,6 +298,7 @@ live_sum=$("$COVWAIT" --map-checksum "$out/live.covmap" | cut -d' ' -f1)
 replay_sum=$("$COVWAIT" --map-checksum "$out/replay/map.covmap" | cut -d' ' -f1)
 if [ -n "$live_sum" ] && [ "$live_sum" = "$replay_sum" ]; then
     echo "live.sh: replayed map == live map (grid crc32 $live_sum)"
+    echo "$live_sum" >"$out/live.crc32"
     exit 0
 fi
 echo "live.sh: MAPS DIFFER: live crc32 $live_sum, replay crc32 $replay_sum (kept in $out)" >&2

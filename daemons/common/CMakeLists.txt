@@ -23,7 +23,7 @@ target_compile_features(cov_common_core PUBLIC cxx_std_17)
 add_library(cov::common_core ALIAS cov_common_core)
 
 add_library(cov_daemon_common STATIC src/daemon.cpp src/toml_table.cpp src/lcm_convert.cpp
-            src/lcmlog.cpp)
+            src/lcmlog.cpp src/recovery.cpp)
 target_include_directories(cov_daemon_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cov_daemon_common PUBLIC cov_common_core cov::lcmtypes_cpp lcm::lcm

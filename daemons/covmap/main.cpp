@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cov/common/daemon.hpp"
+#include "cov/common/recovery.hpp"
 #include "cov/common/toml_table.hpp"
 #include "libcov/mapfile.h"
 #include "map_config.hpp"
@@ -39,6 +40,12 @@ void usage(FILE* f)
         "                          missing or unreadable (default: refuse to start on a\n"
         "                          corrupt checkpoint)\n"
         "  --map-out FILE          write the final live map here at shutdown\n"
+        "  --recover-log FILE      the mission log lcm-logger is writing: at start, rebuild\n"
+        "                          the map from its NAV, SONAR, VEHICLE and NAV_TRAJECTORY\n"
+        "                          (exact after a crash; the checkpoint is then not read),\n"
+        "                          re-send the tiles the crashed process had not sent, and\n"
+        "                          splice the live bus in where the log ends. A missing\n"
+        "                          log: a first start (the checkpoint is read as usual)\n"
         "  --nav-channel NAME      (NAV)            --sonar-channel NAME   (SONAR)\n"
         "  --vehicle-channel NAME  (VEHICLE)        --trajectory-channel NAME (NAV_TRAJECTORY)\n"
         "  --tile-channel NAME     (COVERAGE_TILE)  --status-channel NAME  (COVERAGE_STATUS)\n"
@@ -54,12 +61,12 @@ int main(int argc, char** argv)
 {
     cov::RateLimitedLog::set_program("covmap");
     cov::keep_freed_heap();
-    std::string config_path, lcm_url, checkpoint, map_out;
+    std::string config_path, lcm_url, checkpoint, map_out, recover_log;
     bool no_checkpoint = false, fresh = false, checkpoint_given = false;
     cov::MapChannels ch;
     enum {
         O_CONFIG = 256, O_URL, O_CKPT, O_NOCKPT, O_FRESH, O_MAPOUT, O_NAV, O_SONAR, O_VEH, O_TRAJ,
-        O_TILE, O_STATUS, O_RESYNC, O_HEARTBEAT, O_VERSION
+        O_TILE, O_STATUS, O_RESYNC, O_HEARTBEAT, O_VERSION, O_RECOVER
     };
     static const option opts[] = {{"config", required_argument, nullptr, O_CONFIG},
                                   {"lcm-url", required_argument, nullptr, O_URL},
@@ -67,6 +74,7 @@ int main(int argc, char** argv)
                                   {"no-checkpoint", no_argument, nullptr, O_NOCKPT},
                                   {"fresh", no_argument, nullptr, O_FRESH},
                                   {"map-out", required_argument, nullptr, O_MAPOUT},
+                                  {"recover-log", required_argument, nullptr, O_RECOVER},
                                   {"nav-channel", required_argument, nullptr, O_NAV},
                                   {"sonar-channel", required_argument, nullptr, O_SONAR},
                                   {"vehicle-channel", required_argument, nullptr, O_VEH},
@@ -87,6 +95,7 @@ int main(int argc, char** argv)
         case O_NOCKPT: no_checkpoint = true; break;
         case O_FRESH: fresh = true; break;
         case O_MAPOUT: map_out = optarg; break;
+        case O_RECOVER: recover_log = optarg; break;
         case O_NAV: ch.nav = optarg; break;
         case O_SONAR: ch.sonar = optarg; break;
         case O_VEH: ch.vehicle = optarg; break;
@@ -133,7 +142,11 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "covmap: %s\n", err.c_str());
         return 2;
     }
-    if (!cfg.checkpoint_path.empty()) {
+    const bool replay_log = !recover_log.empty() && access(recover_log.c_str(), F_OK) == 0;
+    if (replay_log && !cfg.checkpoint_path.empty())
+        std::fprintf(stderr, "covmap: %s exists: the map is rebuilt from it, not from the "
+                             "checkpoint %s\n", recover_log.c_str(), cfg.checkpoint_path.c_str());
+    if (!cfg.checkpoint_path.empty() && !replay_log) {
         cov_grid_t* g = nullptr;
         cov_mapfile_meta_t meta{};
         char e[512] = {0};
@@ -175,13 +188,21 @@ int main(int argc, char** argv)
     }
     int rc;
     {
-        cov::MapShell shell(&lcm, std::move(core), ch, cfg.checkpoint_path);
+        cov::LcmBridge bridge(&lcm, {{ch.nav, ch.sonar, ch.vehicle, ch.trajectory, ch.resync},
+                                     {ch.tile, ch.status}});
+        cov::MapShell shell(bridge.inner(), std::move(core), ch, cfg.checkpoint_path);
+        if (!recover_log.empty() && !cov::recover_or_report("covmap", &bridge, recover_log))
+            return 1;
         cov::PeriodicTask tasks[1];
         tasks[0].period_us = 1000000;
-        tasks[0].fn = [&shell](int64_t) { shell.heartbeat(); };
+        tasks[0].fn = [&](int64_t) {
+            shell.heartbeat();
+            bridge.drain();
+        };
         rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 1);
         shell.core().publish_now();
         shell.flush();
+        bridge.drain();
         if (!map_out.empty()) {
             cov_mapfile_meta_t meta{shell.core().last_utime(), shell.core().last_window_id(),
                                     cfg.core.origin_lat_deg, cfg.core.origin_lon_deg};

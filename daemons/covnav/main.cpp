@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cov/common/daemon.hpp"
+#include "cov/common/recovery.hpp"
 #include "cov/common/toml_table.hpp"
 #include "covnav/nav_config.hpp"
 #include "covnav/nav_shell.hpp"
@@ -33,6 +34,11 @@ void usage(FILE* f)
       "      --nav-channel=NAME       output NAV            (default NAV)\n"
       "      --trajectory-channel=NAME output NAV_TRAJECTORY (default NAV_TRAJECTORY)\n"
       "      --status-channel=NAME    output NAV_STATUS     (default NAV_STATUS)\n"
+      "      --recover-log=FILE       the mission log lcm-logger is writing: at start, rebuild\n"
+      "                               the filter from its DVL, HEADING, GPS and VEHICLE (exact\n"
+      "                               after a crash), send the NAV and NAV_TRAJECTORY the\n"
+      "                               crashed process had not sent, then go live (a missing\n"
+      "                               log: a first start)\n"
       "  -h, --help                   this help\n"
       "  -V, --version                version\n"
       "\n"
@@ -48,7 +54,8 @@ int main(int argc, char** argv)
   std::string config = COV_DEFAULT_CONFIG;
   std::string url;
   cov::nav::NavChannels ch;
-  enum { kDvl = 1000, kHeading, kGps, kVehicle, kNav, kTraj, kStatus };
+  enum { kDvl = 1000, kHeading, kGps, kVehicle, kNav, kTraj, kStatus, kRecover };
+  std::string recover_log;
   static const struct option opts[] = {
       {"config", required_argument, nullptr, 'c'},
       {"lcm-url", required_argument, nullptr, 'u'},
@@ -59,6 +66,7 @@ int main(int argc, char** argv)
       {"nav-channel", required_argument, nullptr, kNav},
       {"trajectory-channel", required_argument, nullptr, kTraj},
       {"status-channel", required_argument, nullptr, kStatus},
+      {"recover-log", required_argument, nullptr, kRecover},
       {"help", no_argument, nullptr, 'h'},
       {"version", no_argument, nullptr, 'V'},
       {nullptr, 0, nullptr, 0}};
@@ -74,6 +82,7 @@ int main(int argc, char** argv)
       case kNav: ch.nav = optarg; break;
       case kTraj: ch.trajectory = optarg; break;
       case kStatus: ch.status = optarg; break;
+      case kRecover: recover_log = optarg; break;
       case 'h': usage(stdout); return 0;
       case 'V': std::printf("covnav %s\n", COV_VERSION); return 0;
       default: usage(stderr); return 1;
@@ -96,9 +105,12 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "covnav: cannot create LCM with URL '%s'\n", url.c_str());
     return 2;
   }
+  std::unique_ptr<cov::LcmBridge> bridge;
   std::unique_ptr<cov::nav::NavShell> shell;
   try {
-    shell = std::make_unique<cov::nav::NavShell>(&lcm, cfg.params, cfg.origin, ch);
+    bridge = std::make_unique<cov::LcmBridge>(
+        &lcm, cov::BridgeChannels{{ch.dvl, ch.heading, ch.gps, ch.vehicle}, {ch.nav, ch.trajectory}});
+    shell = std::make_unique<cov::nav::NavShell>(bridge->inner(), cfg.params, cfg.origin, ch);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "covnav: %s\n", e.what());
     return 1;
@@ -107,13 +119,21 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "covnav: sigaction failed\n");
     return 2;
   }
+  if (!recover_log.empty() && !cov::recover_or_report("covnav", bridge.get(), recover_log))
+    return 1;
   cov::PeriodicTask tasks[1];
   tasks[0].period_us = 1000000;
-  tasks[0].fn = [&](int64_t) { shell->publish_status(); };
+  tasks[0].fn = [&](int64_t) {
+    shell->publish_status();
+    bridge->drain();
+  };
   shell->publish_status();
+  bridge->drain();
   const int rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 1);
   shell->publish_status();
+  bridge->drain();
   shell.reset();
+  bridge.reset();
   if (rc != 0) {
     std::fprintf(stderr, "covnav: LCM receive failed\n");
     return 2;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cov/common/daemon.hpp"
+#include "cov/common/recovery.hpp"
 #include "cov/common/toml_table.hpp"
 #include "map_config.hpp"
 #include "plan_config.hpp"
@@ -46,6 +47,11 @@ void usage(FILE* f)
         "  --resync-channel NAME   (COVERAGE_RESYNC)   --nav-channel NAME    (NAV)\n"
         "  --trajectory-channel NAME (NAV_TRAJECTORY)  --vehicle-channel NAME (VEHICLE)\n"
         "  --track-channel NAME    (TRACK)             --mission-channel NAME (MISSION)\n"
+        "  --recover-log FILE      the mission log lcm-logger is writing: at start, rebuild\n"
+        "                          the mirror and the decisions from its COVERAGE_TILE,\n"
+        "                          COVERAGE_STATUS, NAV, VEHICLE and NAV_TRAJECTORY (exact\n"
+        "                          after a crash), send a TRACK the crashed process had not\n"
+        "                          sent, then go live (a missing log: a first start)\n"
         "  -q, --quiet             no line per decision on stderr\n"
         "  -h, --help              this help           --version   print the version\n"
         "\n"
@@ -60,13 +66,13 @@ int main(int argc, char** argv)
 {
     cov::RateLimitedLog::set_program("covplan");
     cov::keep_freed_heap();
-    std::string config_path, lcm_url, planner, stop_rule;
+    std::string config_path, lcm_url, planner, stop_rule, recover_log;
     double speed = 0.0;
     bool quiet = false;
     cov::PlanChannels ch;
     enum {
         O_CONFIG = 256, O_URL, O_PLANNER, O_STOP, O_SPEED, O_TILE, O_STATUS, O_RESYNC, O_NAV,
-        O_TRAJ, O_VEH, O_TRACK, O_MISSION, O_VERSION
+        O_TRAJ, O_VEH, O_TRACK, O_MISSION, O_VERSION, O_RECOVER
     };
     static const option opts[] = {{"config", required_argument, nullptr, O_CONFIG},
                                   {"lcm-url", required_argument, nullptr, O_URL},
@@ -81,6 +87,7 @@ int main(int argc, char** argv)
                                   {"vehicle-channel", required_argument, nullptr, O_VEH},
                                   {"track-channel", required_argument, nullptr, O_TRACK},
                                   {"mission-channel", required_argument, nullptr, O_MISSION},
+                                  {"recover-log", required_argument, nullptr, O_RECOVER},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {"version", no_argument, nullptr, O_VERSION},
@@ -108,6 +115,7 @@ int main(int argc, char** argv)
         case O_VEH: ch.vehicle = optarg; break;
         case O_TRACK: ch.track = optarg; break;
         case O_MISSION: ch.mission = optarg; break;
+        case O_RECOVER: recover_log = optarg; break;
         case 'q': quiet = true; break;
         case 'h': usage(stdout); return 0;
         case O_VERSION: std::printf("covplan %s\n", COV_VERSION); return 0;
@@ -173,11 +181,19 @@ int main(int argc, char** argv)
         cov::PlanShellOptions opt;
         opt.speed_mps = speed;
         opt.log_decisions = !quiet;
-        cov::PlanShell shell(&lcm, std::move(core), ch, opt);
+        cov::LcmBridge bridge(&lcm, {{ch.tile, ch.status, ch.nav, ch.vehicle, ch.trajectory},
+                                     {ch.track}});
+        cov::PlanShell shell(bridge.inner(), std::move(core), ch, opt);
+        if (!recover_log.empty() && !cov::recover_or_report("covplan", &bridge, recover_log))
+            return 1;
         cov::PeriodicTask tasks[1];
         tasks[0].period_us = 100000;  // resync retries, track re-sends, 1 Hz heartbeat
-        tasks[0].fn = [&](int64_t now) { shell.tick(now); };
+        tasks[0].fn = [&](int64_t now) {
+            shell.tick(now);
+            bridge.drain();
+        };
         shell.tick(cov::monotonic_us());
+        bridge.drain();
         rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 1);
         const cov::PlanShellCounters& k = shell.counters();
         std::fprintf(stderr,

@@ -278,6 +278,9 @@ void PlanShell::tick(int64_t now_us)
             g_log.log("no NAV position %.0f s after start: the first track assumes the vehicle "
                       "at (0, 0)",
                       opt_.initial_nav_wait_us * 1e-6);
+        // no complete map yet (covmap publishes on input; a vehicle waiting for its
+        // first track sends none): ask for one
+        if (!status_ok_ || !mirror_.grid() || mirror_.needs_resync()) request_resync();
         try_decide();
     }
     if (resync_outstanding_) {

@@ -6,6 +6,7 @@
 // that leaves ON_TRACK, on after the one that enters it).
 #include <getopt.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,6 +51,16 @@ void usage(FILE* f)
       "      --settle-ms=MS         wall-clock pause before each VEHICLE mode change, so that\n"
       "                             NAV already due reaches covmap first (default 0: off;\n"
       "                             covmap orders SONAR/VEHICLE by utime, none is needed)\n"
+      "      --lockstep             deterministic live runs: simulated time stands still while\n"
+      "                             the planner owes a decision (at start until the first\n"
+      "                             TRACK, and after each track from the first GPS fix until\n"
+      "                             the next TRACK), as covmission does in-process; steps of\n"
+      "                             0.1 s of simulated time. The same seed then gives the\n"
+      "                             same messages whatever the planner's or a restarted\n"
+      "                             daemon's wall-clock delay; after TRACK -1 (done) time\n"
+      "                             stops for good\n"
+      "      --lockstep-timeout=S   give up holding after S wall-clock seconds and run on to\n"
+      "                             the next fix (default 60; a refused fix gives no window)\n"
       "      --auto-tracks          follow the built-in lawnmower over the [sim] box while no\n"
       "                             TRACK command has been received\n"
       "      --dvl-channel=NAME     (default DVL)      --heading-channel=NAME (default HEADING)\n"
@@ -81,6 +92,7 @@ class Publisher : public cov::sim::SimSink {
   void on_vehicle(const cov::VehicleSample& s) override
   {
     const bool on = s.mode == cov::VehicleMode::kOnTrack;
+    if (s.event == cov::VehicleEvent::kTrackFinished) finished_count_++;
     if (s.mode != last_mode_) settle();
     last_mode_ = s.mode;
     if (!on && sonar_on_) publish_sonar(false, s.utime);  // stop recording first
@@ -90,6 +102,7 @@ class Publisher : public cov::sim::SimSink {
   }
   void on_gps(const cov::GpsSample& s, bool) override
   {
+    gps_count_++;
     sonar_heartbeat(s.utime);
     pub(ch_.gps, cov::to_lcm(s));
   }
@@ -112,6 +125,8 @@ class Publisher : public cov::sim::SimSink {
     sonar_published_++;
   }
   int64_t sonar_published() const { return sonar_published_; }
+  int64_t gps_count() const { return gps_count_; }
+  int64_t finished_count() const { return finished_count_; }
 
  private:
   /** Before a mode change: let covnav's NAV for the DVL already published
@@ -137,11 +152,14 @@ class Publisher : public cov::sim::SimSink {
   bool sonar_on_ = false;
   int64_t last_sonar_us_ = -1;
   int64_t sonar_published_ = 0;
+  int64_t gps_count_ = 0, finished_count_ = 0;
 };
 
 struct TrackInbox {
   cov::sim::Sim* sim = nullptr;
   bool received = false;
+  int64_t accepted = 0;  ///< TRACK commands taken (a new track or a cancel)
+  bool cancelled = false;  ///< a TRACK with track_id -1 came: the planner is done
   int64_t duplicates = 0;
   cov::RateLimitedLog log;
   void on_track(const lcm::ReceiveBuffer* rb, const std::string& ch)
@@ -161,7 +179,50 @@ struct TrackInbox {
       return;
     }
     received = true;
+    accepted++;
+    if (m.track_id < 0) cancelled = true;
   }
+};
+
+/** --lockstep: hold simulated time while the planner owes a decision. */
+class Lockstep {
+ public:
+  Lockstep(const Publisher& pub, const TrackInbox& inbox, int64_t timeout_us)
+      : pub_(pub), inbox_(inbox), timeout_us_(timeout_us) {}
+  /** Called before each 0.1 s step; true: do not step now. */
+  bool hold(int64_t now_us)
+  {
+    if (pub_.finished_count() != finished_seen_) {  // a track ended: a decision is owed
+      finished_seen_ = pub_.finished_count();
+      accepted_at_await_ = inbox_.accepted;
+      gps_at_await_ = pub_.gps_count();
+      hold_since_us_ = -1;
+    }
+    if (inbox_.cancelled) return true;  // the mission is over: the map stays as it is now
+    if (inbox_.accepted != accepted_at_await_) return false;  // decided
+    // at start: hold at once; after a track: from the first fix (its window
+    // is what the planner waits for)
+    const bool at_point = finished_seen_ == 0 || pub_.gps_count() > gps_at_await_;
+    if (!at_point || released_at_gps_ == pub_.gps_count()) return false;
+    if (hold_since_us_ < 0) hold_since_us_ = now_us;
+    if (now_us - hold_since_us_ > timeout_us_) {
+      released_at_gps_ = pub_.gps_count();
+      hold_since_us_ = -1;
+      timeouts_++;
+      std::fprintf(stderr, "covsim: --lockstep: no TRACK within %.0f s of wall-clock time: "
+                           "running on to the next fix\n", 1e-6 * static_cast<double>(timeout_us_));
+      return false;
+    }
+    return true;
+  }
+  int64_t timeouts() const { return timeouts_; }
+
+ private:
+  const Publisher& pub_;
+  const TrackInbox& inbox_;
+  int64_t timeout_us_;
+  int64_t finished_seen_ = 0, accepted_at_await_ = 0, gps_at_await_ = 0;
+  int64_t released_at_gps_ = -1, hold_since_us_ = -1, timeouts_ = 0;
 };
 
 }  // namespace
@@ -172,12 +233,13 @@ int main(int argc, char** argv)
   std::string config = COV_DEFAULT_CONFIG, url;
   double speedup = 1.0, duration_s = -1.0;
   long long seed = -1;
-  bool auto_tracks = false;
+  bool auto_tracks = false, lockstep = false;
+  double lockstep_timeout_s = 60.0;
   Channels ch;
   std::string seabed;
   double settle_ms = 0.0;
   enum { kSeed = 1000, kAuto, kDvl, kHeading, kGps, kVehicle, kTruth, kTrack, kStatus, kSeabed,
-         kSonar, kSettle };
+         kSonar, kSettle, kLockstep, kLockTimeout };
   static const struct option opts[] = {
       {"config", required_argument, nullptr, 'c'},
       {"lcm-url", required_argument, nullptr, 'u'},
@@ -185,6 +247,8 @@ int main(int argc, char** argv)
       {"duration", required_argument, nullptr, 'd'},
       {"seed", required_argument, nullptr, kSeed},
       {"auto-tracks", no_argument, nullptr, kAuto},
+      {"lockstep", no_argument, nullptr, kLockstep},
+      {"lockstep-timeout", required_argument, nullptr, kLockTimeout},
       {"seabed", required_argument, nullptr, kSeabed},
       {"settle-ms", required_argument, nullptr, kSettle},
       {"sonar-channel", required_argument, nullptr, kSonar},
@@ -226,6 +290,14 @@ int main(int argc, char** argv)
         }
         break;
       case kAuto: auto_tracks = true; break;
+      case kLockstep: lockstep = true; break;
+      case kLockTimeout:
+        lockstep_timeout_s = std::strtod(optarg, &end);
+        if (*end != '\0' || !(lockstep_timeout_s > 0.0 && lockstep_timeout_s <= 3600.0)) {
+          std::fprintf(stderr, "covsim: --lockstep-timeout '%s' must be in (0, 3600] s\n", optarg);
+          return 1;
+        }
+        break;
       case kDvl: ch.dvl = optarg; break;
       case kHeading: ch.heading = optarg; break;
       case kGps: ch.gps = optarg; break;
@@ -283,9 +355,27 @@ int main(int argc, char** argv)
   pub.publish_sonar(false, sim.utime());  // the initial state: surfaced, off
   const int64_t wall0 = cov::monotonic_us();
   const int64_t sim0 = sim.utime();
+  Lockstep lock(pub, inbox, static_cast<int64_t>(lockstep_timeout_s * 1e6));
+  int64_t budget_us = 0, last_now_us = wall0;
+  constexpr int64_t kLockStepUs = 100000;  // as covmission: 0.1 s of simulated time per step
   cov::PeriodicTask tasks[2];
   tasks[0].period_us = 20000;  // advance the simulation at 50 Hz of wall time
   tasks[0].fn = [&](int64_t now) {
+    if (lockstep) {
+      budget_us += static_cast<int64_t>(static_cast<double>(now - last_now_us) * speedup);
+      last_now_us = now;
+      budget_us = std::min<int64_t>(budget_us, 20 * kLockStepUs);
+      while (budget_us >= kLockStepUs) {
+        if (lock.hold(now)) {
+          budget_us = 0;
+          break;
+        }
+        sim.step_to(sim.utime() + kLockStepUs, pub);
+        budget_us -= kLockStepUs;
+      }
+      if (duration_s > 0.0 && cov::dt_s(sim0, sim.utime()) >= duration_s) cov::request_shutdown();
+      return;
+    }
     if (auto_tracks && !inbox.received && sim.idle() && next_auto < lawnmower.size())
       sim.command_track(lawnmower[next_auto++]);
     const int64_t target = sim0 + static_cast<int64_t>(static_cast<double>(now - wall0) * speedup);

@@ -6,6 +6,9 @@ if(NOT TARGET covsim OR NOT TARGET covnav OR NOT TARGET covmap OR NOT TARGET cov
 endif()
 find_program(COV_LCM_LOGGER lcm-logger)
 
+# test/live/faults.sh's helper: SIGKILL a process the moment a file is created
+add_executable(kill_on_create kill_on_create.cpp)
+
 add_executable(test_sim_seabed test_sim_seabed.cpp)
 target_link_libraries(test_sim_seabed PRIVATE cov_sim_config GTest::gtest_main)
 target_compile_definitions(test_sim_seabed PRIVATE
@@ -37,6 +40,22 @@ if(COV_LCM_LOGGER)
   else()
     list(APPEND _live_env "COVREPLAY=/nonexistent/covreplay")
   endif()
+  # Crash and restart (issue 7): an undisturbed lockstep run, then 7 kill -9 of
+  # each of covmap, covnav and covplan at random moments (21 kills; every third
+  # covmap kill during its checkpoint write); every final map must equal the
+  # undisturbed one bit for bit.
+  if(COV_SANITIZE)
+    set(_faults_env FAULTS_SPEEDUP=4 FAULTS_TIMEOUT=400)
+    set(_faults_timeout 2400)
+  else()
+    set(_faults_env FAULTS_SPEEDUP=10 FAULTS_TIMEOUT=150)
+    set(_faults_timeout 900)
+  endif()
+  add_test(NAME live.faults_kill9_restart
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh 7 1 covmap covnav covplan)
+  set_tests_properties(live.faults_kill9_restart PROPERTIES
+    ENVIRONMENT "${_live_env};${_faults_env};KILL_ON_CREATE=$<TARGET_FILE:kill_on_create>"
+    TIMEOUT ${_faults_timeout} SKIP_RETURN_CODE 4 RUN_SERIAL TRUE LABELS "live;udpm;faults")
   add_test(NAME live.udpm_short_mission
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/live.sh ${_live_args})
   # exit 4: no multicast route on this host -> skipped, with the fix in the output
