@@ -66,7 +66,10 @@ if(COV_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
-if(COV_BUILD_FUZZ)
+# test/fuzz: with tests on, test/CMakeLists.txt adds it (corpus replay in every
+# build, the libFuzzer targets too when COV_BUILD_FUZZ=ON); a fuzz-only build
+# adds it here.
+if(COV_BUILD_FUZZ AND NOT COV_BUILD_TESTS)
   add_subdirectory(test/fuzz)
 endif()
 

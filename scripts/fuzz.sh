@@ -4,7 +4,8 @@
 # committed corpus (and regression inputs), then fuzz each target for
 # SECONDS_PER_TARGET seconds (default 60), one after the other.
 #
-# Reports executions per target; exits non-zero if any target crashed (the
+# Reports executions, exec/s, coverage and wall time per target (plus the date
+# and commit); exits non-zero if any target crashed (the
 # reproducer is written to test/fuzz/crashes/<target>/). New corpus entries
 # found while fuzzing go to BUILD_DIR/fuzz-corpus/<target>/ (the committed
 # seeds in test/fuzz/corpus/ are only read).
@@ -86,10 +87,12 @@ for t in $TARGETS; do
   # 2. fuzz: new inputs to the work corpus; crashes to test/fuzz/crashes/<t>/
   echo "fuzz.sh: fuzzing $t for ${SECONDS_PER_TARGET}s" >&2
   rc=0
+  t0=$SECONDS
   # shellcheck disable=SC2086
   "$bin" -max_total_time="$SECONDS_PER_TARGET" -print_final_stats=1 \
     -artifact_prefix="$crashes/" -rss_limit_mb=2048 -timeout=10 ${FUZZ_ARGS:-} \
     "$work" "${dirs[@]}" >"$log" 2>&1 || rc=$?
+  wall=$((SECONDS - t0))
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 | sed 's/cov: //')
@@ -99,14 +102,16 @@ for t in $TARGETS; do
     status=1
     echo "fuzz.sh: $t: CRASH (rc $rc), reproducer in $crashes/ ; log $log" >&2
     grep -m1 -A25 -E 'ERROR: |runtime error|deadly signal|out-of-memory|timeout' "$log" >&2 || tail -n 30 "$log" >&2
-    summary+=$(printf '%-14s %12s execs %8s exec/s  cov %6s  CRASH\n' "$t" "$execs" "${rate:-?}" "${cov:-?}")$'\n'
+    summary+=$(printf '%-14s %12s execs %8s exec/s  cov %6s  %6ss  CRASH\n' "$t" "$execs" "${rate:-?}" "${cov:-?}" "$wall")$'\n'
   else
-    summary+=$(printf '%-14s %12s execs %8s exec/s  cov %6s  ok\n' "$t" "$execs" "${rate:-?}" "${cov:-?}")$'\n'
+    summary+=$(printf '%-14s %12s execs %8s exec/s  cov %6s  %6ss  ok\n' "$t" "$execs" "${rate:-?}" "${cov:-?}" "$wall")$'\n'
   fi
 done
 
 echo
 echo "== fuzz summary (${SECONDS_PER_TARGET}s per target, build $BUILD)"
+echo "   $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$SRC" rev-parse --short HEAD 2>/dev/null || echo '?')$(
+  git -C "$SRC" diff --quiet HEAD 2>/dev/null || echo ' + local changes'), $(clang --version | head -n 1)"
 printf '%s' "$summary"
 [ "${FUZZ_REPLAY_ONLY:-0}" = 1 ] || [ "$SECONDS_PER_TARGET" = 0 ] || echo "total: $total executions"
 [ "$status" = 0 ] && echo "no crash" || echo "CRASHES FOUND (see above)"
