@@ -244,10 +244,73 @@ void PlanCore::build_looks(bool north)
     looks_valid_ = true;
 }
 
+void PlanCore::cache_reset(const cov_grid_t* map)
+{
+    const double cell = geom_.cell_m;
+    cache_map_ = map;
+    cache_r0_ = std::max(0, static_cast<int>(std::floor((ymin_ - geom_.origin_y_m) / cell)) - 1);
+    cache_r1_ = std::min(geom_.height_cells - 1,
+                         static_cast<int>(std::ceil((ymax_ - geom_.origin_y_m) / cell)) + 1);
+    const int step = cfg_.eval_row_step;
+    cache_eer_step_ = step == 1 ? 1 : 2 * step;
+    columns_.resize(static_cast<size_t>(geom_.width_cells));
+    for (Column& c : columns_) c.ready = false;
+}
+
+const PlanCore::Column& PlanCore::column(int32_t ix)
+{
+    Column& col = columns_[static_cast<size_t>(ix)];
+    if (col.ready) return col;
+    const int K = levels_.k;
+    const double cell = geom_.cell_m;
+    const double ys = ymin_ - cfg_.run_in_m, ye = ymax_ + cfg_.run_in_m;
+    const int rows = cache_r1_ - cache_r0_ + 1;
+    col.mean.assign(static_cast<size_t>(std::max(rows, 0)), std::nan(""));
+    const int eer_rows = rows > 0 ? cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1 : 0;
+    col.ent.assign(static_cast<size_t>(eer_rows) * static_cast<size_t>(K + 1), 0.0);
+    for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
+        if (!cov_region_contains_cell(region_, ix, iy)) continue;
+        const cov_q16_t* c = cov_grid_cell(cache_map_, ix, iy);
+        col.mean[static_cast<size_t>(iy - cache_r0_)] = c ? cov_hist_mean(&levels_, c) : 0.5;
+        const double y = geom_.origin_y_m + (iy + 0.5) * cell;
+        if (iy % cache_eer_step_ != 0 || !(y >= ys && y < ye)) continue;
+        double* e = &col.ent[static_cast<size_t>(iy / cache_eer_step_ - cache_r0_ / cache_eer_step_) *
+                             static_cast<size_t>(K + 1)];
+        for (int k = -1; k < K; k++) e[k + 1] = cov_entropy_bits(cov_hist_mean_max(&levels_, c, k));
+    }
+    col.ready = true;
+    return col;
+}
+
+namespace {
+/// cov_eer_from_look on the cached entropies (ent[0]: no look in any bin,
+/// ent[k + 1]: a look in bin k), the same operations in the same order.
+double eer_cached(int K, const double* ent, const double* miss)
+{
+    const double h0 = ent[0];
+    double eh = miss[0] * h0;
+    for (int k = 0; k < K; k++) {
+        const double next = k + 1 < K ? miss[k + 1] : 1.0;
+        const double pk = next - miss[k];
+        if (pk <= 0.0) continue;
+        eh += pk * ent[k + 1];
+    }
+    const double eer = h0 - eh;
+    return eer > 0.0 ? eer : 0.0;
+}
+}  // namespace
+
 bool PlanCore::evaluate(const cov_grid_t* map, double d_m, bool north, double* benefit,
                         double* area_mean, double* area_cells)
 {
     if (!prepare(map)) return false;
+    cache_reset(map);  // the caller may have changed the map since the last call
+    return evaluate_sweep(map, d_m, north, benefit, area_mean, area_cells);
+}
+
+bool PlanCore::evaluate_sweep(const cov_grid_t* map, double d_m, bool north, double* benefit,
+                              double* area_mean, double* area_cells)
+{
     const double cell = geom_.cell_m;
     const int jd = static_cast<int>(std::floor((d_m - geom_.origin_x_m) / cell));
     const double x_behind = geom_.origin_x_m + (jd + 0.5) * cell - behind_m_;
@@ -275,8 +338,10 @@ bool PlanCore::evaluate_strip(const cov_grid_t* map, double d_m, bool north, dou
     auto col_of = [&](double x) { return static_cast<int>(std::floor((x - geom_.origin_x_m) / cell)); };
     const int c0 = std::max(0, std::min(jd - R_, std::isfinite(x_from) ? col_of(x_from) : col_of(xmin_)) - 1);
     const int c1 = std::min(geom_.width_cells - 1, std::max(jd + R_, col_of(x_behind)) + 1);
-    const int r0 = std::max(0, static_cast<int>(std::floor((ymin_ - geom_.origin_y_m) / cell)) - 1);
-    const int r1 = std::min(geom_.height_cells - 1, static_cast<int>(std::ceil((ymax_ - geom_.origin_y_m) / cell)) + 1);
+    if (cache_map_ != map || columns_.size() != static_cast<size_t>(geom_.width_cells))
+        cache_reset(map);
+    const int r0 = cache_r0_, r1 = cache_r1_;
+    for (int32_t ix = c0; ix <= c1; ix++) column(ix);  // each filled once per decision
     for (int32_t iy = r0; iy <= r1; iy++) {
         const double y = geom_.origin_y_m + (iy + 0.5) * cell;
         const bool on_leg = y >= ys && y < ye;
@@ -285,15 +350,18 @@ bool PlanCore::evaluate_strip(const cov_grid_t* map, double d_m, bool north, dou
         band = std::min(std::max(band, 0), bands_ - 1);
         const bool predict_row = on_leg && iy % step == 0;
         const bool eer_row = on_leg && iy % eer_step == 0;
+        const size_t mrow = static_cast<size_t>(iy - r0);
+        const size_t erow = static_cast<size_t>(iy / cache_eer_step_ - r0 / cache_eer_step_) *
+                            static_cast<size_t>(K + 1);
         for (int32_t ix = c0; ix <= c1; ix++) {
             const double x = geom_.origin_x_m + (ix + 0.5) * cell;
             const bool in_a = x <= x_behind && x > x_from;
             const int o = ix - jd - shift_[north ? 0 : 1][band];
             const bool affected = on_leg && o >= -R_ && o <= R_;
             if (!in_a && !(affected && eer_row)) continue;
-            if (!cov_region_contains_cell(region_, ix, iy)) continue;
-            const cov_q16_t* c = cov_grid_cell(map, ix, iy);
-            const double now = c ? cov_hist_mean(&levels_, c) : 0.5;
+            const Column& col = columns_[static_cast<size_t>(ix)];
+            const double now = col.mean[mrow];
+            if (std::isnan(now)) continue;  // outside the workspace
             if (in_a) {
                 area_sum += now;
                 area_n += 1;
@@ -302,11 +370,12 @@ bool PlanCore::evaluate_strip(const cov_grid_t* map, double d_m, bool north, dou
             const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(o + R_);
             if (!look_nonzero_[at]) continue;
             if (in_a && predict_row) {
+                const cov_q16_t* c = cov_grid_cell(map, ix, iy);
                 const cov_q16_t* lk = &look_q_[at * K];
                 for (int k = 0; k < K; k++) fused[k] = c ? cov_q16_fuse(c[k], lk[k]) : lk[k];
                 area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
             }
-            if (eer_row) B += cov_eer_from_look(&levels_, c, &look_d_[at * K]) * eer_step;
+            if (eer_row) B += eer_cached(K, &col.ent[erow], &look_d_[at * K]) * eer_step;
         }
     }
     if (benefit) *benefit = B;
@@ -358,6 +427,7 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
         d.reason = "no usable map";
         return d;
     }
+    cache_reset(map);  // the map changed since the last decision
     cov_criteria_eval(map, region_, &cfg_.objective, &d.criteria);
     cov_criteria_confident_mean(map, region_, 1.0 - cfg_.confidence, &d.confident_mean);
     d.objective_met = cfg_.stop_rule == StopRule::kExpectation
@@ -390,7 +460,7 @@ PlanDecision PlanCore::decide(const cov_grid_t* map, double vx, double vy)
         Cand c{off, 0, 0, false};
         double n = 0;
         const bool ok = gap_mode ? evaluate_strip(map, off, north, gap_lo, gap_hi, &c.B, &c.area, &n)
-                                 : evaluate(map, off, north, &c.B, &c.area, &n);
+                                 : evaluate_sweep(map, off, north, &c.B, &c.area, &n);
         if (ok) c.feasible = c.area >= w_avg;
         d.candidates++;
         return c;

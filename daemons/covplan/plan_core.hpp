@@ -132,9 +132,26 @@ class PlanCore {
   private:
     explicit PlanCore(const PlanConfig& cfg);
     bool prepare(const cov_grid_t* map);
+    /// evaluate() within a decision (the column cache is current)
+    bool evaluate_sweep(const cov_grid_t* map, double d_m, bool heading_north, double* benefit_bits,
+                        double* area_mean, double* area_cells);
     bool evaluate_strip(const cov_grid_t* map, double d_m, bool heading_north, double x_from,
                         double x_to, double* benefit_bits, double* area_mean, double* area_cells);
     void build_looks(bool heading_north);
+    /// Per-decision cache of what depends on the map cell only, filled one grid
+    /// column at a time when a candidate first reads it: the cell mean E[W]
+    /// (rows of the workspace) and, on the EER rows, the K+1 entropies
+    /// H(E[max(v, W)]) of cov_eer_from_look for a look in each bin. A candidate
+    /// then costs O(K) per cell instead of O(K^2) + 2(K+1) log2, and the ~40
+    /// candidates of a decision share the work. The same doubles in the same
+    /// order as cov_eer_from_look / cov_hist_mean: the same decisions.
+    struct Column {
+        bool ready = false;
+        std::vector<double> mean;  ///< rows cache_r0_.., NaN outside the workspace
+        std::vector<double> ent;   ///< EER rows (iy % eer_step == 0): K+1 values each
+    };
+    void cache_reset(const cov_grid_t* map);
+    const Column& column(int32_t ix);
     PlanDecision baseline(PlanDecision d, double vx, double vy, double spacing);
     void fill_track(PlanDecision* d, double offset, double vx, double vy);
 
@@ -169,6 +186,11 @@ class PlanCore {
     std::vector<cov_q16_t> look_q_;
     std::vector<double> look_d_;
     std::vector<uint8_t> look_nonzero_;
+
+    // the per-decision column cache (cache_reset() at each decide/evaluate)
+    const cov_grid_t* cache_map_ = nullptr;
+    int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
+    std::vector<Column> columns_;
 };
 
 }  // namespace cov

@@ -9,3 +9,10 @@ add_executable(bench_pass bench_pass.cpp)
 target_link_libraries(bench_pass PRIVATE cov::core benchmark::benchmark)
 add_test(NAME bench.pass_smoke
          COMMAND bench_pass --benchmark_min_time=0.01 --benchmark_filter=/16)
+
+if(TARGET cov_plan)
+  add_executable(bench_plan bench_plan.cpp)
+  target_link_libraries(bench_plan PRIVATE cov_plan cov::core benchmark::benchmark)
+  target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/daemons/covplan)
+  add_test(NAME bench.plan_smoke COMMAND bench_plan --benchmark_filter=PlannerDecision/12)
+endif()
