@@ -121,6 +121,51 @@ void BM_LookOnly(benchmark::State &state)
     state.SetLabel(fixed ? "q16 (fast CDF)" : "exact (erfc)");
 }
 
+// Memory per touched cell (not a timing: the counters are the result). One
+// leg, and a lawnmower of legs every 22 m over the 200 m x 300 m grid; a cell is
+// touched when any of its K levels moved off "never seen". Baseline in the
+// same run: the K * 2 bytes of histogram a touched cell needs at least, and
+// the empty grid (untouched seabed: only the tile directory).
+void BM_MemoryPerTouchedCell(benchmark::State &state)
+{
+    const int K = 16;
+    const int legs = static_cast<int>(state.range(0));
+    Fixture f(K);
+    double per_touched = 0, touched = 0, bytes = 0, empty_per_cell = 0;
+    for (auto _ : state) {
+        cov_grid_t *g = nullptr;
+        cov_grid_create(&f.cfg, &g);
+        const double cells = static_cast<double>(f.cfg.width_cells) * f.cfg.height_cells;
+        empty_per_cell = static_cast<double>(cov_grid_memory_bytes(g)) / cells;
+        for (int l = 0; l < legs; l++) {
+            std::vector<cov_pose_sample_t> p = f.pass;
+            for (auto &s : p) s.x_m = 11.0 + 22.0 * l;
+            cov_pass_stats_t st{};
+            cov_pass_apply(g, f.lm.get(), p.data(), p.size(), &st);
+        }
+        size_t n = 0;
+        for (int32_t iy = 0; iy < f.cfg.height_cells; iy++)
+            for (int32_t ix = 0; ix < f.cfg.width_cells; ix++) {
+                const cov_q16_t *c = cov_grid_cell(g, ix, iy);
+                if (!c) continue;
+                for (int k = 0; k < K; k++)
+                    if (c[k] != COV_Q16_ONE) {
+                        n++;
+                        break;
+                    }
+            }
+        bytes = static_cast<double>(cov_grid_memory_bytes(g));
+        touched = static_cast<double>(n);
+        per_touched = touched > 0 ? bytes / touched : 0;
+        cov_grid_destroy(g);
+    }
+    state.counters["bytes_per_touched_cell"] = per_touched;
+    state.counters["histogram_bytes_per_cell"] = 2.0 * K;
+    state.counters["touched_cells"] = touched;
+    state.counters["grid_bytes"] = bytes;
+    state.counters["empty_grid_bytes_per_cell"] = empty_per_cell;
+}
+
 // Copy bandwidth on a buffer far larger than the caches; bytes counted as
 // read + written.
 void BM_CopyBandwidth(benchmark::State &state)
@@ -138,6 +183,7 @@ void BM_CopyBandwidth(benchmark::State &state)
 BENCHMARK(BM_CopyBandwidth)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PassFixed)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PassDouble)->Arg(8)->Arg(16)->Arg(32)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MemoryPerTouchedCell)->Arg(1)->Arg(10)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LookOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 class SummaryReporter : public benchmark::ConsoleReporter {
