@@ -173,7 +173,7 @@ start() {  # name, command...
 
 supervise() {  # name, command...: restart after any failure, as systemd Restart=on-failure
     local n=$1; shift
-    local child=0 rc restarts=0 stopping=0
+    local child=0 rc r2 restarts=0 stopping=0
     trap 'stopping=1; [ "$child" != 0 ] && kill -TERM "$child" 2>/dev/null' TERM
     while :; do
         "$@" &
@@ -181,7 +181,13 @@ supervise() {  # name, command...: restart after any failure, as systemd Restart
         echo "$child" >"$out/$n.pid"
         while :; do
             wait "$child"; rc=$?
-            kill -0 "$child" 2>/dev/null || break
+            # > 128: the child died of a signal, or our TERM trap interrupted wait
+            [ "$rc" -gt 128 ] && kill -0 "$child" 2>/dev/null && continue
+            if [ "$rc" -gt 128 ]; then  # its real status, if bash kept it
+                wait "$child" 2>/dev/null; r2=$?
+                [ "$r2" != 127 ] && rc=$r2
+            fi
+            break
         done
         if [ "$stopping" = 1 ] || [ "$rc" = 0 ]; then exit "$rc"; fi
         restarts=$((restarts + 1))

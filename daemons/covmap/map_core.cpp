@@ -127,6 +127,12 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
     if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
         cov_grid_create(&gc, &c->shadow_) != COV_OK || cov_grid_create(&gc, &c->prev_base_) != COV_OK)
         return fail("[map] grid geometry invalid or too large");
+    {
+        const size_t n = static_cast<size_t>(cov_grid_tiles_x(c->live_)) *
+                         static_cast<size_t>(cov_grid_tiles_y(c->live_));
+        c->version_.assign(n, 0);
+        c->requested_.assign(n, 0);
+    }
     std::vector<double> ws = cfg.workspace_xy_m;
     if (ws.empty()) {
         const double x0 = cfg.origin_x_m, y0 = cfg.origin_y_m;
@@ -271,6 +277,7 @@ bool MapCore::apply_leg(cov_grid_t* g, Leg& leg, bool all)
 {
     const cov_lookmodel_t* lm = lookmodel(leg.curve);
     if (!lm || leg.samples.size() < 2) return true;
+    if (g == live_) live_changed_ = true;
     double first = 0, last = 0;
     cov_pass_span_m(leg.samples.data(), leg.samples.size(), &leg.axis, &first, &last);
     const double from = all ? -INFINITY : leg.a_done_m;
@@ -434,6 +441,7 @@ void MapCore::fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr,
 
 void MapCore::rebuild_live()
 {
+    live_changed_ = true;
     if (cov_grid_assign(live_, base_) != COV_OK) last_error_ = "out of memory rebuilding the map";
     for (Leg& leg : legs_) apply_leg(live_, leg, true);
 }
@@ -447,6 +455,35 @@ cov_criteria_t MapCore::criteria() const
 
 void MapCore::publish_now() { publish(last_utime_); }
 
+int64_t MapCore::tile_version(int32_t tx, int32_t ty) const
+{
+    const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
+    if (tx < 0 || ty < 0 || tx >= TX || ty >= TY) return 0;
+    return version_[static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx)];
+}
+
+int MapCore::on_resync(const coverage_resync_t& r)
+{
+    ++counters_.resync_requests;
+    const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
+    if (r.full || epoch_ == 0 || r.epoch != epoch_ || r.tiles_x != TX || r.n_tiles < 0 ||
+        static_cast<size_t>(r.n_tiles) != r.tiles.size()) {
+        ++counters_.resync_full;
+        resync_ = true;
+        return -1;
+    }
+    const int64_t n = static_cast<int64_t>(TX) * TY;
+    int queued = 0;
+    for (int32_t idx : r.tiles) {
+        if (idx < 0 || idx >= n || requested_[static_cast<size_t>(idx)]) continue;
+        requested_[static_cast<size_t>(idx)] = 1;
+        any_requested_ = true;
+        ++queued;
+    }
+    counters_.tiles_requested += queued;
+    return queued;
+}
+
 void MapCore::publish(int64_t utime)
 {
     const cov_grid_config_t* gc = cov_grid_config(live_);
@@ -454,25 +491,67 @@ void MapCore::publish(int64_t utime)
     const size_t nv = static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(K);
     const size_t bytes = nv * sizeof(cov_q16_t);
     const bool full = resync_;
-    std::vector<std::pair<int32_t, int32_t>> changed;
+    if (epoch_ == 0) epoch_ = std::max<int64_t>(utime, 1);
+    // The tiles of this publication: changed ones (and in a full one every
+    // allocated tile of the live map), plus the unchanged ones a repair
+    // request named that are in the table.
+    struct Send {
+        int32_t tx, ty;
+        bool changed;
+    };
+    std::vector<Send> send;
     std::vector<cov_q16_t> ones(nv, COV_Q16_ONE);
     const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
-    for (int32_t ty = 0; ty < TY; ty++)
+    auto idx = [TX](int32_t tx, int32_t ty) {
+        return static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx);
+    };
+    // live == shadow after every publication: unless the live map changed
+    // since (or this is a full one), only requested tiles are to be sent
+    const bool scan = full || live_changed_;
+    for (int32_t ty = 0; ty < TY && (scan || any_requested_); ty++)
         for (int32_t tx = 0; tx < TX; tx++) {
+            const size_t i = idx(tx, ty);
+            const bool asked = any_requested_ && requested_[i];
+            if (!scan && !asked) continue;
             const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
             const cov_q16_t* b = cov_grid_tile(shadow_, tx, ty);
             if (!a && !b) continue;
             const cov_q16_t* av = a ? a : ones.data();
             const cov_q16_t* bv = b ? b : ones.data();
-            if (full ? (a != nullptr) : std::memcmp(av, bv, bytes) != 0) changed.emplace_back(tx, ty);
+            const bool changed = std::memcmp(av, bv, bytes) != 0;
+            if (full ? (a != nullptr) : (changed || (asked && version_[i] > 0))) {
+                send.push_back({tx, ty, changed});
+                if (!full && !changed) ++counters_.tiles_resent;
+            }
         }
+    if (any_requested_) {
+        std::fill(requested_.begin(), requested_.end(), 0);
+        any_requested_ = false;
+    }
     // A full batch always carries at least one tile, so that a mirror that
     // needs a resync can recognise it even while the map is still empty.
-    if (full && changed.empty()) changed.emplace_back(0, 0);
+    if (full && send.empty()) {
+        const cov_q16_t* b = cov_grid_tile(shadow_, 0, 0);
+        send.push_back({0, 0, b && std::memcmp(b, ones.data(), bytes) != 0});
+    }
     ++publication_;
-    const int32_t n = static_cast<int32_t>(changed.size());
+    // versions: a changed tile takes this publication's number; after a full
+    // publication the shadow is the live map, and a tile it no longer holds is
+    // all ones (version 0, not in the table)
+    for (const Send& x : send) {
+        const cov_q16_t* a = cov_grid_tile(live_, x.tx, x.ty);
+        if (x.changed) version_[idx(x.tx, x.ty)] = publication_;
+        cov_grid_tile_set(shadow_, x.tx, x.ty, a ? a : ones.data());
+    }
+    if (full) {
+        cov_grid_assign(shadow_, live_);
+        for (int32_t ty = 0; ty < TY; ty++)
+            for (int32_t tx = 0; tx < TX; tx++)
+                if (!cov_grid_tile(shadow_, tx, ty)) version_[idx(tx, ty)] = 0;
+    }
+    const int32_t n = static_cast<int32_t>(send.size());
     for (int32_t i = 0; i < n; i++) {
-        const int32_t tx = changed[i].first, ty = changed[i].second;
+        const int32_t tx = send[static_cast<size_t>(i)].tx, ty = send[static_cast<size_t>(i)].ty;
         const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
         const cov_q16_t* av = a ? a : ones.data();
         coverage_tile_t t;
@@ -492,13 +571,18 @@ void MapCore::publish(int64_t utime)
         t.tx = tx;
         t.ty = ty;
         encode_tile_values(av, nv, &t);
+        t.epoch = epoch_;
+        t.version = version_[idx(tx, ty)];
         out_.tiles.push_back(std::move(t));
-        cov_grid_tile_set(shadow_, tx, ty, av);
     }
-    if (full) cov_grid_assign(shadow_, live_);
     resync_ = false;
 
-    const cov_criteria_t c = criteria();
+    if (live_changed_ || !have_criteria_) {
+        criteria_ = criteria();
+        have_criteria_ = true;
+    }
+    live_changed_ = false;
+    const cov_criteria_t& c = criteria_;
     coverage_status_t& s = out_.status;
     out_.has_status = true;
     s.utime = utime;
@@ -532,6 +616,16 @@ void MapCore::publish(int64_t utime)
     s.checkpoints_written = counters_.checkpoints_written;
     s.checkpoint_failures = counters_.checkpoint_failures;
     s.last_error = last_error_;
+    s.epoch = epoch_;
+    {
+        std::vector<TileVersion> table;
+        for (int32_t ty = 0; ty < TY; ty++)
+            for (int32_t tx = 0; tx < TX; tx++) {
+                const int64_t v = version_[idx(tx, ty)];
+                if (v > 0) table.push_back({tx, ty, v});
+            }
+        encode_tile_table(TX, TY, std::move(table), &s);
+    }
     next_publish_utime_ = utime + static_cast<int64_t>(cfg_.publish_period_s * 1e6);
 }
 

@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
 #include "cov/nav_t.hpp"
@@ -40,6 +41,9 @@
 #include "cov/sonar_t.hpp"
 #include "cov/vehicle_t.hpp"
 #include "libcov/cov.h"
+// the array-length pre-checks of coverage_status_t / coverage_resync_t, so that
+// every cov::decode_lcm of them in a file that sees the core sees them too
+#include "tile_codec.hpp"
 
 namespace cov {
 
@@ -79,6 +83,10 @@ struct MapCounters {
     int64_t sonar_accepted = 0, sonar_rejected = 0;
     int64_t vehicle_accepted = 0, vehicle_rejected = 0;
     int64_t checkpoints_written = 0, checkpoint_failures = 0;
+    int64_t resync_requests = 0;   ///< on_resync() calls
+    int64_t resync_full = 0;       ///< of those, answered with the whole map
+    int64_t tiles_requested = 0;   ///< tiles named by per-tile requests (valid, distinct)
+    int64_t tiles_resent = 0;      ///< unchanged tiles re-sent because a request named them
 };
 
 class MapCore {
@@ -103,6 +111,15 @@ class MapCore {
     bool on_trajectory(const nav_trajectory_t& m);
     /// A subscriber lost tiles: the next publication carries the whole map.
     void request_resync() { resync_ = true; }
+    /// A mirror's per-tile repair request (COVERAGE_RESYNC, coverage_resync_t):
+    /// the next publication also carries every named tile at its current
+    /// version (a named tile that is all ones now, not in the table, is not
+    /// sent: the next table tells the mirror). A full request, or one of
+    /// another epoch (the mirror has not seen this process yet) or of another
+    /// tile grid, is answered with the whole map. Returns the number of tiles
+    /// queued, or -1 for a full answer. The shells answer at once
+    /// (publish_now(), then take_output()).
+    int on_resync(const coverage_resync_t& r);
 
     // ---- outputs
     struct Output {
@@ -118,6 +135,13 @@ class MapCore {
     void publish_now();
 
     const cov_grid_t* live() const { return live_; }
+    /// Map session of this core (coverage_tile_t.epoch): the utime of its first
+    /// publication (at least 1); 0 before it.
+    int64_t epoch() const { return epoch_; }
+    /// Version of a tile as published: the publication at which its content
+    /// last changed; 0 when it is all ones and not in the table.
+    int64_t tile_version(int32_t tx, int32_t ty) const;
+    int64_t publication() const { return publication_; }
     const cov_grid_t* base() const { return base_; }
     int64_t last_window_id() const { return last_window_; }
     int64_t last_utime() const { return last_utime_; }
@@ -193,6 +217,13 @@ class MapCore {
     int64_t next_publish_utime_ = 0;
     int64_t publication_ = 0;
     int64_t tile_seq_ = 0;
+    int64_t epoch_ = 0;
+    std::vector<int64_t> version_;    ///< per tile (ty * tiles_x + tx), as published
+    std::vector<uint8_t> requested_;  ///< named by a repair request since the last publication
+    bool any_requested_ = false;
+    bool live_changed_ = true;        ///< live_ written since the last publication
+    bool have_criteria_ = false;
+    cov_criteria_t criteria_{};       ///< of live_ at the last publication
     bool resync_ = true;  ///< the first publication is a full one
     bool publish_pending_ = false;
     Output out_;

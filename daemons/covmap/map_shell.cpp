@@ -5,6 +5,7 @@
 
 #include "cov/common/daemon.hpp"
 #include "cov/common/lcm_convert.hpp"
+#include "cov/coverage_resync_t.hpp"
 #include "libcov/mapfile.h"
 
 namespace cov {
@@ -83,9 +84,15 @@ void MapShell::on_trajectory(const lcm::ReceiveBuffer* rb, const std::string& ch
     flush();
 }
 
-void MapShell::on_resync(const lcm::ReceiveBuffer*, const std::string&)
+void MapShell::on_resync(const lcm::ReceiveBuffer* rb, const std::string&)
 {
-    core_->request_resync();
+    // a coverage_resync_t names the tiles a subscriber lacks; anything else on
+    // the channel (an older client's mission_t) asks for the whole map
+    coverage_resync_t r;
+    if (decode_lcm(rb->data, rb->data_size, &r))
+        core_->on_resync(r);
+    else
+        core_->request_resync();
     core_->publish_now();
     flush();
 }

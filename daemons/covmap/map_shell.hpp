@@ -21,7 +21,8 @@ struct MapChannels {
     std::string trajectory = "NAV_TRAJECTORY";
     std::string tile = "COVERAGE_TILE";
     std::string status = "COVERAGE_STATUS";
-    std::string resync = "COVERAGE_RESYNC";  ///< any message here: republish the whole map
+    std::string resync = "COVERAGE_RESYNC";  ///< coverage_resync_t: republish the named tiles
+                                              ///< (anything else: the whole map)
     std::string heartbeat = "COVMAP_STATUS";  ///< 1 Hz wall-clock copy of the status (not logged
                                               ///< into the deterministic channels)
 };

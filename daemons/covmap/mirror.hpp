@@ -1,24 +1,54 @@
 // mirror.hpp - an exact subscriber-side copy of covmap's map, rebuilt from
-// COVERAGE_TILE messages, that detects lost messages.
+// COVERAGE_TILE messages, that detects lost messages and repairs them tile by
+// tile.
 //
-// Every tile message carries a gap-free sequence number and its batch
-// position; a jump in seq (or a batch that starts mid-way) means tiles were
-// lost: the mirror flags needs_resync() until a full batch (a resync) has been
-// received completely. Tiles are applied even while out of sync (they are
-// exact), so the mirror is only ever missing tiles, never holding wrong ones.
+// Two protocols, both on the same messages:
+//
+// Per-tile repair (check_status(const coverage_status_t&)). Every tile
+// carries its VERSION (the publication at which its content last changed) and
+// the map's EPOCH (one per covmap process); every COVERAGE_STATUS carries the
+// table of all tile versions of that publication. Comparing the versions it
+// holds with the latest table, the mirror knows exactly which tiles it lacks
+// or holds stale (missing_tiles()), asks for just those (repair_request():
+// a cov.coverage_resync_t for COVERAGE_RESYNC), and clears by itself the tiles
+// the table no longer lists (they are all ones). It is exact() only when
+// every listed tile is held at exactly its version, nothing else is held, and
+// no tile newer than the table (a later publication, seq >= tile_seq_next) has
+// arrived. Under random loss of tiles, requests and answers, a few rounds of
+// request and answer converge; a full batch never has to arrive complete.
+//
+// Sequence check (the older protocol, check_status(int64_t); used until a
+// status table is seen). Every tile message carries a gap-free sequence
+// number and its batch position; a jump in seq (or a batch that starts
+// mid-way) means tiles were lost: needs_resync() until a complete full batch
+// has been received (the tiles the batch did not carry are then cleared).
+//
+// Tiles are applied even while out of sync (they are exact), so the mirror is
+// only ever missing tiles or holding older versions, never wrong ones; an
+// older version of a tile than the one held is ignored.
 #ifndef COV_COVMAP_MIRROR_HPP
 #define COV_COVMAP_MIRROR_HPP
 
+#include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
+#include "cov/coverage_resync_t.hpp"
+#include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
 #include "libcov/cov.h"
+#include "tile_codec.hpp"
 
 namespace cov {
 
 class TileMirror {
   public:
     enum class Result { kApplied, kGap, kInvalid };
+    /// Tiles named in one request at most (a 16 KiB message); the rest are
+    /// asked for in the next one.
+    static constexpr size_t kMaxRequestTiles = 4096;
+
     TileMirror() = default;
     ~TileMirror() { cov_grid_destroy(grid_); }
     TileMirror(const TileMirror&) = delete;
@@ -29,26 +59,85 @@ class TileMirror {
     /// dropped; the mirror then also needs a resync.
     Result apply(const coverage_tile_t& t);
 
-    const cov_grid_t* grid() const { return grid_; }
-    bool needs_resync() const { return needs_resync_; }
-    int64_t gaps() const { return gaps_; }
-    int64_t applied() const { return applied_; }
-    int64_t last_publication() const { return publication_; }
-    int64_t next_seq() const { return next_seq_; }
+    // ---- per-tile repair
+    /// Compare with a COVERAGE_STATUS and its tile table (see above): tiles
+    /// the table does not list are cleared, the missing and stale ones
+    /// counted. Returns exact(). A status of an older epoch is ignored; a
+    /// newer epoch (covmap restarted) empties the mirror. An undecodable
+    /// table leaves the mirror inexact (the request is then a full one).
+    bool check_status(const coverage_status_t& s);
+    /// The mirror equals the map of the latest status (see above).
+    bool exact() const;
+    /// The request that repairs the mirror: the missing and stale tiles of
+    /// the latest table (at most max_tiles, ascending index), or the whole map
+    /// (full) while no table is known (or the table is empty and no tile has
+    /// given the grid's geometry yet). false (and
+    /// *out unchanged) when there is nothing to ask: exact, or only waiting
+    /// for the status of a publication whose tiles arrived.
+    bool repair_request(int64_t utime, coverage_resync_t* out,
+                        const std::string& requester = "covplan",
+                        size_t max_tiles = kMaxRequestTiles);
+    bool table_known() const { return table_known_; }
+    int64_t epoch() const { return epoch_; }
+    int64_t table_publication() const { return table_pub_; }
+    /// Tiles of the latest table not held at their listed version.
+    int64_t missing_tiles() const { return missing_n_; }
+
+    // ---- sequence check (older protocol)
     /// Check against a COVERAGE_STATUS: tiles up to tile_seq_next were sent.
     /// Returns false (and flags a resync) if some were never received.
     bool check_status(int64_t tile_seq_next);
+    /// With a table seen: !exact(). Before: the sequence check's verdict.
+    bool needs_resync() const { return table_known_ ? !exact() : needs_resync_; }
+
+    const cov_grid_t* grid() const { return grid_; }
+    int64_t last_publication() const { return publication_; }
+    int64_t next_seq() const { return next_seq_; }
+
+    // ---- counters (since construction)
+    int64_t gaps() const { return gaps_; }          ///< loss events: seq jumps, short batches, lost last tiles
+    int64_t applied() const { return applied_; }    ///< tile messages applied
+    int64_t invalid() const { return invalid_; }    ///< tile messages refused
+    int64_t stale() const { return stale_; }        ///< older versions / epochs ignored
+    int64_t tiles_missing_detected() const { return detected_; }  ///< (tile, version) found missing, once each
+    int64_t tiles_repaired() const { return repaired_; }  ///< of those, received afterwards
+    int64_t tiles_cleared() const { return cleared_; }    ///< held tiles a table no longer listed
+    int64_t requests() const { return requests_; }        ///< repair requests made (full ones included)
+    int64_t full_requests() const { return full_requests_; }
+    int64_t tables_invalid() const { return tables_invalid_; }
 
   private:
     bool same_geometry(const coverage_tile_t& t) const;
+    bool make_grid(const coverage_tile_t& t);
+    void new_epoch(int64_t epoch);
+    void clear_tile(int32_t tx, int32_t ty);
+    size_t n_tiles() const { return held_.size(); }
+
     cov_grid_t* grid_ = nullptr;
+    int32_t tiles_x_ = 0, tiles_y_ = 0;  ///< of grid_
+    // sequence check
     int64_t next_seq_ = -1;     ///< expected seq (-1: nothing yet)
     int64_t publication_ = -1;
     int32_t batch_next_ = 0;    ///< expected batch_index within publication_
     bool in_full_ = false;      ///< receiving a full batch
     bool needs_resync_ = true;  ///< until a complete full batch arrives
-    int64_t gaps_ = 0;
-    int64_t applied_ = 0;
+    int64_t gap_counted_to_ = -1;  ///< seqs below this are accounted for (received or counted lost)
+    std::vector<uint8_t> in_batch_;  ///< tiles received in the current full batch
+    // per-tile repair
+    int64_t epoch_ = -1;
+    std::vector<int64_t> held_;     ///< version held per tile (ty * tiles_x + tx; 0: all ones)
+    std::vector<int64_t> want_;     ///< the latest table's version per tile (0: not listed)
+    std::vector<uint8_t> missing_;  ///< held_ < want_
+    std::vector<int64_t> counted_;  ///< version last counted as missing per tile
+    bool table_known_ = false;
+    int64_t table_pub_ = -1, table_seq_next_ = -1;
+    int32_t table_tx_ = 0, table_ty_ = 0;
+    int64_t newest_pub_ = -1;       ///< newest publication of a tile received (this epoch)
+    int64_t missing_n_ = 0;
+    // counters
+    int64_t gaps_ = 0, applied_ = 0, invalid_ = 0, stale_ = 0;
+    int64_t detected_ = 0, repaired_ = 0, cleared_ = 0;
+    int64_t requests_ = 0, full_requests_ = 0, tables_invalid_ = 0;
 };
 
 }  // namespace cov

@@ -3,6 +3,8 @@
 
 #include <zlib.h>
 
+#include <algorithm>
+
 namespace cov {
 
 void encode_tile_values(const cov_q16_t* v, size_t n, coverage_tile_t* t)
@@ -58,6 +60,138 @@ bool decode_tile_values(const coverage_tile_t& t, std::vector<cov_q16_t>* out, s
     out->resize(n);
     for (size_t i = 0; i < n; i++)
         (*out)[i] = static_cast<cov_q16_t>(raw[2 * i] | (raw[2 * i + 1] << 8));
+    return true;
+}
+
+// ---- the status tile table ------------------------------------------------
+
+namespace {
+
+void put_varint(std::vector<uint8_t>* b, uint64_t v)
+{
+    while (v >= 0x80) {
+        b->push_back(static_cast<uint8_t>(v | 0x80));
+        v >>= 7;
+    }
+    b->push_back(static_cast<uint8_t>(v));
+}
+
+bool get_varint(const std::vector<uint8_t>& b, size_t* pos, uint64_t* v)
+{
+    uint64_t x = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+        if (*pos >= b.size()) return false;
+        const uint8_t c = b[(*pos)++];
+        x |= static_cast<uint64_t>(c & 0x7f) << shift;
+        if (!(c & 0x80)) {
+            *v = x;
+            return true;
+        }
+    }
+    return false;  // more than 10 bytes
+}
+
+uint64_t zigzag(int64_t v)
+{
+    return (static_cast<uint64_t>(v) << 1) ^ static_cast<uint64_t>(v >> 63);
+}
+int64_t unzigzag(uint64_t u)
+{
+    return static_cast<int64_t>(u >> 1) ^ -static_cast<int64_t>(u & 1);
+}
+
+}  // namespace
+
+void encode_tile_table(int32_t tiles_x, int32_t tiles_y, std::vector<TileVersion> e,
+                       coverage_status_t* s)
+{
+    std::sort(e.begin(), e.end(), [](const TileVersion& a, const TileVersion& b) {
+        return a.tx != b.tx ? a.tx < b.tx : a.ty < b.ty;
+    });
+    std::vector<uint8_t> raw;
+    raw.reserve(2 * e.size() + 16);
+    int64_t prev_ord = -1, prev_v = 0;
+    for (const TileVersion& t : e) {
+        const int64_t ord = static_cast<int64_t>(t.tx) * tiles_y + t.ty;
+        put_varint(&raw, static_cast<uint64_t>(ord - prev_ord - 1));
+        put_varint(&raw, zigzag(t.version - prev_v));
+        prev_ord = ord;
+        prev_v = t.version;
+    }
+    s->tiles_x = tiles_x;
+    s->tiles_y = tiles_y;
+    s->table_tiles = static_cast<int32_t>(e.size());
+    uLongf cap = compressBound(static_cast<uLong>(raw.size()));
+    std::vector<uint8_t> z(cap);
+    if (!raw.empty() &&
+        compress2(z.data(), &cap, raw.data(), static_cast<uLong>(raw.size()), 6) == Z_OK &&
+        cap < raw.size()) {
+        z.resize(cap);
+        s->table_encoding = coverage_status_t::TABLE_ZLIB_VARINT;
+        s->table = std::move(z);
+    } else {
+        s->table_encoding = coverage_status_t::TABLE_VARINT;
+        s->table = std::move(raw);
+    }
+    s->n_table_bytes = static_cast<int32_t>(s->table.size());
+}
+
+bool decode_tile_table(const coverage_status_t& s, std::vector<TileVersion>* out, std::string* err)
+{
+    auto fail = [err](const std::string& why) {
+        if (err) *err = why;
+        return false;
+    };
+    out->clear();
+    if (s.tiles_x < 0 || s.tiles_y < 0 || s.tiles_x > (1 << 15) || s.tiles_y > (1 << 15))
+        return fail("tile table: tiles_x or tiles_y out of range");
+    const int64_t n_tiles = static_cast<int64_t>(s.tiles_x) * s.tiles_y;
+    if (s.table_tiles < 0 || s.table_tiles > n_tiles)
+        return fail("tile table: " + std::to_string(s.table_tiles) + " entries for " +
+                    std::to_string(n_tiles) + " tiles");
+    if (s.n_table_bytes < 0 || static_cast<size_t>(s.n_table_bytes) != s.table.size())
+        return fail("tile table: n_table_bytes does not match the table");
+    std::vector<uint8_t> raw;
+    if (s.table_encoding == coverage_status_t::TABLE_VARINT) {
+        raw = s.table;
+    } else if (s.table_encoding == coverage_status_t::TABLE_ZLIB_VARINT) {
+        // at most 2 varints of 10 bytes per entry
+        const size_t cap = 20 * static_cast<size_t>(s.table_tiles) + 16;
+        raw.resize(cap);
+        uLongf len = static_cast<uLongf>(cap);
+        const int rc = uncompress(raw.data(), &len, s.table.data(), static_cast<uLong>(s.table.size()));
+        if (rc != Z_OK) return fail("tile table: zlib stream corrupt or too long");
+        raw.resize(len);
+    } else {
+        return fail("tile table: unknown encoding " + std::to_string(s.table_encoding));
+    }
+    out->reserve(static_cast<size_t>(s.table_tiles));
+    size_t pos = 0;
+    int64_t prev_ord = -1, prev_v = 0;
+    while (pos < raw.size()) {
+        uint64_t gap = 0, dv = 0;
+        if (!get_varint(raw, &pos, &gap) || !get_varint(raw, &pos, &dv))
+            return fail("tile table: truncated entry");
+        if (gap >= static_cast<uint64_t>(n_tiles)) return fail("tile table: entry beyond the grid");
+        const int64_t ord = prev_ord + 1 + static_cast<int64_t>(gap);
+        const int64_t v = prev_v + unzigzag(dv);
+        if (ord >= n_tiles) return fail("tile table: entry beyond the grid");
+        if (v < 1 || v > s.publication)
+            return fail("tile table: version " + std::to_string(v) + " outside 1.." +
+                        std::to_string(s.publication));
+        if (out->size() >= static_cast<size_t>(s.table_tiles))
+            return fail("tile table: more entries than table_tiles");
+        TileVersion t;
+        t.tx = static_cast<int32_t>(ord / s.tiles_y);
+        t.ty = static_cast<int32_t>(ord % s.tiles_y);
+        t.version = v;
+        out->push_back(t);
+        prev_ord = ord;
+        prev_v = v;
+    }
+    if (out->size() != static_cast<size_t>(s.table_tiles))
+        return fail("tile table: " + std::to_string(out->size()) + " entries, table_tiles " +
+                    std::to_string(s.table_tiles));
     return true;
 }
 

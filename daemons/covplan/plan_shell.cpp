@@ -8,6 +8,7 @@
 
 #include "cov/common/daemon.hpp"
 #include "cov/common/lcm_convert.hpp"
+#include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
 #include "cov/nav_t.hpp"
@@ -64,14 +65,13 @@ void PlanShell::reject(const std::string& ch, const char* why)
 
 // ---- map -------------------------------------------------------------------
 
-void PlanShell::request_resync()
+void PlanShell::request_resync(bool force)
 {
-    if (resync_outstanding_) return;  // tick() repeats it while unanswered
-    mission_t m = mission_;
-    m.utime = std::max({status_utime_, nav_utime_, vehicle_utime_});
-    m.state = mission_t::STATE_WAITING;
-    m.reason = "resync";
-    lcm_->publish(ch_.resync, &m);
+    if (resync_outstanding_ && !force) return;  // tick() repeats it while unanswered
+    coverage_resync_t r;
+    const int64_t utime = std::max({status_utime_, nav_utime_, vehicle_utime_});
+    if (!mirror_.repair_request(utime, &r, "covplan")) return;  // nothing to ask
+    lcm_->publish(ch_.resync, &r);
     counters_.resync_requests++;
     resync_outstanding_ = true;
     resync_sent_us_ = -1;  // the next tick() stamps it
@@ -93,12 +93,14 @@ void PlanShell::on_tile(const lcm::ReceiveBuffer* rb, const std::string& ch)
     if (r == TileMirror::Result::kGap) counters_.tile_gaps++;
     if (r == TileMirror::Result::kInvalid) counters_.tiles_invalid++;
     if (r != TileMirror::Result::kApplied) {
+        // with a tile table known, the next COVERAGE_STATUS names exactly the
+        // tiles to ask for; before it, the request is a full one
         if (r == TileMirror::Result::kGap)
-            g_log.log("%s: tiles lost before seq %lld: requesting a resync", ch.c_str(),
+            g_log.log("%s: tiles lost before seq %lld: repair at the next status", ch.c_str(),
                       static_cast<long long>(t.seq));
         else
-            g_log.log("%s: inconsistent tile dropped: requesting a resync", ch.c_str());
-        request_resync();
+            g_log.log("%s: inconsistent tile dropped: repair at the next status", ch.c_str());
+        if (!mirror_.table_known()) request_resync();
     } else if (was_out && !mirror_.needs_resync() && resync_outstanding_) {
         counters_.resyncs_completed++;  // the full batch we asked for
         resync_outstanding_ = false;
@@ -112,16 +114,22 @@ void PlanShell::on_status(const lcm::ReceiveBuffer* rb, const std::string& ch)
     counters_.statuses++;
     status_utime_ = std::max(status_utime_, s.utime);
     status_window_ = s.last_window_id;
-    const bool agrees = mirror_.check_status(s.tile_seq_next);
+    // the status's tile table says which tiles (and versions) make the map:
+    // the mirror is exact, or knows exactly which tiles to ask for
+    const bool agrees = mirror_.check_status(s);
     if (!agrees) counters_.status_mismatches++;
     status_ok_ = agrees && !mirror_.needs_resync() && mirror_.grid();
     if (!status_ok_) {
-        if (!agrees && mirror_.next_seq() >= 0)
-            g_log.log("%s: tile_seq_next %lld but the mirror expects %lld: requesting a resync",
-                      ch.c_str(), static_cast<long long>(s.tile_seq_next),
-                      static_cast<long long>(mirror_.next_seq()));
-        request_resync();
+        if (!agrees)
+            g_log.log("%s: the mirror lacks %lld tiles of publication %lld: asking for them",
+                      ch.c_str(), static_cast<long long>(mirror_.missing_tiles()),
+                      static_cast<long long>(s.publication));
+        request_resync(true);  // each status: ask for what is missing now
         return;
+    }
+    if (resync_outstanding_) {
+        counters_.resyncs_completed++;
+        resync_outstanding_ = false;
     }
     try_decide();
 }
@@ -289,8 +297,7 @@ void PlanShell::tick(int64_t now_us)
         } else if (resync_sent_us_ < 0) {
             resync_sent_us_ = now_us;
         } else if (now_us - resync_sent_us_ >= opt_.resync_retry_us) {
-            resync_outstanding_ = false;
-            request_resync();
+            request_resync(true);
             resync_sent_us_ = now_us;
         }
     }

@@ -109,7 +109,9 @@ class PlanShell {
     void on_trajectory(const lcm::ReceiveBuffer* rb, const std::string& ch);
     void bad_message(const std::string& ch, const char* type);
     void reject(const std::string& ch, const char* why);
-    void request_resync();
+    /// Ask covmap for the tiles the mirror lacks (all of them before a tile
+    /// table is known); force: even while a request is outstanding.
+    void request_resync(bool force = false);
     void try_decide();
     void decide(int64_t utime);
     void publish_mission(int8_t state);

@@ -1,10 +1,13 @@
 // covmap core: sliding window (eq. 15), provisional looks, legs, bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "map_fixture.hpp"
+#include "tile_codec.hpp"
 
 using namespace covtest;
 
@@ -315,4 +318,98 @@ TEST(MapCore, ArrivalOrderOfSonarAndVehicleDoesNotChangeTheMap)
     // THEN the maps are identical: the state at each NAV's utime is used
     EXPECT_TRUE(cov_grid_equal(a->live(), b->live()));
     EXPECT_GT(grid_mean(a->live()), 0.55);
+}
+
+// ---- per-tile repair: versions, the status table, requests -------------------
+
+TEST(MapCore, TileVersionsAndTheStatusTableDescribeThePublishedMap)
+{
+    // GIVEN a 2-leg survey
+    Survey sv = make_survey(51, 2);
+    auto core = make_core();
+    std::map<std::pair<int32_t, int32_t>, int64_t> last_sent;  // version of the last copy sent
+    int checked = 0;
+    for (const auto& e : sv.events) {
+        feed(*core, e);
+        auto out = core->take_output();
+        for (const auto& t : out.tiles) {
+            // THEN a tile of a delta publication changed in it: its version is that publication
+            if (!t.full) {
+                EXPECT_EQ(t.version, t.publication);
+            }
+            EXPECT_EQ(t.epoch, core->epoch());
+            last_sent[{t.tx, t.ty}] = t.version;
+        }
+        if (!out.has_status) continue;
+        // THEN the status table lists exactly the tiles sent so far, each at the
+        // version of its last copy (unchanged tiles keep theirs)
+        std::vector<cov::TileVersion> table;
+        std::string err;
+        ASSERT_TRUE(cov::decode_tile_table(out.status, &table, &err)) << err;
+        EXPECT_EQ(out.status.epoch, core->epoch());
+        EXPECT_EQ(out.status.tiles_x, cov_grid_tiles_x(core->live()));
+        EXPECT_EQ(out.status.tiles_y, cov_grid_tiles_y(core->live()));
+        size_t listed = 0;
+        for (const auto& kv : last_sent) listed += kv.second > 0;
+        ASSERT_EQ(table.size(), listed);
+        for (const auto& tv : table) {
+            ASSERT_EQ(last_sent[std::make_pair(tv.tx, tv.ty)], tv.version);
+            EXPECT_EQ(core->tile_version(tv.tx, tv.ty), tv.version);
+        }
+        checked++;
+    }
+    EXPECT_GT(checked, 50);
+    EXPECT_GT(core->epoch(), 0);
+}
+
+TEST(MapCore, ARepairRequestIsAnsweredWithJustTheNamedTiles)
+{
+    // GIVEN a core after a 1-leg survey, everything published
+    Survey sv = make_survey(52, 1);
+    auto core = make_core();
+    for (const auto& e : sv.events) feed(*core, e);
+    core->publish_now();
+    auto first = core->take_output();
+    std::vector<std::pair<int32_t, int32_t>> held;
+    const int32_t TX = cov_grid_tiles_x(core->live()), TY = cov_grid_tiles_y(core->live());
+    for (int32_t ty = 0; ty < TY; ty++)
+        for (int32_t tx = 0; tx < TX; tx++)
+            if (core->tile_version(tx, ty) > 0) held.emplace_back(tx, ty);
+    ASSERT_GT(held.size(), 3u);
+    // WHEN a mirror names two unchanged tiles, an untouched one, one twice and one out of range
+    cov::coverage_resync_t r{};
+    r.epoch = core->epoch();
+    r.tiles_x = TX;
+    r.tiles = {held[0].second * TX + held[0].first, held[2].second * TX + held[2].first,
+               held[2].second * TX + held[2].first, TX * TY - 1, TX * TY + 5};
+    std::sort(r.tiles.begin(), r.tiles.end());
+    r.n_tiles = static_cast<int32_t>(r.tiles.size());
+    r.requester = "test";
+    ASSERT_EQ(core->tile_version(TX - 1, TY - 1), 0);
+    EXPECT_EQ(core->on_resync(r), 3);
+    core->publish_now();
+    auto out = core->take_output();
+    // THEN the answer carries the two tiles (not the all-ones one), at their versions, not full
+    ASSERT_EQ(out.tiles.size(), 2u);
+    for (const auto& t : out.tiles) {
+        EXPECT_FALSE(t.full);
+        EXPECT_EQ(t.version, core->tile_version(t.tx, t.ty));
+        EXPECT_LT(t.version, t.publication);
+        EXPECT_TRUE((t.tx == held[0].first && t.ty == held[0].second) ||
+                    (t.tx == held[2].first && t.ty == held[2].second));
+    }
+    EXPECT_EQ(core->counters().tiles_resent, 2);
+    // WHEN the next publication comes THEN the requests are not repeated
+    core->publish_now();
+    EXPECT_TRUE(core->take_output().tiles.empty());
+    // WHEN a request is of another epoch (or full) THEN the whole map is republished
+    r.epoch = core->epoch() - 1;
+    EXPECT_EQ(core->on_resync(r), -1);
+    core->publish_now();
+    auto full = core->take_output();
+    ASSERT_EQ(full.tiles.size(), cov_grid_tiles_allocated(core->live()));
+    EXPECT_TRUE(full.tiles.front().full);
+    EXPECT_EQ(core->counters().resync_full, 1);
+    EXPECT_EQ(core->counters().resync_requests, 2);
+    (void)first;
 }

@@ -248,14 +248,20 @@ TEST_P(PlanShellLostTile, RequestsAResyncAndDoesNotDecideOnTheStaleMirror)
     wire.subscribe(lcm);
     Direct direct(cov::PlannerKind::kAdaptive);
     bool dropped = false;
+    int32_t lost_tx = -1, lost_ty = -1;
     auto publish_map = [&](bool may_drop) {
         cov::MapCore::Output out = direct.map->take_output();
         const size_t lose = GetParam() == Lost::kFirstOfBatch ? 0 : out.tiles.size() - 1;
         for (size_t i = 0; i < out.tiles.size(); i++) {
-            if (may_drop && !dropped && out.tiles.size() >= 2 && !out.tiles[i].full && i == lose) {
+            const cov::coverage_tile_t& t = out.tiles[i];
+            if (may_drop && !dropped && out.tiles.size() >= 2 && !t.full && i == lose) {
                 dropped = true;  // lost on the way
+                lost_tx = t.tx;
+                lost_ty = t.ty;
                 continue;
             }
+            // and every later version of that tile, until covmap answers the request
+            if (may_drop && dropped && t.tx == lost_tx && t.ty == lost_ty) continue;
             lcm.publish("COVERAGE_TILE", &out.tiles[i]);
         }
         if (out.has_status) lcm.publish("COVERAGE_STATUS", &out.status);

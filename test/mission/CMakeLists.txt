@@ -1,14 +1,25 @@
-# covmission: a short closed-loop mission in CTest, and its determinism.
+# covmission: short closed-loop missions in CTest, their determinism, and the
+# mission under 30 % message loss (per-tile repair of the planner's mirror).
 if(NOT TARGET covmission)
   return()
 endif()
 add_test(NAME mission.short_mission_completes_and_is_deterministic
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh $<TARGET_FILE:covmission>
                  ${CMAKE_CURRENT_SOURCE_DIR}/short.toml ${CMAKE_CURRENT_BINARY_DIR}/work)
-# Release: ~20 s of CPU for the two runs; the ASan + UBSan Debug build is 10-20x slower.
+add_test(NAME mission.lossy_30pct_nav_and_tiles_completes_conservative_and_exact
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_lossy.sh $<TARGET_FILE:covmission>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/short.toml ${CMAKE_CURRENT_BINARY_DIR}/work-lossy)
+add_test(NAME mission.drop_options_are_validated
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_options.sh $<TARGET_FILE:covmission>
+                 ${CMAKE_CURRENT_BINARY_DIR}/work-options)
+# Release: ~20 s of CPU for the two runs of each (the lossy runs ~1.5x longer: repair
+# publications); the ASan + UBSan Debug build is 10-20x slower.
 if(COV_SANITIZE)
   set(_mission_timeout 1500)
 else()
   set(_mission_timeout 300)
 endif()
-set_tests_properties(mission.short_mission_completes_and_is_deterministic PROPERTIES TIMEOUT ${_mission_timeout})
+set_tests_properties(mission.short_mission_completes_and_is_deterministic
+                     mission.lossy_30pct_nav_and_tiles_completes_conservative_and_exact
+                     PROPERTIES TIMEOUT ${_mission_timeout})
+set_tests_properties(mission.drop_options_are_validated PROPERTIES TIMEOUT 60)

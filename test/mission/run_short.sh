@@ -6,15 +6,8 @@
 #      map files and summary (wall-clock fields excepted)
 set -euo pipefail
 exe=$1 cfg=$2 work=$3
-rm -rf "$work"; mkdir -p "$work"
-"$exe" --config "$cfg" --seed 3 --out "$work/a" --no-images --quiet
-"$exe" --config "$cfg" --seed 3 --out "$work/b" --no-images --quiet
-for f in mission.lcmlog map.covmap desired.covmap believed.covmap actual.covmap; do
-  cmp "$work/a/$f" "$work/b/$f" || { echo "FAIL: $f differs between two runs of one seed"; exit 1; }
-done
-strip() { grep -v -E '"wall_time_s"|"planner_ms"' "$1"; }
-diff <(strip "$work/a/summary.json") <(strip "$work/b/summary.json") \
-  || { echo "FAIL: summary.json differs"; exit 1; }
+. "$(dirname "${BASH_SOURCE[0]}")/twice.sh"
+run_twice "$exe" "$cfg" "$work"
 python3 - "$work/a/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

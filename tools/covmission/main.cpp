@@ -54,6 +54,12 @@ void usage(FILE* f)
         "  --config FILE      libcov.toml (default: the repository's daemons/etc/libcov.toml\n"
         "                     if present, else built-in defaults)\n"
         "  --out DIR          output folder (default out/mission)\n"
+        "  --drop-nav F       drop the fraction F in [0, 1) of the NAV messages between the\n"
+        "                     navigation core and the estimated map core (default 0)\n"
+        "  --drop-tiles F     drop the fraction F in [0, 1) of the COVERAGE_TILE messages and\n"
+        "                     COVERAGE_RESYNC requests between the map core and the planner's\n"
+        "                     mirror (default 0); the mirror repairs tile by tile\n"
+        "                     (losses are drawn from generators seeded by the mission seed)\n"
         "  --no-log           do not write the LCM log (single run)\n"
         "  --no-images        do not render PNGs (single run)\n"
         "  --quiet            no progress bar\n"
@@ -62,7 +68,11 @@ void usage(FILE* f)
         "Single run writes: DIR/mission.lcmlog (every channel, lcm-logplayer readable),\n"
         "DIR/map.covmap (estimated), desired/believed/actual.covmap, DIR/summary.json and\n"
         "the PNGs (fig1.png, fig9.png, mean.png, ...). wall_time_s and planner_ms are wall-\n"
-        "clock measurements: they are the only fields that differ between two runs of a seed.\n");
+        "clock measurements: they are the only fields that differ between two runs of a seed.\n"
+        "summary.json \"loss\": messages dropped, gaps the mirror detected, repair requests,\n"
+        "tiles repaired, and whether every decision was taken on an exact mirror;\n"
+        "\"honesty16\": per cell, the share where the estimate claims P(W >= w_thresh) >= p2\n"
+        "and the actual map does not.\n");
 }
 
 bool mkdirs(const std::string& p)
@@ -119,7 +129,32 @@ std::string run_json(const cov::MissionResult& r, const std::string& ind)
       << ind << "\"max_track_deviation_m\": " << jnum(r.max_track_deviation_m) << ",\n"
       << ind << "\"max_nav_error_m\": " << jnum(r.max_nav_error_m) << ",\n"
       << ind << "\"planner_ms\": {\"mean\": " << jnum(r.planner_ms_mean)
-      << ", \"max\": " << jnum(r.planner_ms_max) << "}";
+      << ", \"max\": " << jnum(r.planner_ms_max) << "},\n"
+      << ind << "\"honesty16\": {\"claimed\": " << jnum(r.claimed16_frac)
+      << ", \"overclaimed\": " << jnum(r.overclaim16_frac)
+      << ", \"overclaimed_of_claimed\": " << jnum(r.overclaim16_of_claimed)
+      << ", \"p_excess_mean\": " << jnum(r.p16_excess_mean) << "},\n";
+    const cov::MissionLoss& L = r.loss;
+    o << ind << "\"loss\": {\"drop_nav\": " << jnum(L.drop_nav) << ", \"drop_tiles\": "
+      << jnum(L.drop_tiles) << ", \"nav_sent\": " << L.nav_sent << ", \"nav_dropped\": "
+      << L.nav_dropped << ", \"tiles_sent\": " << L.tiles_sent << ", \"tiles_dropped\": "
+      << L.tiles_dropped << ", \"statuses\": " << L.statuses << ", \"gaps_detected\": "
+      << L.gaps_detected << ", \"tiles_missing_detected\": " << L.tiles_missing_detected
+      << ", \"repair_requests\": " << L.repair_requests << ", \"requests_dropped\": "
+      << L.requests_dropped << ", \"full_requests\": " << L.full_requests
+      << ", \"tiles_requested\": " << L.tiles_requested << ", \"tiles_repaired\": "
+      << L.tiles_repaired << ", \"tiles_cleared\": " << L.tiles_cleared
+      << ", \"repair_publications\": " << L.repair_publications
+      << ", \"inexact_after_status\": " << L.inexact_after_status
+      << ", \"max_table_bytes\": " << L.max_table_bytes << ", \"decisions\": " << L.decisions
+      << ", \"decisions_on_exact_mirror\": " << L.decisions_on_exact_mirror
+      << ", \"decisions_mirror_equal_map\": " << L.decisions_mirror_equal_map
+      << ", \"decisions_deferred\": " << L.decisions_deferred << ", \"final_mirror_exact\": "
+      << (L.final_exact ? "true" : "false") << ", \"all_decisions_exact\": "
+      << (L.decisions_on_exact_mirror == L.decisions && L.decisions_mirror_equal_map == L.decisions
+              ? "true"
+              : "false")
+      << "}";
     return o.str();
 }
 
@@ -128,6 +163,7 @@ struct Options {
     std::string stop_rule, seabed, config, out = "out/mission";
     uint64_t seed = 1;
     int runs = 1, jobs = 1;
+    double drop_nav = 0, drop_tiles = 0;
     bool log = true, images = true, quiet = false;
 };
 
@@ -187,7 +223,7 @@ int main(int argc, char** argv)
     cov::keep_freed_heap();
     Options o;
     enum { O_PLANNER = 256, O_STOP, O_SEED, O_RUNS, O_JOBS, O_SEABED, O_CONFIG, O_OUT, O_NOLOG,
-           O_NOIMG, O_QUIET, O_VERSION };
+           O_NOIMG, O_QUIET, O_VERSION, O_DROP_NAV, O_DROP_TILES };
     static const option opts[] = {{"planner", required_argument, nullptr, O_PLANNER},
                                   {"stop-rule", required_argument, nullptr, O_STOP},
                                   {"seed", required_argument, nullptr, O_SEED},
@@ -196,6 +232,8 @@ int main(int argc, char** argv)
                                   {"seabed", required_argument, nullptr, O_SEABED},
                                   {"config", required_argument, nullptr, O_CONFIG},
                                   {"out", required_argument, nullptr, O_OUT},
+                                  {"drop-nav", required_argument, nullptr, O_DROP_NAV},
+                                  {"drop-tiles", required_argument, nullptr, O_DROP_TILES},
                                   {"no-log", no_argument, nullptr, O_NOLOG},
                                   {"no-images", no_argument, nullptr, O_NOIMG},
                                   {"quiet", no_argument, nullptr, O_QUIET},
@@ -210,6 +248,18 @@ int main(int argc, char** argv)
         if (errno || end == v || *end || x < lo || x > hi) {
             std::fprintf(stderr, "covmission: --%s '%s' must be an integer in %ld..%ld\n", name, v,
                          lo, hi);
+            return false;
+        }
+        *out = x;
+        return true;
+    };
+    auto fraction_arg = [](const char* name, const char* v, double* out) {
+        char* end = nullptr;
+        errno = 0;
+        const double x = std::strtod(v, &end);
+        if (errno || end == v || *end || !std::isfinite(x) || x < 0 || x >= 1) {
+            std::fprintf(stderr, "covmission: --%s '%s' must be a fraction in [0, 1) (e.g. 0.3)\n",
+                         name, v);
             return false;
         }
         *out = x;
@@ -251,6 +301,12 @@ int main(int argc, char** argv)
         case O_SEABED: o.seabed = optarg; break;
         case O_CONFIG: o.config = optarg; break;
         case O_OUT: o.out = optarg; break;
+        case O_DROP_NAV:
+            if (!fraction_arg("drop-nav", optarg, &o.drop_nav)) return 2;
+            break;
+        case O_DROP_TILES:
+            if (!fraction_arg("drop-tiles", optarg, &o.drop_tiles)) return 2;
+            break;
         case O_NOLOG: o.log = false; break;
         case O_NOIMG: o.images = false; break;
         case O_QUIET: o.quiet = true; break;
@@ -271,6 +327,8 @@ int main(int argc, char** argv)
             throw cov::ConfigError("--seabed '" + base.map.default_curve +
                                    "' is not cobble-10m, sand-10m or clay-10m");
         cov_curve_destroy(test);
+        base.drop_nav = o.drop_nav;
+        base.drop_tiles = o.drop_tiles;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "covmission: %s\n", e.what());
         return 2;
@@ -319,6 +377,22 @@ int main(int argc, char** argv)
                     r.planner.c_str(), static_cast<unsigned long long>(r.seed),
                     r.complete ? "complete" : "NOT complete", r.tracks, r.cov_desired,
                     r.cov_believed, r.cov_estimated, r.cov_actual, o.out.c_str());
+        if (r.loss.drop_nav > 0 || r.loss.drop_tiles > 0) {
+            const cov::MissionLoss& L = r.loss;
+            std::printf("covmission: loss: NAV %lld/%lld dropped, tiles %lld/%lld dropped, requests "
+                        "%lld/%lld dropped; mirror: %lld gaps detected, %lld tiles missing, %lld "
+                        "repaired; decisions %d, on an exact mirror %d (equal to the map %d), "
+                        "deferred %d\n",
+                        static_cast<long long>(L.nav_dropped), static_cast<long long>(L.nav_sent),
+                        static_cast<long long>(L.tiles_dropped), static_cast<long long>(L.tiles_sent),
+                        static_cast<long long>(L.requests_dropped),
+                        static_cast<long long>(L.repair_requests),
+                        static_cast<long long>(L.gaps_detected),
+                        static_cast<long long>(L.tiles_missing_detected),
+                        static_cast<long long>(L.tiles_repaired), L.decisions,
+                        L.decisions_on_exact_mirror, L.decisions_mirror_equal_map,
+                        L.decisions_deferred);
+        }
         return ok ? 0 : 1;
     }
 
@@ -381,7 +455,7 @@ int main(int argc, char** argv)
     for (size_t pi = 0; pi < o.planners.size(); pi++) {
         const std::string& p = o.planners[pi];
         double n = 0, succ = 0, honest = 0, tracks = 0, len = 0, est = 0, act = 0, complete = 0;
-        double pm = 0, pmax = 0, actual_min = 1;
+        double pm = 0, pmax = 0, actual_min = 1, exact_runs = 0, gaps = 0, repaired = 0;
         for (const auto& j : jobs) {
             if (j.planner != p) continue;
             n++;
@@ -395,6 +469,11 @@ int main(int argc, char** argv)
             pm += j.r.planner_ms_mean;
             pmax = std::max(pmax, j.r.planner_ms_max);
             actual_min = std::min(actual_min, j.r.cov_actual);
+            const cov::MissionLoss& L = j.r.loss;
+            exact_runs += L.decisions_on_exact_mirror == L.decisions &&
+                          L.decisions_mirror_equal_map == L.decisions;
+            gaps += static_cast<double>(L.gaps_detected);
+            repaired += static_cast<double>(L.tiles_repaired);
         }
         js << "    " << jstr(p) << ": {\"runs\": " << n << ", \"success_rate\": " << jnum(succ / n)
            << ", \"honest_rate\": " << jnum(honest / n) << ", \"complete_rate\": "
@@ -402,12 +481,15 @@ int main(int argc, char** argv)
            << ", \"mean_path_length_m\": " << jnum(len / n) << ", \"mean_estimated\": "
            << jnum(est / n) << ", \"mean_actual\": " << jnum(act / n) << ", \"min_actual\": "
            << jnum(actual_min) << ", \"planner_ms_mean\": " << jnum(pm / n)
-           << ", \"planner_ms_max\": " << jnum(pmax) << "}" << (pi + 1 < o.planners.size() ? "," : "")
+           << ", \"planner_ms_max\": " << jnum(pmax) << ", \"runs_all_decisions_exact\": "
+           << exact_runs << ", \"mean_gaps_detected\": " << jnum(gaps / n)
+           << ", \"mean_tiles_repaired\": " << jnum(repaired / n) << "}"
+           << (pi + 1 < o.planners.size() ? "," : "")
            << "\n";
         std::printf("%-10s runs %3.0f  success %.2f  honest %.2f  tracks %.1f  path %.0f m  "
-                    "estimated %.4f  actual %.4f (min %.4f)\n",
+                    "estimated %.4f  actual %.4f (min %.4f)  exact decisions %.0f/%.0f runs\n",
                     p.c_str(), n, succ / n, honest / n, tracks / n, len / n, est / n, act / n,
-                    actual_min);
+                    actual_min, exact_runs, n);
     }
     js << "  }\n}\n";
     std::printf("covmission: summary in %s/summary.json\n", o.out.c_str());

@@ -6,14 +6,30 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <stdexcept>
 
 #include "cov/common/lcm_convert.hpp"
+#include "cov/coverage_resync_t.hpp"
 #include "cov/mission_t.hpp"
 #include "covnav/nav_shell.hpp"
 #include "mirror.hpp"
 
 namespace cov {
+namespace {
+
+constexpr int kRepairRounds = 8;           ///< request / answer rounds after a status
+constexpr int kDecisionRepairRounds = 64;  ///< before a decision
+
+uint64_t splitmix64(uint64_t x)
+{
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
+}  // namespace
 
 struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     Mission& m;
@@ -40,7 +56,23 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     bool on_track = false;
     std::vector<cov_pose_sample_t> last_traj;  // smoothed samples of the latest window
 
-    Impl(Mission& mm, const MissionConfig& c) : m(mm), cfg(c) {}
+    // message loss: one generator per link, seeded from the mission seed, drawn
+    // only when that link is lossy (a loss-free mission draws nothing)
+    std::mt19937_64 nav_rng, link_rng;
+    bool pending_decision = false;  // a decision waits for an exact mirror
+    bool running = false;
+
+    Impl(Mission& mm, const MissionConfig& c)
+        : m(mm), cfg(c), nav_rng(splitmix64(c.sim.seed ^ 0x4e41562d4c4f5353ull)),
+          link_rng(splitmix64(c.sim.seed ^ 0x54494c452d4c4e4bull))
+    {
+    }
+
+    static bool lose(std::mt19937_64& rng, double fraction)
+    {
+        if (!(fraction > 0)) return false;
+        return static_cast<double>(rng() >> 11) * 0x1.0p-53 < fraction;
+    }
 
     template <class M>
     void write(const char* ch, const M& msg, int64_t utime)
@@ -63,17 +95,58 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
 
     void drain(MapCore& c) { (void)c.take_output(); }
 
-    void flush_est()
+    // The map core's publication to the planner's mirror over the lossy link.
+    void deliver(const MapCore::Output& out)
     {
-        MapCore::Output out = est->take_output();
+        MissionLoss& L = res.loss;
         for (const auto& t : out.tiles) {
             write("COVERAGE_TILE", t, t.utime);
+            L.tiles_sent++;
+            if (lose(link_rng, cfg.drop_tiles)) {
+                L.tiles_dropped++;
+                continue;
+            }
             mirror.apply(t);
         }
         if (out.has_status) {
             write("COVERAGE_STATUS", out.status, out.status.utime);
-            mirror.check_status(out.status.tile_seq_next);
+            L.statuses++;
+            L.max_table_bytes = std::max<int64_t>(L.max_table_bytes, out.status.n_table_bytes);
+            mirror.check_status(out.status);
         }
+    }
+
+    // Per-tile repair: the mirror asks for what the latest table says it lacks,
+    // the map core answers at once (both ways lossy). Returns mirror.exact().
+    bool repair(int64_t utime, int rounds)
+    {
+        MissionLoss& L = res.loss;
+        for (int r = 0; r < rounds && !mirror.exact(); r++) {
+            coverage_resync_t req;
+            if (!mirror.repair_request(utime, &req, "covmission")) break;
+            write("COVERAGE_RESYNC", req, utime);
+            L.repair_requests++;
+            if (req.full) L.full_requests++;
+            if (lose(link_rng, cfg.drop_tiles)) {
+                L.requests_dropped++;
+                continue;
+            }
+            const int queued = est->on_resync(req);
+            if (queued > 0) L.tiles_requested += queued;
+            est->publish_now();
+            L.repair_publications++;
+            deliver(est->take_output());
+        }
+        return mirror.exact();
+    }
+
+    void flush_est()
+    {
+        MapCore::Output out = est->take_output();
+        deliver(out);
+        if (!out.has_status) return;
+        if (!repair(out.status.utime, kRepairRounds)) res.loss.inexact_after_status++;
+        if (pending_decision && running && !done && mirror.exact()) decide(out.status.utime);
     }
 
     void set_sonar(bool on, int64_t utime)
@@ -158,8 +231,13 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     {
         nav_t msg = nav::to_nav_msg(e);
         write("NAV", msg, msg.utime);
-        est->on_nav(msg);
-        flush_est();
+        res.loss.nav_sent++;
+        if (lose(nav_rng, cfg.drop_nav)) {
+            res.loss.nav_dropped++;  // lost on its way to the estimated map
+        } else {
+            est->on_nav(msg);
+            flush_est();
+        }
         nav_t b = msg;
         b.pos_cov[0] = b.pos_cov[1] = b.pos_cov[2] = b.pos_cov[3] = 0.0;
         b.window_id = 0;
@@ -191,11 +269,17 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
 
     void decide(int64_t utime)
     {
-        if (mirror.needs_resync()) {  // cannot happen in-process; keep the planner honest anyway
-            est->request_resync();
-            est->publish_now();
-            flush_est();
+        // never on an inexact mirror: repair first; if that does not converge,
+        // the decision waits for the next status that makes the mirror exact
+        if (!mirror.exact() && !repair(utime, kDecisionRepairRounds)) {
+            if (!pending_decision) res.loss.decisions_deferred++;
+            pending_decision = true;
+            return;
         }
+        pending_decision = false;
+        res.loss.decisions++;
+        res.loss.decisions_on_exact_mirror += mirror.exact();
+        res.loss.decisions_mirror_equal_map += cov_grid_equal(mirror.grid(), est->live()) == 1;
         const nav::NavEstimate e = nav->estimate();
         const double vx = nav->initialised() ? e.x[0] : cfg.sim.start_x_m;
         const double vy = nav->initialised() ? e.x[1] : cfg.sim.start_y_m;
@@ -290,6 +374,11 @@ MissionResult Mission::run()
     I.res.planner = planner_name(cfg_.plan.planner);
     I.res.stop_rule = stop_rule_name(cfg_.plan.stop_rule);
     I.res.seed = cfg_.sim.seed;
+    if (!(cfg_.drop_nav >= 0 && cfg_.drop_nav < 1) || !(cfg_.drop_tiles >= 0 && cfg_.drop_tiles < 1))
+        throw std::runtime_error("drop fractions must be in [0, 1)");
+    I.res.loss.drop_nav = cfg_.drop_nav;
+    I.res.loss.drop_tiles = cfg_.drop_tiles;
+    I.running = true;
 
     const int64_t t_start = I.sim->utime();
     I.est->on_vehicle(to_lcm(VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced,
@@ -318,8 +407,11 @@ MissionResult Mission::run()
             break;
         }
     }
+    I.running = false;
     I.est->publish_now();
     I.flush_est();
+    I.repair(I.est->last_utime(), kDecisionRepairRounds);
+    I.res.loss.final_exact = I.mirror.exact() && cov_grid_equal(I.mirror.grid(), I.est->live()) == 1;
     I.res.mission_time_s = static_cast<double>(t - t_start) * 1e-6;
 
     // desired map: the planned tracks followed exactly
@@ -359,6 +451,42 @@ MissionResult Mission::run()
     I.res.c16_actual = c.frac16;
     cov_criteria_confident_mean(I.est->live(), reg, 1.0 - cfg_.plan.confidence,
                                 &I.res.confident_estimated);
+    {
+        // per cell: does the estimate claim P(W >= w_thresh) >= p2 where the
+        // actual map (looks from the true path) does not?
+        const cov_grid_config_t* ge = cov_grid_config(I.est->live());
+        const cov_grid_config_t* ga = cov_grid_config(I.act->live());
+        std::vector<cov_q16_t> ones_e(static_cast<size_t>(ge->levels.k), COV_Q16_ONE),
+            ones_a(static_cast<size_t>(ga->levels.k), COV_Q16_ONE);
+        double n = 0, claimed = 0, over = 0, excess = 0;
+        for (int32_t iy = 0; iy < ge->height_cells; iy++)
+            for (int32_t ix = 0; ix < ge->width_cells; ix++) {
+                if (!cov_region_contains_cell(reg, ix, iy)) continue;
+                const cov_q16_t* ce = cov_grid_cell(I.est->live(), ix, iy);
+                const cov_q16_t* ca = cov_grid_cell(I.act->live(), ix, iy);
+                const double pe = cov_hist_p_ge(&ge->levels, ce ? ce : ones_e.data(), obj.w_thresh);
+                const double pa = cov_hist_p_ge(&ga->levels, ca ? ca : ones_a.data(), obj.w_thresh);
+                n++;
+                if (pe >= obj.p2) {
+                    claimed++;
+                    if (pa < obj.p2) over++;
+                }
+                if (pe > pa) excess += pe - pa;
+            }
+        if (n > 0) {
+            I.res.claimed16_frac = claimed / n;
+            I.res.overclaim16_frac = over / n;
+            I.res.p16_excess_mean = excess / n;
+        }
+        I.res.overclaim16_of_claimed = claimed > 0 ? over / claimed : 0;
+    }
+    {
+        MissionLoss& L = I.res.loss;
+        L.gaps_detected = I.mirror.gaps();
+        L.tiles_missing_detected = I.mirror.tiles_missing_detected();
+        L.tiles_repaired = I.mirror.tiles_repaired();
+        L.tiles_cleared = I.mirror.tiles_cleared();
+    }
     double sum = 0;
     for (double ms : I.decision_ms) {
         sum += ms;

@@ -7,6 +7,19 @@
 // paper: DESIRED (the planned tracks followed exactly), BELIEVED (the filtered
 // path treated as certain), ACTUAL (looks from the true path). Only the
 // evaluator reads TRUTH.
+//
+// Message loss (MissionConfig::drop_nav / drop_tiles, drawn from generators
+// seeded by the mission seed): that fraction of the NAV messages from the
+// navigation core to the estimated map core, and of the COVERAGE_TILE
+// messages and COVERAGE_RESYNC requests between the map core and the
+// planner's mirror, is dropped. The log still records everything published.
+// After every COVERAGE_STATUS the mirror compares its tile versions with the
+// status table and asks for the tiles it lacks (coverage_resync_t); the map
+// core answers at once with a publication of just those (itself lossy); up to
+// kRepairRounds rounds per status, kDecisionRepairRounds before a decision.
+// The planner decides only on an exact mirror (checked bit for bit against
+// the map core); otherwise the decision waits for the next status that makes
+// the mirror exact.
 #ifndef COV_COVMISSION_MISSION_HPP
 #define COV_COVMISSION_MISSION_HPP
 
@@ -30,6 +43,30 @@ struct MissionConfig {
     PlanConfig plan;
     double max_mission_s = 6 * 3600.0;  ///< safety stop (simulated time)
     std::string log_path;               ///< LCM log of every channel ("" = none)
+    double drop_nav = 0.0;    ///< fraction of NAV lost between nav and the estimated map, [0, 1)
+    double drop_tiles = 0.0;  ///< fraction of COVERAGE_TILE / COVERAGE_RESYNC lost, [0, 1)
+};
+
+/// Message loss and per-tile repair figures of one mission.
+struct MissionLoss {
+    double drop_nav = 0, drop_tiles = 0;
+    int64_t nav_sent = 0, nav_dropped = 0;        ///< NAV to the estimated map core
+    int64_t tiles_sent = 0, tiles_dropped = 0;    ///< COVERAGE_TILE to the mirror
+    int64_t statuses = 0;                         ///< COVERAGE_STATUS (never dropped)
+    int64_t gaps_detected = 0;                    ///< loss events the mirror saw (seq, batch, status)
+    int64_t tiles_missing_detected = 0;           ///< tiles found missing / stale against a table
+    int64_t repair_requests = 0, requests_dropped = 0, full_requests = 0;
+    int64_t tiles_requested = 0;                  ///< tiles named in requests that arrived
+    int64_t tiles_repaired = 0;                   ///< missing tiles received afterwards
+    int64_t tiles_cleared = 0;                    ///< tiles the mirror reset because a table dropped them
+    int64_t repair_publications = 0;              ///< map publications answering a request
+    int64_t inexact_after_status = 0;             ///< statuses after which the rounds did not converge
+    int64_t max_table_bytes = 0;                  ///< largest status tile table (encoded)
+    int decisions = 0;
+    int decisions_on_exact_mirror = 0;            ///< the mirror's exact() verdict
+    int decisions_mirror_equal_map = 0;           ///< checked: mirror == map core, bit for bit
+    int decisions_deferred = 0;                   ///< waited for a status (mirror not exact)
+    bool final_exact = false;                     ///< the mirror equals the final map (after repair)
 };
 
 struct MissionTrack {
@@ -51,6 +88,12 @@ struct MissionResult {
     double confident_estimated = 0;            // confident lower bound of the final map
     double max_track_deviation_m = 0, max_nav_error_m = 0;
     double planner_ms_mean = 0, planner_ms_max = 0;
+    // honesty per cell (workspace cells, criterion-16 level w_thresh, probability p2):
+    double claimed16_frac = 0;    ///< cells whose estimate has P(W >= w_thresh) >= p2
+    double overclaim16_frac = 0;  ///< of all cells: estimate claims >= p2, the actual map has < p2
+    double overclaim16_of_claimed = 0;  ///< the same, as a fraction of the claimed cells
+    double p16_excess_mean = 0;   ///< mean over cells of max(0, P_est - P_act) of W >= w_thresh
+    MissionLoss loss;
     std::vector<MissionTrack> track_list;
     int64_t log_events = 0;
 };

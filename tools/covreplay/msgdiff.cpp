@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cov/common/lcm_convert.hpp"
+#include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
 #include "cov/dvl_t.hpp"
@@ -33,6 +34,7 @@ const char* type_name_of(int64_t hash)
 {
 #define COV_KNOWN(T) \
     if (hash == T::getHash()) return "cov." #T;
+    COV_KNOWN(coverage_resync_t)
     COV_KNOWN(coverage_status_t)
     COV_KNOWN(coverage_tile_t)
     COV_KNOWN(dvl_t)
@@ -164,7 +166,7 @@ void cmp(Differ& d, const coverage_tile_t& a, const coverage_tile_t& b)
                 return;
             }
     }
-    F(encoding); F(n_bytes); V(data);
+    F(encoding); F(n_bytes); V(data); F(epoch); F(version);
 }
 
 void cmp(Differ& d, const coverage_status_t& a, const coverage_status_t& b)
@@ -175,6 +177,13 @@ void cmp(Differ& d, const coverage_status_t& a, const coverage_status_t& b)
     F(nav_accepted); F(nav_rejected); F(trajectory_accepted); F(trajectory_rejected);
     F(sonar_accepted); F(sonar_rejected); F(vehicle_accepted); F(vehicle_rejected);
     F(checkpoints_written); F(checkpoint_failures); F(last_error);
+    F(epoch); F(tiles_x); F(tiles_y); F(table_tiles); F(table_encoding); F(n_table_bytes);
+    V(table);
+}
+
+void cmp(Differ& d, const coverage_resync_t& a, const coverage_resync_t& b)
+{
+    F(utime); F(epoch); F(publication); F(full); F(tiles_x); F(n_tiles); V(tiles); F(requester);
 }
 
 void cmp(Differ& d, const mission_t& a, const mission_t& b)
@@ -241,6 +250,7 @@ std::string diff_messages(const uint8_t* ra, uint32_t na, const uint8_t* lb, uin
         try_type<nav_trajectory_t>(ha, ra, na, lb, nb, &out) ||
         try_type<coverage_tile_t>(ha, ra, na, lb, nb, &out) ||
         try_type<coverage_status_t>(ha, ra, na, lb, nb, &out) ||
+        try_type<coverage_resync_t>(ha, ra, na, lb, nb, &out) ||
         try_type<mission_t>(ha, ra, na, lb, nb, &out) ||
         try_type<track_t>(ha, ra, na, lb, nb, &out))
         return out;

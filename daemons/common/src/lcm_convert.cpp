@@ -1,5 +1,8 @@
 #include "cov/common/lcm_convert.hpp"
 
+#include <cov/coverage_resync_t.hpp>
+#include <cov/coverage_status_t.hpp>
+
 #include <cstddef>
 #include <cstdint>
 
@@ -200,6 +203,26 @@ bool lcm_arrays_fit(const coverage_tile_t*, const void* data, uint32_t size)
   // levels, then tx, ty, n_values (int32 each) and encoding (int8)
   const size_t kNBytes = kK + 4 + 8 * static_cast<size_t>(k > 0 ? k : 0) + 13;
   return !be32_at(data, size, kNBytes, &nb) || fits(size, kNBytes, nb, 1);
+}
+
+bool lcm_arrays_fit(const coverage_status_t*, const void* data, uint32_t size)
+{
+    // hash 8; 5 int64 40; 2 int64 16; 2 double 16; 2 boolean 2; 4 double 32;
+    // 3 int64 24; 10 int64 80: last_error's length at 218
+    constexpr size_t kLastError = 218;
+    int32_t len = 0, nb = 0;
+    if (!be32_at(data, size, kLastError, &len)) return true;  // too short: decode refuses
+    if (len < 0 || static_cast<uint64_t>(len) > size) return true;  // decode refuses the string
+    // the string, then epoch 8, tiles_x 4, tiles_y 4, table_tiles 4, table_encoding 1
+    const size_t kNTableBytes = kLastError + 4 + static_cast<size_t>(len) + 21;
+    return !be32_at(data, size, kNTableBytes, &nb) || fits(size, kNTableBytes, nb, 1);
+}
+
+bool lcm_arrays_fit(const coverage_resync_t*, const void* data, uint32_t size)
+{
+    constexpr size_t kNTiles = 37;  // hash 8, 3 int64 24, boolean 1, int32 4
+    int32_t n = 0;
+    return !be32_at(data, size, kNTiles, &n) || fits(size, kNTiles, n, 4);
 }
 
 }  // namespace cov

@@ -17,6 +17,8 @@ namespace cov {
 class nav_t;
 class nav_trajectory_t;
 class coverage_tile_t;
+class coverage_status_t;
+class coverage_resync_t;
 
 dvl_t to_lcm(const DvlSample& s);
 heading_t to_lcm(const HeadingSample& s);
@@ -45,6 +47,8 @@ TrackCommand from_lcm(const track_t& m);
 bool lcm_arrays_fit(const nav_t*, const void* data, uint32_t size);
 bool lcm_arrays_fit(const nav_trajectory_t*, const void* data, uint32_t size);
 bool lcm_arrays_fit(const coverage_tile_t*, const void* data, uint32_t size);
+bool lcm_arrays_fit(const coverage_status_t*, const void* data, uint32_t size);
+bool lcm_arrays_fit(const coverage_resync_t*, const void* data, uint32_t size);
 /** Types without variable-length arrays of their own (strings are checked by LCM). */
 inline bool lcm_arrays_fit(const void*, const void*, uint32_t) { return true; }
 
