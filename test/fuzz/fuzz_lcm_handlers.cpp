@@ -18,6 +18,8 @@
 #include <memory>
 #include <string>
 
+#include <cov/coverage_resync_t.hpp>
+#include <cov/coverage_status_t.hpp>
 #include <cov/coverage_tile_t.hpp>
 #include <cov/dvl_t.hpp>
 #include <cov/gps_t.hpp>
@@ -77,7 +79,9 @@ struct Pipeline : cov::nav::NavSink {
         cov::MapCore::Output out = map->take_output();
         for (const cov::coverage_tile_t& t : out.tiles)
             if (published.apply(t) == cov::TileMirror::Result::kInvalid) std::abort();
-        if (out.has_status) published.check_status(out.status.tile_seq_next);
+        // nothing is lost between the core and this mirror: after every status
+        // it must equal the published map exactly (the repair protocol's invariant)
+        if (out.has_status && !published.check_status(out.status)) std::abort();
     }
 };
 
@@ -137,6 +141,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         case covfuzz::kMirrorTile: {
             cov::coverage_tile_t m;
             if (decode(p, n, &m)) pl.mirror.apply(m);
+            break;
+        }
+        case covfuzz::kMirrorStatus: {
+            cov::coverage_status_t m;
+            if (decode(p, n, &m)) {
+                pl.mirror.check_status(m);
+                cov::coverage_resync_t r;
+                (void)pl.mirror.repair_request(m.utime, &r);
+            }
+            break;
+        }
+        case covfuzz::kMapResync: {
+            cov::coverage_resync_t m;
+            if (decode(p, n, &m)) pl.map->on_resync(m);
             break;
         }
         case covfuzz::kNavDvl: {

@@ -27,7 +27,9 @@ enum Channel : uint8_t {
     kNavHeading = 6,     ///< HEADING        -> NavCore::add_heading
     kNavGps = 7,         ///< GPS            -> NavCore::add_gps
     kNavVehicle = 8,     ///< VEHICLE        -> NavCore::add_vehicle
-    kChannelCount = 9
+    kMirrorStatus = 9,   ///< COVERAGE_STATUS -> TileMirror::check_status + repair_request
+    kMapResync = 10,     ///< COVERAGE_RESYNC -> MapCore::on_resync
+    kChannelCount = 11
 };
 
 /** The selector for an LCM channel name, or -1 (VEHICLE goes to the map core;
@@ -42,6 +44,8 @@ inline int channel_of(const std::string& name)
     if (name == "DVL") return kNavDvl;
     if (name == "HEADING") return kNavHeading;
     if (name == "GPS") return kNavGps;
+    if (name == "COVERAGE_STATUS") return kMirrorStatus;
+    if (name == "COVERAGE_RESYNC") return kMapResync;
     return -1;
 }
 
