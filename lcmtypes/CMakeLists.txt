@@ -2,7 +2,9 @@
 # after the struct: lcmtypes/<name>.lcm holds `package cov; struct <name> {...}`.
 # lcm-gen runs in ONE owning target (cov_lcmtypes_gen) so that parallel builds
 # never race on the outputs, and the output folders are created first because
-# lcm-gen 1.3.1 exits 0 without writing anything when they are missing.
+# lcm-gen 1.3.1 exits 0 without writing anything when they are missing. The C++
+# headers are then hardened (cmake/LcmGenHarden.cmake: lcm-gen 1.3.1's string
+# decode accepts a length below 1 and overflows on INT32_MIN).
 file(GLOB COV_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 list(SORT COV_LCM_FILES)
 
@@ -28,7 +30,9 @@ add_custom_command(
           ${COV_LCM_FILES}
   COMMAND ${LCM_GEN_EXECUTABLE} -x --cpp-std c++11 --cpp-hpath ${GEN_CPP_DIR}
           ${COV_LCM_FILES}
-  DEPENDS ${COV_LCM_FILES}
+  COMMAND ${CMAKE_COMMAND} -DGEN_CPP_DIR=${GEN_CPP_DIR}
+          -P ${PROJECT_SOURCE_DIR}/cmake/LcmGenHarden.cmake
+  DEPENDS ${COV_LCM_FILES} ${PROJECT_SOURCE_DIR}/cmake/LcmGenHarden.cmake
   COMMENT "lcm-gen: ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm"
   VERBATIM)
 add_custom_target(cov_lcmtypes_gen DEPENDS ${GEN_C_SOURCES} ${GEN_CPP_HEADERS})

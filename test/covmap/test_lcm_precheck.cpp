@@ -5,12 +5,20 @@
 // encoders, so a change of an .lcm type that moves them fails this test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <climits>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include <cov/coverage_resync_t.hpp>
+#include <cov/coverage_status_t.hpp>
 #include <cov/coverage_tile_t.hpp>
+#include <cov/mission_t.hpp>
 #include <cov/nav_t.hpp>
 #include <cov/nav_trajectory_t.hpp>
+#include <cov/sonar_t.hpp>
+#include <cov/track_t.hpp>
 
 #include "cov/common/lcm_convert.hpp"
 
@@ -105,4 +113,69 @@ TEST(LcmPrecheck, TileLevelsAndPayloadLengthsAtTheCheckedOffsets)
     bad = b;
     put_be32(&bad, 73, kHuge);
     EXPECT_FALSE(cov::decode_lcm(bad.data(), static_cast<uint32_t>(bad.size()), &out));
+}
+
+namespace {
+
+// GIVEN a message whose string field holds `marker` WHEN its wire length field
+// (the int32 before the bytes, counting the NUL) is set to each length below 1
+// THEN decode_lcm refuses it; lcm-gen 1.3.1's own guard let INT32_MIN through
+// to `len - 1` (signed overflow, then a 2 GiB read past the buffer; the build
+// now hardens the headers, cmake/LcmGenHarden.cmake). The unmodified buffer
+// and the empty string (length 1) still decode.
+template <typename Msg>
+void expect_string_lengths_below_one_refused(const Msg& m, const std::string& marker)
+{
+    const std::vector<uint8_t> b = encode(m);
+    const auto at = std::search(b.begin(), b.end(), marker.begin(), marker.end());
+    ASSERT_NE(at, b.end()) << "marker not in the encoding";
+    const size_t len_off = static_cast<size_t>(at - b.begin()) - 4;
+    ASSERT_EQ(be32(b, len_off), static_cast<int32_t>(marker.size() + 1));
+    Msg out;
+    EXPECT_TRUE(cov::decode_lcm(b.data(), static_cast<uint32_t>(b.size()), &out));
+    for (const int32_t bad_len : {INT32_MIN, INT32_MIN + 1, -1, 0}) {
+        std::vector<uint8_t> bad = b;
+        put_be32(&bad, len_off, bad_len);
+        Msg o;
+        EXPECT_FALSE(cov::decode_lcm(bad.data(), static_cast<uint32_t>(bad.size()), &o))
+            << "string length " << bad_len << " accepted";
+    }
+}
+
+const std::string kMarker = "libcov-marker-string";
+
+}  // namespace
+
+TEST(LcmPrecheck, StringLengthsBelowOneAreRefusedInEveryTypeWithAString)
+{
+    {
+        cov::coverage_status_t m{};
+        m.last_error = kMarker;
+        expect_string_lengths_below_one_refused(m, kMarker);
+    }
+    {
+        cov::coverage_resync_t m{};
+        m.requester = kMarker;
+        expect_string_lengths_below_one_refused(m, kMarker);
+    }
+    {
+        cov::mission_t m{};
+        m.planner = kMarker;
+        expect_string_lengths_below_one_refused(m, kMarker);
+    }
+    {
+        cov::mission_t m{};
+        m.reason = kMarker;
+        expect_string_lengths_below_one_refused(m, kMarker);
+    }
+    {
+        cov::sonar_t m{};
+        m.curve = kMarker;
+        expect_string_lengths_below_one_refused(m, kMarker);
+    }
+    {
+        cov::track_t m{};
+        m.reason = kMarker;
+        expect_string_lengths_below_one_refused(m, kMarker);
+    }
 }

@@ -49,7 +49,8 @@ bool lcm_arrays_fit(const nav_trajectory_t*, const void* data, uint32_t size);
 bool lcm_arrays_fit(const coverage_tile_t*, const void* data, uint32_t size);
 bool lcm_arrays_fit(const coverage_status_t*, const void* data, uint32_t size);
 bool lcm_arrays_fit(const coverage_resync_t*, const void* data, uint32_t size);
-/** Types without variable-length arrays of their own (strings are checked by LCM). */
+/** Types without variable-length arrays of their own (string lengths are checked
+ *  by the generated decode, hardened by cmake/LcmGenHarden.cmake). */
 inline bool lcm_arrays_fit(const void*, const void*, uint32_t) { return true; }
 
 /**
