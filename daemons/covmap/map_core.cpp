@@ -121,9 +121,18 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
     gc.origin_x_m = cfg.origin_x_m;
     gc.origin_y_m = cfg.origin_y_m;
     gc.cell_m = cfg.cell_m;
+    if (cfg.width_m / cfg.cell_m > COV_GRID_MAX_CELLS_PER_SIDE ||
+        cfg.height_m / cfg.cell_m > COV_GRID_MAX_CELLS_PER_SIDE)
+        return fail("[map] width_m or height_m is more than " +
+                    std::to_string(COV_GRID_MAX_CELLS_PER_SIDE) + " cells of cell_m");
     gc.width_cells = static_cast<int32_t>(std::ceil(cfg.width_m / cfg.cell_m - 1e-9));
     gc.height_cells = static_cast<int32_t>(std::ceil(cfg.height_m / cfg.cell_m - 1e-9));
     gc.levels = c->levels_;
+    if (map_tiles(gc.width_cells, gc.height_cells) > kMaxMapTiles)
+        return fail("[map] width_m x height_m = " + std::to_string(cfg.width_m) + " m x " +
+                    std::to_string(cfg.height_m) + " m at cell_m " + std::to_string(cfg.cell_m) +
+                    " m is " + std::to_string(map_tiles(gc.width_cells, gc.height_cells)) +
+                    " tiles of 32 x 32 cells; at most " + std::to_string(kMaxMapTiles));
     if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
         cov_grid_create(&gc, &c->shadow_) != COV_OK || cov_grid_create(&gc, &c->prev_base_) != COV_OK)
         return fail("[map] grid geometry invalid or too large");

@@ -11,25 +11,15 @@ namespace cov {
 bool TileMirror::same_geometry(const coverage_tile_t& t) const
 {
     if (!grid_) return false;
-    const cov_grid_config_t* g = cov_grid_config(grid_);
-    if (g->origin_x_m != t.origin_x_m || g->origin_y_m != t.origin_y_m || g->cell_m != t.cell_m ||
-        g->width_cells != t.width_cells || g->height_cells != t.height_cells || g->levels.k != t.k)
-        return false;
-    for (int k = 0; k < t.k; k++)
-        if (g->levels.w[k] != t.levels[static_cast<size_t>(k)]) return false;
-    return true;
+    cov_grid_config_t tc{};
+    return grid_config_from_tile(t, &tc, nullptr) && same_grid_geometry(*cov_grid_config(grid_), tc);
 }
 
 // An empty grid of t's geometry; the per-tile state follows its tile count.
 bool TileMirror::make_grid(const coverage_tile_t& t)
 {
     cov_grid_config_t gc{};
-    gc.origin_x_m = t.origin_x_m;
-    gc.origin_y_m = t.origin_y_m;
-    gc.cell_m = t.cell_m;
-    gc.width_cells = t.width_cells;
-    gc.height_cells = t.height_cells;
-    if (cov_levels_make(t.k, t.levels.data(), &gc.levels) != COV_OK) return false;
+    if (!grid_config_from_tile(t, &gc, nullptr)) return false;
     cov_grid_t* g = nullptr;
     if (cov_grid_create(&gc, &g) != COV_OK) return false;
     cov_grid_destroy(grid_);

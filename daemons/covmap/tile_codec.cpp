@@ -1,6 +1,8 @@
 // tile_codec.cpp - see tile_codec.hpp.
 #include "tile_codec.hpp"
 
+#include <cmath>
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -136,6 +138,45 @@ void encode_tile_table(int32_t tiles_x, int32_t tiles_y, std::vector<TileVersion
     s->n_table_bytes = static_cast<int32_t>(s->table.size());
 }
 
+bool grid_config_from_tile(const coverage_tile_t& t, cov_grid_config_t* gc, std::string* err)
+{
+    auto fail = [err](const std::string& why) {
+        if (err) *err = why;
+        return false;
+    };
+    cov_grid_config_t c{};
+    c.origin_x_m = t.origin_x_m;
+    c.origin_y_m = t.origin_y_m;
+    c.cell_m = t.cell_m;
+    c.width_cells = t.width_cells;
+    c.height_cells = t.height_cells;
+    if (t.k < COV_K_MIN || t.k > COV_K_MAX || static_cast<size_t>(t.k) != t.levels.size() ||
+        cov_levels_make(t.k, t.levels.data(), &c.levels) != COV_OK)
+        return fail("tile: k " + std::to_string(t.k) + " or its levels invalid");
+    if (t.n_values != COV_TILE_CELLS * t.k)
+        return fail("tile: n_values " + std::to_string(t.n_values) + " is not cells * k");
+    if (!std::isfinite(t.origin_x_m) || !std::isfinite(t.origin_y_m) || !std::isfinite(t.cell_m) ||
+        !(t.cell_m > 0) || t.width_cells < 1 || t.height_cells < 1)
+        return fail("tile: grid origin, cell_m or extent invalid");
+    const int64_t n = map_tiles(t.width_cells, t.height_cells);
+    if (n > kMaxMapTiles)
+        return fail("tile: grid of " + std::to_string(t.width_cells) + " x " +
+                    std::to_string(t.height_cells) + " cells = " + std::to_string(n) +
+                    " tiles, more than " + std::to_string(kMaxMapTiles));
+    *gc = c;
+    return true;
+}
+
+bool same_grid_geometry(const cov_grid_config_t& a, const cov_grid_config_t& b)
+{
+    if (a.origin_x_m != b.origin_x_m || a.origin_y_m != b.origin_y_m || a.cell_m != b.cell_m ||
+        a.width_cells != b.width_cells || a.height_cells != b.height_cells || a.levels.k != b.levels.k)
+        return false;
+    for (int k = 0; k < a.levels.k; k++)
+        if (a.levels.w[k] != b.levels.w[k]) return false;
+    return true;
+}
+
 bool decode_tile_table(const coverage_status_t& s, std::vector<TileVersion>* out, std::string* err)
 {
     auto fail = [err](const std::string& why) {
@@ -146,6 +187,9 @@ bool decode_tile_table(const coverage_status_t& s, std::vector<TileVersion>* out
     if (s.tiles_x < 0 || s.tiles_y < 0 || s.tiles_x > (1 << 15) || s.tiles_y > (1 << 15))
         return fail("tile table: tiles_x or tiles_y out of range");
     const int64_t n_tiles = static_cast<int64_t>(s.tiles_x) * s.tiles_y;
+    if (n_tiles > kMaxMapTiles)
+        return fail("tile table: " + std::to_string(s.tiles_x) + " x " + std::to_string(s.tiles_y) +
+                    " tiles, more than " + std::to_string(kMaxMapTiles));
     if (s.table_tiles < 0 || s.table_tiles > n_tiles)
         return fail("tile table: " + std::to_string(s.table_tiles) + " entries for " +
                     std::to_string(n_tiles) + " tiles");

@@ -15,9 +15,34 @@
 #include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
+#include "libcov/grid.h"
 #include "libcov/hist.h"
 
 namespace cov {
+
+/// The largest map, in tiles (tiles_x * tiles_y), that covmap builds and that a
+/// subscriber sizes itself for: 2^20 tiles = 1.07e9 cells, e.g. 16.7 km x
+/// 16.7 km at 0.5 m. The grid's own limit (2^20 cells a side) is 1024 times
+/// that; a subscriber's directory and per-tile state (~50 bytes a tile) for it
+/// would be 50 GB, so one garbage COVERAGE_TILE or COVERAGE_STATUS claiming such
+/// a geometry would exhaust memory (found by test/fuzz,
+/// regress/lcm_handlers/status-huge-tile-grid.bin). Anything larger is refused
+/// before a byte is allocated.
+constexpr int64_t kMaxMapTiles = int64_t{1} << 20;
+
+/// Tiles of a grid of width x height cells (each side rounded up to tiles).
+inline int64_t map_tiles(int64_t width_cells, int64_t height_cells)
+{
+    return ((width_cells + COV_TILE_SIDE - 1) / COV_TILE_SIDE) *
+           ((height_cells + COV_TILE_SIDE - 1) / COV_TILE_SIDE);
+}
+
+/// The grid geometry a tile carries (origin, cell, extent, levels). false and
+/// *err when it is not a valid grid (cov_grid_create's checks, n_values !=
+/// cells * k) or larger than kMaxMapTiles.
+bool grid_config_from_tile(const coverage_tile_t& t, cov_grid_config_t* gc, std::string* err);
+/// Whether two grid geometries are the same (origin, cell, extent and every level).
+bool same_grid_geometry(const cov_grid_config_t& a, const cov_grid_config_t& b);
 
 /// Fill t.n_values, t.encoding, t.n_bytes, t.data from n values.
 void encode_tile_values(const cov_q16_t* values, size_t n, coverage_tile_t* t);

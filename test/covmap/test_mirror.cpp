@@ -717,3 +717,58 @@ TEST(TileTable, StatusAndResyncArrayLengthsArePrecheckedBeforeDecode)
     put_be32(&rb, 37, 300000000);
     EXPECT_FALSE(cov::decode_lcm(rb.data(), static_cast<uint32_t>(rb.size()), &rout));
 }
+
+// ---- geometry larger than any map covmap builds -------------------------------
+
+TEST(MirrorLimits, AStatusOrTileClaimingAHugeGridIsRefusedBeforeAnyAllocation)
+{
+    // GIVEN an empty mirror and a valid status of a small map
+    Survey sv = make_survey(40, 1);
+    auto core = make_core();
+    Stream st = record(*core, sv);
+    cov::TileMirror mirror;
+    // WHEN a status claims 2048 x 2048 tiles (4.2e6 > kMaxMapTiles; its
+    // per-tile state alone would be ~110 MB, and the wire allows 32768 x 32768)
+    cov::coverage_status_t big = st.outs.back().status;
+    big.tiles_x = 2048;
+    big.tiles_y = 2048;
+    cov::encode_tile_table(2048, 2048, {{5, 5, 1}}, &big);
+    ASSERT_GT(int64_t{big.tiles_x} * big.tiles_y, cov::kMaxMapTiles);
+    // THEN it is refused as an invalid table and the mirror stays inexact
+    EXPECT_FALSE(mirror.check_status(big));
+    EXPECT_EQ(mirror.tables_invalid(), 1);
+    std::vector<cov::TileVersion> out;
+    std::string err;
+    EXPECT_FALSE(cov::decode_tile_table(big, &out, &err));
+    EXPECT_NE(err.find("more than 1048576"), std::string::npos) << err;
+    // WHEN a tile claims a 1e6 x 1e6-cell grid THEN it is refused as invalid
+    cov::coverage_tile_t t = st.outs.front().tiles.at(0);
+    t.width_cells = 1000000;
+    t.height_cells = 1000000;
+    EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kInvalid);
+    cov_grid_config_t gc{};
+    EXPECT_FALSE(cov::grid_config_from_tile(t, &gc, &err));
+    EXPECT_NE(err.find("1000000 x 1000000 cells"), std::string::npos) << err;
+    // AND the real stream still makes it exact afterwards
+    replay_all(mirror, st);
+    EXPECT_TRUE(mirror.exact());
+    EXPECT_EQ(cov_grid_equal(mirror.grid(), core->live()), 1);
+}
+
+TEST(MirrorLimits, CovmapRefusesAMapLargerThanSubscribersAccept)
+{
+    // GIVEN a 20 km x 20 km map at 0.5 m (1250 x 1250 = 1.56e6 tiles)
+    cov::MapConfig cfg;
+    cfg.width_m = 20000;
+    cfg.height_m = 20000;
+    std::string err;
+    // THEN covmap refuses it, naming the size and the limit
+    EXPECT_EQ(cov::MapCore::create(cfg, {}, &err), nullptr);
+    EXPECT_NE(err.find("1562500 tiles"), std::string::npos) << err;
+    // AND 16 km x 16 km (1e6 tiles) is accepted (the directory only, no tile;
+    // a small workspace keeps the region raster quick)
+    cfg.width_m = 16000;
+    cfg.height_m = 16000;
+    cfg.workspace_xy_m = {0, 0, 300, 0, 300, 200, 0, 200};
+    EXPECT_NE(cov::MapCore::create(cfg, {}, &err), nullptr) << err;
+}

@@ -72,18 +72,11 @@ private:
             return;
         }
         cov_grid_config_t cfg{};
-        cfg.origin_x_m = m.origin_x_m;
-        cfg.origin_y_m = m.origin_y_m;
-        cfg.cell_m = m.cell_m;
-        cfg.width_cells = m.width_cells;
-        cfg.height_cells = m.height_cells;
-        if (m.k < COV_K_MIN || m.k > COV_K_MAX || static_cast<int>(m.levels.size()) != m.k ||
-            cov_levels_make(m.k, m.levels.data(), &cfg.levels) != COV_OK ||
-            m.n_values != COV_TILE_CELLS * m.k) {
+        if (!cov::grid_config_from_tile(m, &cfg, nullptr)) {
             ++d_->counters.tiles_rejected;
             return;
         }
-        if (!d_->mirror || !same_geometry(*cov_grid_config(d_->mirror.get()), cfg)) {
+        if (!d_->mirror || !cov::same_grid_geometry(*cov_grid_config(d_->mirror.get()), cfg)) {
             cov_grid_t *g = nullptr;
             if (cov_grid_create(&cfg, &g) != COV_OK) {
                 ++d_->counters.tiles_rejected;
@@ -107,16 +100,6 @@ private:
         ++d_->counters.tiles_applied;
         d_->mirror_utime = m.utime;
         if (pending_ && m.batch_index == m.batch_size - 1 && m.utime >= pending_utime_) snapshot();
-    }
-
-    static bool same_geometry(const cov_grid_config_t &a, const cov_grid_config_t &b)
-    {
-        if (a.origin_x_m != b.origin_x_m || a.origin_y_m != b.origin_y_m || a.cell_m != b.cell_m ||
-            a.width_cells != b.width_cells || a.height_cells != b.height_cells || a.levels.k != b.levels.k)
-            return false;
-        for (int i = 0; i < a.levels.k; ++i)
-            if (a.levels.w[i] != b.levels.w[i]) return false;
-        return true;
     }
 
     void on_track(const lcm_eventlog_event_t *ev)
