@@ -141,6 +141,8 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
                          static_cast<size_t>(cov_grid_tiles_y(c->live_));
         c->version_.assign(n, 0);
         c->requested_.assign(n, 0);
+        c->ones_.assign(static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(gc.levels.k),
+                        COV_Q16_ONE);
     }
     std::vector<double> ws = cfg.workspace_xy_m;
     if (ws.empty()) {
@@ -174,7 +176,8 @@ bool MapCore::restore(const cov_grid_t* base, int64_t last_window_id, int64_t ut
     legs_.clear();
     last_legs_.clear();
     cov_grid_assign(prev_base_, base_);  // the last window's legs are unknown: no redo
-    rebuild_live();
+    fold_tiles_.clear();
+    rebuild_live(true);
     resync_ = true;
     publish_pending_ = true;
     return true;
@@ -408,18 +411,22 @@ bool MapCore::on_trajectory(const nav_trajectory_t& m)
     if (!legs_.empty() && legs_.back().open && legs_.back().window_id <= m.window_id) close_leg();
     std::vector<Leg> fold, keep;
     for (Leg& leg : legs_) (leg.window_id > m.window_id ? keep : fold).push_back(std::move(leg));
+    // prev_base equals base except on the tiles the last fold wrote
+    // (fold_tiles_): only those are copied, one way or the other
+    const uint64_t base_gen0 = cov_grid_generation(base_);
     if (redo) {
-        cov_grid_assign(base_, prev_base_);
+        copy_tiles(base_, prev_base_, fold_tiles_);
         fold.insert(fold.begin(), last_legs_.begin(), last_legs_.end());
     } else {
-        cov_grid_assign(prev_base_, base_);
+        copy_tiles(prev_base_, base_, fold_tiles_);
     }
     for (const Leg& leg : fold) fold_leg(leg, tr, m.window_id);
+    fold_tiles_ = tiles_written_since(base_, base_gen0, prev_base_);
     last_legs_ = std::move(fold);
     legs_ = std::move(keep);
     if (!redo) ++windows_folded_;
     last_window_ = m.window_id;
-    rebuild_live();
+    rebuild_live(false);
     out_.checkpoint_due = true;
     publish(m.utime);
     return true;
@@ -448,10 +455,59 @@ void MapCore::fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr,
     apply_leg(base_, fin, true);
 }
 
-void MapCore::rebuild_live()
+// Tiles of g written since `generation`, and tiles g holds that `other` does
+// not (a pass reserves, i.e. allocates all ones without a stamp, every tile it
+// may write): where g may differ from a grid that equalled `other` then.
+std::vector<size_t> MapCore::tiles_written_since(const cov_grid_t* g, uint64_t generation,
+                                                 const cov_grid_t* other) const
 {
+    std::vector<size_t> out;
+    const int32_t TX = cov_grid_tiles_x(g), TY = cov_grid_tiles_y(g);
+    for (int32_t ty = 0; ty < TY; ty++)
+        for (int32_t tx = 0; tx < TX; tx++)
+            if (cov_grid_tile_generation(g, tx, ty) > generation ||
+                (cov_grid_tile(g, tx, ty) && !cov_grid_tile(other, tx, ty)))
+                out.push_back(static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx));
+    return out;
+}
+
+void MapCore::copy_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots)
+{
+    const int32_t TX = cov_grid_tiles_x(src);
+    for (size_t i : slots) {
+        const int32_t tx = static_cast<int32_t>(i % static_cast<size_t>(TX));
+        const int32_t ty = static_cast<int32_t>(i / static_cast<size_t>(TX));
+        const cov_q16_t* a = cov_grid_tile(src, tx, ty);
+        if (!a) {
+            cov_grid_tile_drop(dst, tx, ty);  // reads as nothing seen, like src
+        } else if (cov_grid_tile_set(dst, tx, ty, a) != COV_OK) {
+            last_error_ = "out of memory copying map tiles";
+        }
+    }
+}
+
+void MapCore::rebuild_live(bool all)
+{
+    // live = base + the provisional legs of the open windows. live differs
+    // from base only on tiles written since the last rebuild (provisional legs,
+    // stamped after live_sync_gen_) and on the tiles this fold wrote in base
+    // (fold_tiles_): those are copied from base and the open windows' legs
+    // re-applied, the same bytes a copy of the whole base would give.
     live_changed_ = true;
-    if (cov_grid_assign(live_, base_) != COV_OK) last_error_ = "out of memory rebuilding the map";
+    std::vector<size_t> slots;
+    if (all) {
+        const size_t n = static_cast<size_t>(cov_grid_tiles_x(live_)) *
+                         static_cast<size_t>(cov_grid_tiles_y(live_));
+        slots.resize(n);
+        for (size_t i = 0; i < n; i++) slots[i] = i;
+    } else {
+        slots = tiles_written_since(live_, live_sync_gen_, base_);
+        slots.insert(slots.end(), fold_tiles_.begin(), fold_tiles_.end());
+        std::sort(slots.begin(), slots.end());
+        slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
+    }
+    copy_tiles(live_, base_, slots);
+    live_sync_gen_ = cov_grid_generation(live_);
     for (Leg& leg : legs_) apply_leg(live_, leg, true);
 }
 
@@ -509,19 +565,21 @@ void MapCore::publish(int64_t utime)
         bool changed;
     };
     std::vector<Send> send;
-    std::vector<cov_q16_t> ones(nv, COV_Q16_ONE);
+    const std::vector<cov_q16_t>& ones = ones_;
     const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
     auto idx = [TX](int32_t tx, int32_t ty) {
         return static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx);
     };
-    // live == shadow after every publication: unless the live map changed
-    // since (or this is a full one), only requested tiles are to be sent
+    // live == shadow after every publication: a tile can differ only if it was
+    // written since (stamped after live_pub_gen_); unless this is a full one,
+    // only those and the requested tiles are compared
     const bool scan = full || live_changed_;
     for (int32_t ty = 0; ty < TY && (scan || any_requested_); ty++)
         for (int32_t tx = 0; tx < TX; tx++) {
             const size_t i = idx(tx, ty);
             const bool asked = any_requested_ && requested_[i];
-            if (!scan && !asked) continue;
+            const bool written = full || (live_changed_ && cov_grid_tile_generation(live_, tx, ty) > live_pub_gen_);
+            if (!written && !asked) continue;
             const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
             const cov_q16_t* b = cov_grid_tile(shadow_, tx, ty);
             if (!a && !b) continue;
@@ -585,6 +643,7 @@ void MapCore::publish(int64_t utime)
         out_.tiles.push_back(std::move(t));
     }
     resync_ = false;
+    live_pub_gen_ = cov_grid_generation(live_);
 
     if (live_changed_ || !have_criteria_) {
         criteria_ = criteria();

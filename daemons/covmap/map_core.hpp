@@ -173,7 +173,10 @@ class MapCore {
     void extend_leg(Leg& leg, const cov_pose_sample_t& s);
     bool apply_leg(cov_grid_t* g, Leg& leg, bool all);
     void fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr, int64_t window);
-    void rebuild_live();
+    void rebuild_live(bool all);
+    std::vector<size_t> tiles_written_since(const cov_grid_t* g, uint64_t generation,
+                                            const cov_grid_t* other) const;
+    void copy_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots);
     void publish(int64_t utime);
 
     MapConfig cfg_;
@@ -183,6 +186,10 @@ class MapCore {
     cov_grid_t* shadow_ = nullptr;  ///< what subscribers have (last published)
     cov_grid_t* prev_base_ = nullptr;  ///< base before the last window was folded
     std::vector<Leg> last_legs_;       ///< filtered legs of the last folded window
+    std::vector<size_t> fold_tiles_;   ///< tiles the last fold wrote: prev_base differs only there
+    uint64_t live_sync_gen_ = 0;       ///< live_'s generation when it last equalled base_ + legs
+    uint64_t live_pub_gen_ = 0;        ///< live_'s generation at the last publication
+    std::vector<cov_q16_t> ones_;      ///< one tile of "nothing seen"
     cov_workspace_t* workspace_ = nullptr;
     cov_region_t* region_ = nullptr;
     std::map<std::string, cov_curve_t*> curves_;

@@ -231,6 +231,20 @@ cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_
     return COV_OK;
 }
 
+cov_status_t cov_grid_tile_drop(cov_grid_t *g, int32_t tx, int32_t ty)
+{
+    if (!g) return COV_EINVAL;
+    if (!tile_in_range(g, tx, ty)) return COV_ERANGE;
+    size_t s = slot(g, tx, ty);
+    if (g->tile[s]) {
+        free(g->tile[s]);
+        g->tile[s] = NULL;
+        g->allocated--;
+        g->stamp[s] = ++g->generation;
+    }
+    return COV_OK;
+}
+
 cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data,
                                    uint64_t stamp)
 {

@@ -94,6 +94,9 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.
  * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
 cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data);
+/* Free a tile: it reads as "nothing seen" again. A change (stamped) if it was
+ * allocated; nothing otherwise. COV_OK, COV_EINVAL, COV_ERANGE. */
+cov_status_t cov_grid_tile_drop(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Restore a tile exactly as saved: its data and its stamp (the grid's
  * generation is raised to the stamp if below). For checkpoint loaders.
  * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
