@@ -511,6 +511,51 @@ void MapCore::rebuild_live(bool all)
     for (Leg& leg : legs_) apply_leg(live_, leg, true);
 }
 
+bool MapCore::self_check(std::string* why)
+{
+    auto fail = [why](const std::string& w) {
+        if (why) *why = w;
+        return false;
+    };
+    const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
+    const size_t bytes = cov_grid_tile_bytes(live_);
+    auto same_tile = [&](const cov_grid_t* a, const cov_grid_t* b, int32_t tx, int32_t ty) {
+        const cov_q16_t* x = cov_grid_tile(a, tx, ty);
+        const cov_q16_t* y = cov_grid_tile(b, tx, ty);
+        return std::memcmp(x ? x : ones_.data(), y ? y : ones_.data(), bytes) == 0;
+    };
+    cov_grid_t* ref = nullptr;
+    if (cov_grid_clone(base_, &ref) != COV_OK) return fail("out of memory");
+    for (const Leg& leg : legs_) {
+        Leg copy = leg;
+        apply_leg(ref, copy, true);
+    }
+    const bool live_ok = cov_grid_equal(ref, live_) == 1;
+    cov_grid_destroy(ref);
+    if (!live_ok) return fail("live differs from base + the open windows' legs");
+    std::vector<uint8_t> in_fold(static_cast<size_t>(TX) * static_cast<size_t>(TY), 0);
+    for (size_t i : fold_tiles_) in_fold[i] = 1;
+    for (int32_t ty = 0; ty < TY; ty++)
+        for (int32_t tx = 0; tx < TX; tx++) {
+            const size_t i = static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx);
+            if (!in_fold[i] && !same_tile(base_, prev_base_, tx, ty))
+                return fail("prev_base differs from base outside the last fold, tile " +
+                            std::to_string(tx) + "," + std::to_string(ty));
+            if (publication_ > 0 && cov_grid_tile_generation(live_, tx, ty) <= live_pub_gen_ &&
+                !same_tile(live_, shadow_, tx, ty))
+                return fail("tile " + std::to_string(tx) + "," + std::to_string(ty) +
+                            " differs from the published one but is not stamped as written");
+        }
+    if (have_criteria_ && !live_changed_) {
+        const cov_criteria_t c = criteria();
+        if (c.cells != criteria_.cells || c.cells_seen != criteria_.cells_seen ||
+            c.mean != criteria_.mean || c.frac16 != criteria_.frac16 || c.met16 != criteria_.met16 ||
+            c.met17 != criteria_.met17)
+            return fail("incremental criteria differ from a full evaluation");
+    }
+    return true;
+}
+
 cov_criteria_t MapCore::criteria() const
 {
     cov_criteria_t c{};
@@ -646,7 +691,21 @@ void MapCore::publish(int64_t utime)
     live_pub_gen_ = cov_grid_generation(live_);
 
     if (live_changed_ || !have_criteria_) {
-        criteria_ = criteria();
+        // per tile: only tiles written since their part was computed
+        const size_t n_slots = static_cast<size_t>(TX) * static_cast<size_t>(TY);
+        if (parts_.size() != n_slots) {
+            parts_.assign(n_slots, cov_criteria_part_t{0.0, 0, 0});
+            parts_stamp_.assign(n_slots, 0);
+        }
+        for (int32_t ty = 0; ty < TY; ty++)
+            for (int32_t tx = 0; tx < TX; tx++) {
+                const size_t i = idx(tx, ty);
+                const uint64_t st = cov_grid_tile_generation(live_, tx, ty);
+                if (st == parts_stamp_[i]) continue;
+                cov_criteria_tile_part(live_, region_, &cfg_.objective, tx, ty, &parts_[i]);
+                parts_stamp_[i] = st;
+            }
+        cov_criteria_from_parts(parts_.data(), n_slots, region_, &cfg_.objective, &criteria_);
         have_criteria_ = true;
     }
     live_changed_ = false;

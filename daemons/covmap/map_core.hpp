@@ -154,6 +154,13 @@ class MapCore {
     /// Criteria of the live map now.
     cov_criteria_t criteria() const;
     size_t provisional_legs() const { return legs_.size(); }
+    /// Tests and fuzzing: recompute from scratch what the core keeps
+    /// incrementally and compare (O(map), never called by the daemons):
+    /// live == base + the open windows' legs applied at once; prev_base == base
+    /// outside the last fold's tiles; the published shadow == live on every tile
+    /// not written since the last publication; the cached criteria == a full
+    /// evaluation of live, bit for bit. false and *why on the first difference.
+    bool self_check(std::string* why);
 
   private:
     struct Leg {
@@ -231,6 +238,8 @@ class MapCore {
     bool live_changed_ = true;        ///< live_ written since the last publication
     bool have_criteria_ = false;
     cov_criteria_t criteria_{};       ///< of live_ at the last publication
+    std::vector<cov_criteria_part_t> parts_;  ///< per tile, of live_ at parts_stamp_
+    std::vector<uint64_t> parts_stamp_;       ///< live_'s tile stamp when its part was computed
     bool resync_ = true;  ///< the first publication is a full one
     bool publish_pending_ = false;
     Output out_;

@@ -17,31 +17,28 @@ cov_status_t cov_objective_check(const cov_objective_t *o)
     return COV_OK;
 }
 
-/* Call fn for every cell of an allocated tile that lies in the region (cells
- * of unallocated tiles read as "nothing seen" and contribute nothing). */
+/* Call fn for every cell of tile (tx, ty) that lies in the region (a tile
+ * that is not allocated reads as "nothing seen" and contributes nothing). */
 typedef void (*region_cell_fn)(void *ctx, const cov_q16_t *cell);
-static void for_each_region_cell(const cov_grid_t *g, const cov_region_t *region,
-                                 region_cell_fn fn, void *ctx)
+static void for_each_region_cell_of_tile(const cov_grid_t *g, const cov_region_t *region,
+                                         int32_t tx, int32_t ty, region_cell_fn fn, void *ctx)
 {
     const cov_grid_config_t *cfg = cov_grid_config(g);
     const int K = cfg->levels.k;
-    size_t cur = 0;
-    int32_t tx, ty;
-    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
-        const uint64_t *mask = NULL;
-        cov_tile_class_t cls = cov_region_tile(region, tx, ty, &mask);
-        if (cls == COV_TILE_OUT) continue;
-        const cov_q16_t *t = cov_grid_tile(g, tx, ty);
-        for (int cy = 0; cy < COV_TILE_SIDE; cy++) {
-            int32_t iy = ty * COV_TILE_SIDE + cy;
-            if (iy >= cfg->height_cells) break;
-            for (int cx = 0; cx < COV_TILE_SIDE; cx++) {
-                int32_t ix = tx * COV_TILE_SIDE + cx;
-                if (ix >= cfg->width_cells) break;
-                unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
-                if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u)) continue;
-                fn(ctx, t + (size_t)bit * (size_t)K);
-            }
+    const cov_q16_t *t = cov_grid_tile(g, tx, ty);
+    if (!t) return;
+    const uint64_t *mask = NULL;
+    cov_tile_class_t cls = cov_region_tile(region, tx, ty, &mask);
+    if (cls == COV_TILE_OUT) return;
+    for (int cy = 0; cy < COV_TILE_SIDE; cy++) {
+        int32_t iy = ty * COV_TILE_SIDE + cy;
+        if (iy >= cfg->height_cells) break;
+        for (int cx = 0; cx < COV_TILE_SIDE; cx++) {
+            int32_t ix = tx * COV_TILE_SIDE + cx;
+            if (ix >= cfg->width_cells) break;
+            unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
+            if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u)) continue;
+            fn(ctx, t + (size_t)bit * (size_t)K);
         }
     }
 }
@@ -64,18 +61,36 @@ static void eval_cell(void *vctx, const cov_q16_t *c)
     if (e->j16 >= 0 && 1.0 - cov_q16_to_miss(c[e->j16]) >= e->p2) e->n16++;
 }
 
-cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
-                               const cov_objective_t *obj, cov_criteria_t *out)
+cov_status_t cov_criteria_tile_part(const cov_grid_t *g, const cov_region_t *region,
+                                    const cov_objective_t *obj, int32_t tx, int32_t ty,
+                                    cov_criteria_part_t *out)
 {
     if (!g || !region || !out || cov_objective_check(obj) != COV_OK) return COV_EINVAL;
-    const size_t N = cov_region_cells(region);
-    if (N == 0) return COV_EINVAL;
+    if (tx < 0 || ty < 0 || tx >= cov_grid_tiles_x(g) || ty >= cov_grid_tiles_y(g))
+        return COV_ERANGE;
     const cov_levels_t *lv = &cov_grid_config(g)->levels;
     eval_ctx_t e = {lv, cov_levels_index_at_or_above(lv, obj->w_thresh), obj->p2, 0.0, 0, 0};
-    for_each_region_cell(g, region, eval_cell, &e);
-    const double sum_gain = e.sum_gain;
-    size_t n16 = e.n16;
-    const size_t seen = e.seen;
+    for_each_region_cell_of_tile(g, region, tx, ty, eval_cell, &e);
+    out->sum_gain = e.sum_gain;
+    out->n16 = e.n16;
+    out->seen = e.seen;
+    return COV_OK;
+}
+
+cov_status_t cov_criteria_from_parts(const cov_criteria_part_t *parts, size_t n,
+                                     const cov_region_t *region, const cov_objective_t *obj,
+                                     cov_criteria_t *out)
+{
+    if ((!parts && n) || !region || !out || cov_objective_check(obj) != COV_OK) return COV_EINVAL;
+    const size_t N = cov_region_cells(region);
+    if (N == 0) return COV_EINVAL;
+    double sum_gain = 0.0;
+    size_t n16 = 0, seen = 0;
+    for (size_t i = 0; i < n; i++) {
+        sum_gain += parts[i].sum_gain;
+        n16 += parts[i].n16;
+        seen += parts[i].seen;
+    }
     cov_criteria_t r;
     r.cells = N;
     r.cells_seen = seen;
@@ -86,6 +101,26 @@ cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
     r.met17 = r.mean > obj->w_avg;
     *out = r;
     return COV_OK;
+}
+
+cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
+                               const cov_objective_t *obj, cov_criteria_t *out)
+{
+    if (!g || !region || !out || cov_objective_check(obj) != COV_OK) return COV_EINVAL;
+    if (cov_region_cells(region) == 0) return COV_EINVAL;
+    /* per tile, then the tiles in slot order: the grouping cov_criteria_from_parts
+     * uses, so an incremental evaluation gives the same doubles */
+    cov_criteria_part_t total = {0.0, 0, 0};
+    size_t cur = 0;
+    int32_t tx, ty;
+    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
+        cov_criteria_part_t p;
+        cov_criteria_tile_part(g, region, obj, tx, ty, &p);
+        total.sum_gain += p.sum_gain;
+        total.n16 += p.n16;
+        total.seen += p.seen;
+    }
+    return cov_criteria_from_parts(&total, 1, region, obj, out);
 }
 
 double cov_hist_lower_shortfall(const cov_levels_t *lv, const cov_q16_t *cell, double alpha)
@@ -125,7 +160,10 @@ cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t
     const size_t N = cov_region_cells(region);
     if (N == 0) return COV_EINVAL;
     les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0};
-    for_each_region_cell(g, region, les_cell, &e);
+    size_t cur = 0;
+    int32_t tx, ty;
+    while (cov_grid_next_tile(g, &cur, &tx, &ty))
+        for_each_region_cell_of_tile(g, region, tx, ty, les_cell, &e);
     *mean_bound = 0.5 + e.sum_gain / (double)N;
     return COV_OK;
 }

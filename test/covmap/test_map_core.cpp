@@ -413,3 +413,63 @@ TEST(MapCore, ARepairRequestIsAnsweredWithJustTheNamedTiles)
     EXPECT_EQ(core->counters().resync_requests, 2);
     (void)first;
 }
+
+TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage)
+{
+    // GIVEN a 4-leg survey whose smoothed windows arrive late: window k's
+    // NAV_TRAJECTORY after half of leg k+1 has been mapped provisionally (the
+    // fold must keep the later window's looks), then the last window
+    // re-published twice, once moved 4 m east (a redo from prev_base)
+    Survey sv = make_survey(21, 4, 5.0, 0.12);
+    std::vector<Event> order, late;
+    int leg_navs = 0;
+    for (const auto& e : sv.events) {
+        if (e.kind == Event::kTrajectory) {
+            late.push_back(e);
+            leg_navs = 0;
+            continue;
+        }
+        order.push_back(e);
+        if (e.kind == Event::kNav && ++leg_navs == 200 && !late.empty()) {
+            order.push_back(late.front());
+            late.erase(late.begin());
+        }
+    }
+    for (const auto& e : late) order.push_back(e);
+    ASSERT_EQ(order.size(), sv.events.size());
+    Event again = order.back();
+    again.traj.utime += 1000;
+    order.push_back(again);
+    for (auto& p : again.traj.samples) p.x_m += 4.0;
+    again.traj.utime += 1000;
+    order.push_back(again);
+    // WHEN it is fed message by message, publishing every 2 s of message time
+    cov::MapConfig cfg = small_config();
+    cfg.publish_period_s = 2.0;
+    auto core = make_core(cfg);
+    size_t folds_with_open_legs = 0, publications = 0;
+    for (size_t i = 0; i < order.size(); i++) {
+        const bool traj = order[i].kind == Event::kTrajectory;
+        if (traj && core->provisional_legs() > 0) folds_with_open_legs++;
+        ASSERT_TRUE(feed(*core, order[i])) << i << ": " << core->last_error();
+        auto out = core->take_output();
+        publications += out.has_status;
+        // THEN what the core keeps incrementally equals a recomputation from
+        // scratch (after every fold and publication, and every 25th message)
+        std::string why;
+        if (traj || out.has_status || i % 25 == 0) {
+            ASSERT_TRUE(core->self_check(&why)) << "after message " << i << ": " << why;
+        }
+        if (out.has_status) {
+            cov_criteria_t full{};
+            cov_criteria_eval(core->live(), core->region(), &core->objective(), &full);
+            ASSERT_EQ(out.status.mean_confidence, full.mean) << i;
+            ASSERT_EQ(out.status.frac16, full.frac16) << i;
+            ASSERT_EQ(out.status.cells_seen, static_cast<int64_t>(full.cells_seen)) << i;
+        }
+    }
+    // AND the fixture did exercise the cases: folds with later legs open, and publications
+    EXPECT_GE(folds_with_open_legs, 3u);
+    EXPECT_GT(publications, 50u);
+    EXPECT_GT(core->criteria().cells_seen, 5000u);
+}

@@ -11,7 +11,7 @@ run_twice() {
   for f in mission.lcmlog map.covmap desired.covmap believed.covmap actual.covmap; do
     cmp "$work/a/$f" "$work/b/$f" || { echo "FAIL: $f differs between two runs of one seed"; exit 1; }
   done
-  strip() { grep -v -E '"wall_time_s"|"planner_ms"' "$1"; }
+  strip() { grep -v -E '"wall_time_s"|"planner_ms"|"track_wall_time_s"' "$1"; }
   diff <(strip "$work/a/summary.json") <(strip "$work/b/summary.json") \
     || { echo "FAIL: summary.json differs"; exit 1; }
 }

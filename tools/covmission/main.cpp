@@ -67,7 +67,8 @@ void usage(FILE* f)
         "\n"
         "Single run writes: DIR/mission.lcmlog (every channel, lcm-logplayer readable),\n"
         "DIR/map.covmap (estimated), desired/believed/actual.covmap, DIR/summary.json and\n"
-        "the PNGs (fig1.png, fig9.png, mean.png, ...). wall_time_s and planner_ms are wall-\n"
+        "the PNGs (fig1.png, fig9.png, mean.png, ...). wall_time_s, planner_ms and\n"
+        "track_wall_time_s (wall seconds from the start to each track's decision) are wall-\n"
         "clock measurements: they are the only fields that differ between two runs of a seed.\n"
         "summary.json \"loss\": messages dropped, gaps the mirror detected, repair requests,\n"
         "tiles repaired, and whether every decision was taken on an exact mirror;\n"
@@ -368,7 +369,10 @@ int main(int argc, char** argv)
                << jnum(t.end_y_m) << "], \"reason\": " << jstr(t.reason) << "}"
                << (i + 1 < r.track_list.size() ? "," : "") << "\n";
         }
-        js << "  ]\n}\n";
+        js << "  ],\n  \"track_wall_time_s\": [";
+        for (size_t i = 0; i < r.track_list.size(); i++)
+            js << (i ? ", " : "") << jnum(r.track_list[i].wall_s);
+        js << "]\n}\n";
 #ifdef COV_HAVE_RENDER
         if (o.images) ok = cov::render_mission_pngs(m, mc, o.out) && ok;
 #endif

@@ -38,6 +38,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     std::unique_ptr<nav::NavCore> nav;
     std::unique_ptr<MapCore> est, bel, act;
     std::unique_ptr<PlanCore> plan;
+    std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
     TileMirror mirror;
     lcm_eventlog_t* log = nullptr;
     int64_t eventnum = 0;
@@ -333,7 +334,8 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         write("TRACK", to_lcm(tc), utime);
         res.tracks++;
         res.track_list.push_back(
-            {tc.track_id, tc.start_x_m, tc.start_y_m, tc.end_x_m, tc.end_y_m, tc.reason, utime});
+            {tc.track_id, tc.start_x_m, tc.start_y_m, tc.end_x_m, tc.end_y_m, tc.reason, utime,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()});
     }
 };
 
@@ -355,6 +357,7 @@ MissionResult Mission::run()
 {
     Impl& I = *impl_;
     const auto wall0 = std::chrono::steady_clock::now();
+    I.wall0 = wall0;
     I.sim.reset(new sim::Sim(cfg_.sim));
     I.nav.reset(new nav::NavCore(cfg_.nav, cfg_.origin));
     std::string err;

@@ -74,6 +74,7 @@ struct MissionTrack {
     double start_x_m, start_y_m, end_x_m, end_y_m;
     std::string reason;
     int64_t utime = 0;
+    double wall_s = 0;  ///< wall-clock seconds from the start of the run to the decision
 };
 
 struct MissionResult {

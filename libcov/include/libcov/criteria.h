@@ -38,6 +38,26 @@ typedef struct cov_criteria {
     int met17;           /* 1 if (17) holds */
 } cov_criteria_t;
 
+/* One tile's share of (16) and (17): for an incremental evaluation that
+ * recomputes only the tiles that changed. */
+typedef struct cov_criteria_part {
+    double sum_gain; /* sum over the tile's region cells of E[W] - 0.5 (lower bound) */
+    size_t n16;      /* its region cells meeting P2 */
+    size_t seen;     /* its region cells with any level below 1 */
+} cov_criteria_part_t;
+
+/* The part of tile (tx, ty) (zero for an unallocated tile or one outside the
+ * region). COV_OK, COV_EINVAL, COV_ERANGE. */
+cov_status_t cov_criteria_tile_part(const cov_grid_t *g, const cov_region_t *region,
+                                    const cov_objective_t *obj, int32_t tx, int32_t ty,
+                                    cov_criteria_part_t *out);
+/* The criteria from the parts of every tile, in slot order (ty * tiles_x + tx;
+ * zero parts may be included or left out): bit for bit what
+ * cov_criteria_eval gives for the grid. COV_OK, COV_EINVAL. */
+cov_status_t cov_criteria_from_parts(const cov_criteria_part_t *parts, size_t n,
+                                     const cov_region_t *region, const cov_objective_t *obj,
+                                     cov_criteria_t *out);
+
 /* Validate an objective. COV_OK or COV_EINVAL. */
 cov_status_t cov_objective_check(const cov_objective_t *obj);
 
