@@ -72,7 +72,6 @@ MapCore::~MapCore()
 {
     cov_grid_destroy(base_);
     cov_grid_destroy(live_);
-    cov_grid_destroy(shadow_);
     cov_grid_destroy(prev_base_);
     cov_region_destroy(region_);
     cov_workspace_destroy(workspace_);
@@ -134,7 +133,7 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
                     " m is " + std::to_string(map_tiles(gc.width_cells, gc.height_cells)) +
                     " tiles of 32 x 32 cells; at most " + std::to_string(kMaxMapTiles));
     if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
-        cov_grid_create(&gc, &c->shadow_) != COV_OK || cov_grid_create(&gc, &c->prev_base_) != COV_OK)
+        cov_grid_create(&gc, &c->prev_base_) != COV_OK)
         return fail("[map] grid geometry invalid or too large");
     {
         const size_t n = static_cast<size_t>(cov_grid_tiles_x(c->live_)) *
@@ -177,6 +176,7 @@ bool MapCore::restore(const cov_grid_t* base, int64_t last_window_id, int64_t ut
     last_legs_.clear();
     cov_grid_assign(prev_base_, base_);  // the last window's legs are unknown: no redo
     fold_tiles_.clear();
+    has_pending_redo_ = false;
     rebuild_live(true);
     resync_ = true;
     publish_pending_ = true;
@@ -365,7 +365,10 @@ bool MapCore::on_nav(const nav_t& m)
     prev_nav_ = s;
     have_prev_nav_ = true;
     prune_history(m.utime);
-    if (m.utime >= next_publish_utime_) publish(m.utime);
+    if (m.utime >= next_publish_utime_) {
+        apply_pending_redo();
+        publish(m.utime);
+    }
     return true;
 }
 
@@ -404,13 +407,40 @@ bool MapCore::on_trajectory(const nav_trajectory_t& m)
     ++counters_.trajectory_accepted;
     if (m.utime > last_utime_) last_utime_ = m.utime;
 
+    // A window folded before, re-published (covnav extends it to each later
+    // fix of the same surfacing, ~1 Hz), is refolded at most once per
+    // publication: the latest version waits for the next publication time
+    // (or a newer window, or publish_now()). Every publication still shows the
+    // latest smoothed poses received before it.
+    if (redo && m.utime < next_publish_utime_) {
+        pending_redo_ = std::move(tr);
+        has_pending_redo_ = true;
+        ++counters_.redo_deferred;
+        return true;
+    }
+    if (redo) has_pending_redo_ = false;  // superseded by this one
+    apply_pending_redo();
+    fold_window(tr, m.window_id, redo);
+    publish(m.utime);
+    return true;
+}
+
+void MapCore::apply_pending_redo()
+{
+    if (!has_pending_redo_) return;
+    has_pending_redo_ = false;
+    fold_window(pending_redo_, last_window_, true);
+}
+
+void MapCore::fold_window(const std::vector<cov_pose_sample_t>& tr, int64_t window_id, bool redo)
+{
     // Fold: legs of this window (and of any older window whose trajectory was
     // never received: their filtered looks become final) into the base. A
     // window folded before (re-published, extended to a later fix) is redone
     // from the base as it was before it.
-    if (!legs_.empty() && legs_.back().open && legs_.back().window_id <= m.window_id) close_leg();
+    if (!legs_.empty() && legs_.back().open && legs_.back().window_id <= window_id) close_leg();
     std::vector<Leg> fold, keep;
-    for (Leg& leg : legs_) (leg.window_id > m.window_id ? keep : fold).push_back(std::move(leg));
+    for (Leg& leg : legs_) (leg.window_id > window_id ? keep : fold).push_back(std::move(leg));
     // prev_base equals base except on the tiles the last fold wrote
     // (fold_tiles_): only those are copied, one way or the other
     const uint64_t base_gen0 = cov_grid_generation(base_);
@@ -420,16 +450,14 @@ bool MapCore::on_trajectory(const nav_trajectory_t& m)
     } else {
         copy_tiles(prev_base_, base_, fold_tiles_);
     }
-    for (const Leg& leg : fold) fold_leg(leg, tr, m.window_id);
+    for (const Leg& leg : fold) fold_leg(leg, tr, window_id);
     fold_tiles_ = tiles_written_since(base_, base_gen0, prev_base_);
     last_legs_ = std::move(fold);
     legs_ = std::move(keep);
     if (!redo) ++windows_folded_;
-    last_window_ = m.window_id;
+    last_window_ = window_id;
     rebuild_live(false);
     out_.checkpoint_due = true;
-    publish(m.utime);
-    return true;
 }
 
 void MapCore::fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr, int64_t window)
@@ -541,10 +569,6 @@ bool MapCore::self_check(std::string* why)
             if (!in_fold[i] && !same_tile(base_, prev_base_, tx, ty))
                 return fail("prev_base differs from base outside the last fold, tile " +
                             std::to_string(tx) + "," + std::to_string(ty));
-            if (publication_ > 0 && cov_grid_tile_generation(live_, tx, ty) <= live_pub_gen_ &&
-                !same_tile(live_, shadow_, tx, ty))
-                return fail("tile " + std::to_string(tx) + "," + std::to_string(ty) +
-                            " differs from the published one but is not stamped as written");
         }
     if (have_criteria_ && !live_changed_) {
         const cov_criteria_t c = criteria();
@@ -563,7 +587,11 @@ cov_criteria_t MapCore::criteria() const
     return c;
 }
 
-void MapCore::publish_now() { publish(last_utime_); }
+void MapCore::publish_now()
+{
+    apply_pending_redo();
+    publish(last_utime_);
+}
 
 int64_t MapCore::tile_version(int32_t tx, int32_t ty) const
 {
@@ -599,7 +627,6 @@ void MapCore::publish(int64_t utime)
     const cov_grid_config_t* gc = cov_grid_config(live_);
     const int K = gc->levels.k;
     const size_t nv = static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(K);
-    const size_t bytes = nv * sizeof(cov_q16_t);
     const bool full = resync_;
     if (epoch_ == 0) epoch_ = std::max<int64_t>(utime, 1);
     // The tiles of this publication: changed ones (and in a full one every
@@ -615,25 +642,20 @@ void MapCore::publish(int64_t utime)
     auto idx = [TX](int32_t tx, int32_t ty) {
         return static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx);
     };
-    // live == shadow after every publication: a tile can differ only if it was
-    // written since (stamped after live_pub_gen_); unless this is a full one,
-    // only those and the requested tiles are compared
-    const bool scan = full || live_changed_;
-    for (int32_t ty = 0; ty < TY && (scan || any_requested_); ty++)
+    // A tile the subscribers hold can differ from live only if it was written
+    // since the last publication (stamped after live_pub_gen_): those are sent
+    // (a written tile whose bytes came out the same is sent again, with a new
+    // version; no copy of the published map is kept to tell). A full
+    // publication sends every allocated tile; a repair request adds the named
+    // tiles that are in the table.
+    for (int32_t ty = 0; ty < TY; ty++)
         for (int32_t tx = 0; tx < TX; tx++) {
             const size_t i = idx(tx, ty);
             const bool asked = any_requested_ && requested_[i];
-            const bool written = full || (live_changed_ && cov_grid_tile_generation(live_, tx, ty) > live_pub_gen_);
-            if (!written && !asked) continue;
-            const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
-            const cov_q16_t* b = cov_grid_tile(shadow_, tx, ty);
-            if (!a && !b) continue;
-            const cov_q16_t* av = a ? a : ones.data();
-            const cov_q16_t* bv = b ? b : ones.data();
-            const bool changed = std::memcmp(av, bv, bytes) != 0;
-            if (full ? (a != nullptr) : (changed || (asked && version_[i] > 0))) {
-                send.push_back({tx, ty, changed});
-                if (!full && !changed) ++counters_.tiles_resent;
+            const bool written = cov_grid_tile_generation(live_, tx, ty) > live_pub_gen_;
+            if (full ? cov_grid_tile(live_, tx, ty) != nullptr : (written || (asked && version_[i] > 0))) {
+                send.push_back({tx, ty, written});
+                if (!full && !written) ++counters_.tiles_resent;
             }
         }
     if (any_requested_) {
@@ -642,24 +664,18 @@ void MapCore::publish(int64_t utime)
     }
     // A full batch always carries at least one tile, so that a mirror that
     // needs a resync can recognise it even while the map is still empty.
-    if (full && send.empty()) {
-        const cov_q16_t* b = cov_grid_tile(shadow_, 0, 0);
-        send.push_back({0, 0, b && std::memcmp(b, ones.data(), bytes) != 0});
-    }
+    if (full && send.empty())
+        send.push_back({0, 0, cov_grid_tile_generation(live_, 0, 0) > live_pub_gen_});
     ++publication_;
-    // versions: a changed tile takes this publication's number; after a full
-    // publication the shadow is the live map, and a tile it no longer holds is
-    // all ones (version 0, not in the table)
-    for (const Send& x : send) {
-        const cov_q16_t* a = cov_grid_tile(live_, x.tx, x.ty);
+    // versions: a written tile takes this publication's number; after a full
+    // publication a tile live does not hold is all ones (version 0, not in the
+    // table)
+    for (const Send& x : send)
         if (x.changed) version_[idx(x.tx, x.ty)] = publication_;
-        cov_grid_tile_set(shadow_, x.tx, x.ty, a ? a : ones.data());
-    }
     if (full) {
-        cov_grid_assign(shadow_, live_);
         for (int32_t ty = 0; ty < TY; ty++)
             for (int32_t tx = 0; tx < TX; tx++)
-                if (!cov_grid_tile(shadow_, tx, ty)) version_[idx(tx, ty)] = 0;
+                if (!cov_grid_tile(live_, tx, ty)) version_[idx(tx, ty)] = 0;
     }
     const int32_t n = static_cast<int32_t>(send.size());
     for (int32_t i = 0; i < n; i++) {
@@ -730,7 +746,7 @@ void MapCore::publish(int64_t utime)
     s.tiles = static_cast<int64_t>(cov_grid_tiles_allocated(live_));
     s.memory_bytes = static_cast<int64_t>(cov_grid_memory_bytes(live_) +
                                           cov_grid_memory_bytes(base_) +
-                                          cov_grid_memory_bytes(shadow_));
+                                          cov_grid_memory_bytes(prev_base_));
     s.provisional_legs = static_cast<int64_t>(legs_.size());
     s.nav_accepted = counters_.nav_accepted;
     s.nav_rejected = counters_.nav_rejected;

@@ -87,6 +87,7 @@ struct MapCounters {
     int64_t resync_full = 0;       ///< of those, answered with the whole map
     int64_t tiles_requested = 0;   ///< tiles named by per-tile requests (valid, distinct)
     int64_t tiles_resent = 0;      ///< unchanged tiles re-sent because a request named them
+    int64_t redo_deferred = 0;     ///< re-published windows held for the next publication
 };
 
 class MapCore {
@@ -157,9 +158,10 @@ class MapCore {
     /// Tests and fuzzing: recompute from scratch what the core keeps
     /// incrementally and compare (O(map), never called by the daemons):
     /// live == base + the open windows' legs applied at once; prev_base == base
-    /// outside the last fold's tiles; the published shadow == live on every tile
-    /// not written since the last publication; the cached criteria == a full
-    /// evaluation of live, bit for bit. false and *why on the first difference.
+    /// outside the last fold's tiles; the cached criteria == a full evaluation
+    /// of live, bit for bit. false and *why on the first difference. (That a
+    /// loss-free mirror equals live after every publication is checked by the
+    /// tests and the fuzz target with a real TileMirror.)
     bool self_check(std::string* why);
 
   private:
@@ -180,6 +182,8 @@ class MapCore {
     void extend_leg(Leg& leg, const cov_pose_sample_t& s);
     bool apply_leg(cov_grid_t* g, Leg& leg, bool all);
     void fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr, int64_t window);
+    void fold_window(const std::vector<cov_pose_sample_t>& tr, int64_t window_id, bool redo);
+    void apply_pending_redo();
     void rebuild_live(bool all);
     std::vector<size_t> tiles_written_since(const cov_grid_t* g, uint64_t generation,
                                             const cov_grid_t* other) const;
@@ -190,10 +194,11 @@ class MapCore {
     cov_levels_t levels_{};
     cov_grid_t* base_ = nullptr;
     cov_grid_t* live_ = nullptr;
-    cov_grid_t* shadow_ = nullptr;  ///< what subscribers have (last published)
     cov_grid_t* prev_base_ = nullptr;  ///< base before the last window was folded
     std::vector<Leg> last_legs_;       ///< filtered legs of the last folded window
     std::vector<size_t> fold_tiles_;   ///< tiles the last fold wrote: prev_base differs only there
+    std::vector<cov_pose_sample_t> pending_redo_;  ///< latest re-publication of the last window, not yet folded
+    bool has_pending_redo_ = false;
     uint64_t live_sync_gen_ = 0;       ///< live_'s generation when it last equalled base_ + legs
     uint64_t live_pub_gen_ = 0;        ///< live_'s generation at the last publication
     std::vector<cov_q16_t> ones_;      ///< one tile of "nothing seen"

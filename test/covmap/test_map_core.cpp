@@ -177,13 +177,20 @@ TEST(MapCore, ARepublishedWindowReplacesItsFoldAndIsNeverCountedTwice)
     auto again = trajs.back()->traj;
     again.utime += 1000;
     EXPECT_TRUE(core->on_trajectory(again)) << core->last_error();
-    // THEN the window is refolded from the base before it: the map is unchanged
+    // THEN the refold waits for the next publication (at most one refold per
+    // publication period), and is then redone from the base before the
+    // window: the map is unchanged
+    EXPECT_EQ(core->counters().redo_deferred, 1);
+    EXPECT_TRUE(cov_grid_equal(ref, core->live()));
+    core->publish_now();
     EXPECT_TRUE(cov_grid_equal(ref, core->live()));
     // WHEN it is re-published with different smoothed poses (shifted 5 m east)
     auto moved = again;
     moved.utime += 1000;
     for (auto& p : moved.samples) p.x_m += 5.0;
     EXPECT_TRUE(core->on_trajectory(moved));
+    EXPECT_TRUE(cov_grid_equal(ref, core->live()));  // not yet: held for the publication
+    core->publish_now();
     // THEN the map is the first window plus the moved second one, not both versions
     auto other = make_core();
     for (const auto& e : sv.events) {

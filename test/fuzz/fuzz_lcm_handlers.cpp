@@ -14,6 +14,7 @@
 // to check (decode errors are the expected refusal).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -184,5 +185,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     pl.map->publish_now();
     pl.drain();
     (void)pl.map->criteria();
+    // what the map core keeps incrementally (live, prev_base, the published
+    // shadow, the per-tile criteria) must equal a recomputation from scratch
+    std::string why;
+    if (!pl.map->self_check(&why)) {
+        std::fprintf(stderr, "fuzz_lcm_handlers: map core self-check failed: %s\n", why.c_str());
+        std::abort();
+    }
     return 0;
 }
