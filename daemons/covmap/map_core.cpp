@@ -72,7 +72,6 @@ MapCore::~MapCore()
 {
     cov_grid_destroy(base_);
     cov_grid_destroy(live_);
-    cov_grid_destroy(prev_base_);
     cov_region_destroy(region_);
     cov_workspace_destroy(workspace_);
     for (auto& kv : models_) cov_lookmodel_destroy(kv.second);
@@ -132,14 +131,14 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
                     std::to_string(cfg.height_m) + " m at cell_m " + std::to_string(cfg.cell_m) +
                     " m is " + std::to_string(map_tiles(gc.width_cells, gc.height_cells)) +
                     " tiles of 32 x 32 cells; at most " + std::to_string(kMaxMapTiles));
-    if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
-        cov_grid_create(&gc, &c->prev_base_) != COV_OK)
+    if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK)
         return fail("[map] grid geometry invalid or too large");
     {
         const size_t n = static_cast<size_t>(cov_grid_tiles_x(c->live_)) *
                          static_cast<size_t>(cov_grid_tiles_y(c->live_));
         c->version_.assign(n, 0);
         c->requested_.assign(n, 0);
+        c->undo_mark_.assign(n, 0);
         c->ones_.assign(static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(gc.levels.k),
                         COV_Q16_ONE);
     }
@@ -174,7 +173,7 @@ bool MapCore::restore(const cov_grid_t* base, int64_t last_window_id, int64_t ut
     last_utime_ = utime;
     legs_.clear();
     last_legs_.clear();
-    cov_grid_assign(prev_base_, base_);  // the last window's legs are unknown: no redo
+    clear_undo();  // the last window's legs are unknown: no redo
     fold_tiles_.clear();
     has_pending_redo_ = false;
     rebuild_live(true);
@@ -441,17 +440,32 @@ void MapCore::fold_window(const std::vector<cov_pose_sample_t>& tr, int64_t wind
     if (!legs_.empty() && legs_.back().open && legs_.back().window_id <= window_id) close_leg();
     std::vector<Leg> fold, keep;
     for (Leg& leg : legs_) (leg.window_id > window_id ? keep : fold).push_back(std::move(leg));
-    // prev_base equals base except on the tiles the last fold wrote
-    // (fold_tiles_): only those are copied, one way or the other
-    const uint64_t base_gen0 = cov_grid_generation(base_);
+    // The base from before the last window is kept as an undo journal: the
+    // first content of every tile the fold changes (the grid's write hook).
+    // A redo restores those tiles and folds again; a new window starts a new
+    // journal.
+    std::vector<size_t> changed;
     if (redo) {
-        copy_tiles(base_, prev_base_, fold_tiles_);
+        for (const auto& u : undo_) {
+            const int32_t tx = static_cast<int32_t>(u.first % static_cast<size_t>(cov_grid_tiles_x(base_)));
+            const int32_t ty = static_cast<int32_t>(u.first / static_cast<size_t>(cov_grid_tiles_x(base_)));
+            if (u.second.empty()) {
+                cov_grid_tile_drop(base_, tx, ty);
+            } else if (cov_grid_tile_set(base_, tx, ty, u.second.data()) != COV_OK) {
+                last_error_ = "out of memory restoring the base";
+            }
+            changed.push_back(u.first);
+        }
         fold.insert(fold.begin(), last_legs_.begin(), last_legs_.end());
-    } else {
-        copy_tiles(prev_base_, base_, fold_tiles_);
     }
+    clear_undo();
+    cov_grid_set_write_hook(base_, &MapCore::journal_hook, this);
     for (const Leg& leg : fold) fold_leg(leg, tr, window_id);
-    fold_tiles_ = tiles_written_since(base_, base_gen0, prev_base_);
+    cov_grid_set_write_hook(base_, nullptr, nullptr);
+    for (const auto& u : undo_) changed.push_back(u.first);
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    fold_tiles_ = std::move(changed);
     last_legs_ = std::move(fold);
     legs_ = std::move(keep);
     if (!redo) ++windows_folded_;
@@ -514,6 +528,30 @@ void MapCore::copy_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vect
     }
 }
 
+void MapCore::journal_hook(void* ctx, int32_t tx, int32_t ty, const cov_q16_t* old)
+{
+    MapCore* c = static_cast<MapCore*>(ctx);
+    const size_t i = static_cast<size_t>(ty) * static_cast<size_t>(cov_grid_tiles_x(c->base_)) +
+                     static_cast<size_t>(tx);
+    if (c->undo_mark_[i]) return;  // its content before the fold is kept already
+    c->undo_mark_[i] = 1;
+    c->undo_.emplace_back(i, old ? std::vector<cov_q16_t>(old, old + c->ones_.size())
+                                 : std::vector<cov_q16_t>());
+}
+
+void MapCore::clear_undo()
+{
+    for (const auto& u : undo_) undo_mark_[u.first] = 0;
+    undo_.clear();
+}
+
+size_t MapCore::undo_bytes() const
+{
+    size_t b = undo_mark_.size();
+    for (const auto& u : undo_) b += sizeof u + u.second.size() * sizeof(cov_q16_t);
+    return b;
+}
+
 void MapCore::rebuild_live(bool all)
 {
     // live = base + the provisional legs of the open windows. live differs
@@ -561,15 +599,16 @@ bool MapCore::self_check(std::string* why)
     const bool live_ok = cov_grid_equal(ref, live_) == 1;
     cov_grid_destroy(ref);
     if (!live_ok) return fail("live differs from base + the open windows' legs");
-    std::vector<uint8_t> in_fold(static_cast<size_t>(TX) * static_cast<size_t>(TY), 0);
-    for (size_t i : fold_tiles_) in_fold[i] = 1;
-    for (int32_t ty = 0; ty < TY; ty++)
-        for (int32_t tx = 0; tx < TX; tx++) {
-            const size_t i = static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx);
-            if (!in_fold[i] && !same_tile(base_, prev_base_, tx, ty))
-                return fail("prev_base differs from base outside the last fold, tile " +
-                            std::to_string(tx) + "," + std::to_string(ty));
-        }
+    // the undo journal: one entry per marked tile, and only the last fold's tiles
+    size_t marked = 0;
+    for (uint8_t m : undo_mark_) marked += m;
+    if (marked != undo_.size()) return fail("undo journal marks and entries disagree");
+    for (const auto& u : undo_)
+        if (!std::binary_search(fold_tiles_.begin(), fold_tiles_.end(), u.first))
+            return fail("undo journal holds a tile the last fold did not write");
+    (void)TX;
+    (void)TY;
+    (void)same_tile;
     if (have_criteria_ && !live_changed_) {
         const cov_criteria_t c = criteria();
         if (c.cells != criteria_.cells || c.cells_seen != criteria_.cells_seen ||
@@ -746,7 +785,7 @@ void MapCore::publish(int64_t utime)
     s.tiles = static_cast<int64_t>(cov_grid_tiles_allocated(live_));
     s.memory_bytes = static_cast<int64_t>(cov_grid_memory_bytes(live_) +
                                           cov_grid_memory_bytes(base_) +
-                                          cov_grid_memory_bytes(prev_base_));
+                                          undo_bytes());
     s.provisional_legs = static_cast<int64_t>(legs_.size());
     s.nav_accepted = counters_.nav_accepted;
     s.nav_rejected = counters_.nav_rejected;

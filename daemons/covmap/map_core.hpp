@@ -157,8 +157,8 @@ class MapCore {
     size_t provisional_legs() const { return legs_.size(); }
     /// Tests and fuzzing: recompute from scratch what the core keeps
     /// incrementally and compare (O(map), never called by the daemons):
-    /// live == base + the open windows' legs applied at once; prev_base == base
-    /// outside the last fold's tiles; the cached criteria == a full evaluation
+    /// live == base + the open windows' legs applied at once; the undo journal
+    /// holds only the last fold's tiles; the cached criteria == a full evaluation
     /// of live, bit for bit. false and *why on the first difference. (That a
     /// loss-free mirror equals live after every publication is checked by the
     /// tests and the fuzz target with a real TileMirror.)
@@ -184,6 +184,9 @@ class MapCore {
     void fold_leg(const Leg& leg, const std::vector<cov_pose_sample_t>& tr, int64_t window);
     void fold_window(const std::vector<cov_pose_sample_t>& tr, int64_t window_id, bool redo);
     void apply_pending_redo();
+    static void journal_hook(void* ctx, int32_t tx, int32_t ty, const cov_q16_t* old);
+    void clear_undo();
+    size_t undo_bytes() const;
     void rebuild_live(bool all);
     std::vector<size_t> tiles_written_since(const cov_grid_t* g, uint64_t generation,
                                             const cov_grid_t* other) const;
@@ -194,9 +197,12 @@ class MapCore {
     cov_levels_t levels_{};
     cov_grid_t* base_ = nullptr;
     cov_grid_t* live_ = nullptr;
-    cov_grid_t* prev_base_ = nullptr;  ///< base before the last window was folded
     std::vector<Leg> last_legs_;       ///< filtered legs of the last folded window
-    std::vector<size_t> fold_tiles_;   ///< tiles the last fold wrote: prev_base differs only there
+    std::vector<size_t> fold_tiles_;   ///< tiles the last fold (and its redo restore) wrote, sorted
+    /// undo journal of the last fold: (tile slot, its content before; empty =
+    /// it was unallocated), the first content of each tile the fold changed
+    std::vector<std::pair<size_t, std::vector<cov_q16_t>>> undo_;
+    std::vector<uint8_t> undo_mark_;   ///< per tile: in undo_
     std::vector<cov_pose_sample_t> pending_redo_;  ///< latest re-publication of the last window, not yet folded
     bool has_pending_redo_ = false;
     uint64_t live_sync_gen_ = 0;       ///< live_'s generation when it last equalled base_ + legs

@@ -15,7 +15,23 @@ struct cov_grid {
     uint64_t *stamp;    /* generation of each tile's last change */
     uint64_t generation;
     size_t allocated;
+    cov_grid_write_hook_t hook; /* before every tile change (NULL: none) */
+    void *hook_ctx;
 };
+
+void cov_grid_set_write_hook(cov_grid_t *g, cov_grid_write_hook_t hook, void *ctx)
+{
+    if (!g) return;
+    g->hook = hook;
+    g->hook_ctx = hook ? ctx : NULL;
+}
+
+static void before_write(cov_grid_t *g, size_t s)
+{
+    if (g->hook)
+        g->hook(g->hook_ctx, (int32_t)(s % (size_t)g->tiles_x), (int32_t)(s / (size_t)g->tiles_x),
+                g->tile[s]);
+}
 
 static int config_ok(const cov_grid_config_t *c)
 {
@@ -203,7 +219,9 @@ cov_status_t cov_grid_tile_reserve(cov_grid_t *g, int32_t tx, int32_t ty)
 {
     if (!g) return COV_EINVAL;
     if (!tile_in_range(g, tx, ty)) return COV_ERANGE;
-    return alloc_tile(g, slot(g, tx, ty)) ? COV_OK : COV_ENOMEM;
+    size_t s = slot(g, tx, ty);
+    if (!g->tile[s]) before_write(g, s);
+    return alloc_tile(g, s) ? COV_OK : COV_ENOMEM;
 }
 
 const cov_q16_t *cov_grid_tile(const cov_grid_t *g, int32_t tx, int32_t ty)
@@ -216,6 +234,7 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty)
 {
     if (!g || !tile_in_range(g, tx, ty)) return NULL;
     size_t s = slot(g, tx, ty);
+    before_write(g, s);
     cov_q16_t *t = alloc_tile(g, s);
     if (t) g->stamp[s] = ++g->generation;
     return t;
@@ -237,6 +256,7 @@ cov_status_t cov_grid_tile_drop(cov_grid_t *g, int32_t tx, int32_t ty)
     if (!tile_in_range(g, tx, ty)) return COV_ERANGE;
     size_t s = slot(g, tx, ty);
     if (g->tile[s]) {
+        before_write(g, s);
         free(g->tile[s]);
         g->tile[s] = NULL;
         g->allocated--;
@@ -251,6 +271,7 @@ cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const 
     if (!g || !data) return COV_EINVAL;
     if (!tile_in_range(g, tx, ty)) return COV_ERANGE;
     size_t s = slot(g, tx, ty);
+    before_write(g, s);
     cov_q16_t *t = alloc_tile(g, s);
     if (!t) return COV_ENOMEM;
     memcpy(t, data, g->tile_values * sizeof *t);

@@ -475,6 +475,20 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage)
             ASSERT_EQ(out.status.cells_seen, static_cast<int64_t>(full.cells_seen)) << i;
         }
     }
+    // AND after the held re-publication is folded (publish_now) the map is the
+    // one of a core that saw only the moved version of the last window
+    EXPECT_GE(core->counters().redo_deferred, 1);
+    core->publish_now();
+    std::string why;
+    ASSERT_TRUE(core->self_check(&why)) << why;
+    auto other = make_core(cfg);
+    for (size_t i = 0; i + 2 < order.size(); i++) {
+        const bool last_window = order[i].kind == Event::kTrajectory &&
+                                 order[i].traj.window_id == again.traj.window_id;
+        ASSERT_TRUE(last_window ? other->on_trajectory(again.traj) : feed(*other, order[i]));
+    }
+    other->publish_now();
+    EXPECT_EQ(cov_grid_equal(other->live(), core->live()), 1);
     // AND the fixture did exercise the cases: folds with later legs open, and publications
     EXPECT_GE(folds_with_open_legs, 3u);
     EXPECT_GT(publications, 50u);

@@ -94,6 +94,15 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.
  * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
 cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data);
+/* A hook called before every change of a tile (allocation included):
+ * cov_grid_tile_reserve of an unallocated tile, cov_grid_tile_mut (and so
+ * cov_grid_cell_mut, cov_grid_tile_set), cov_grid_tile_drop and
+ * cov_grid_tile_restore; `old` is the tile as it is (NULL: unallocated, reads
+ * as nothing seen). Not called by cov_grid_assign. One hook per grid; NULL
+ * removes it. For an undo journal: keep the first `old` of each tile. */
+typedef void (*cov_grid_write_hook_t)(void *ctx, int32_t tx, int32_t ty, const cov_q16_t *old);
+void cov_grid_set_write_hook(cov_grid_t *g, cov_grid_write_hook_t hook, void *ctx);
+
 /* Free a tile: it reads as "nothing seen" again. A change (stamped) if it was
  * allocated; nothing otherwise. COV_OK, COV_EINVAL, COV_ERANGE. */
 cov_status_t cov_grid_tile_drop(cov_grid_t *g, int32_t tx, int32_t ty);
