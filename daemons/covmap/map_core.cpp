@@ -583,13 +583,6 @@ bool MapCore::self_check(std::string* why)
         if (why) *why = w;
         return false;
     };
-    const int32_t TX = cov_grid_tiles_x(live_), TY = cov_grid_tiles_y(live_);
-    const size_t bytes = cov_grid_tile_bytes(live_);
-    auto same_tile = [&](const cov_grid_t* a, const cov_grid_t* b, int32_t tx, int32_t ty) {
-        const cov_q16_t* x = cov_grid_tile(a, tx, ty);
-        const cov_q16_t* y = cov_grid_tile(b, tx, ty);
-        return std::memcmp(x ? x : ones_.data(), y ? y : ones_.data(), bytes) == 0;
-    };
     cov_grid_t* ref = nullptr;
     if (cov_grid_clone(base_, &ref) != COV_OK) return fail("out of memory");
     for (const Leg& leg : legs_) {
@@ -606,9 +599,6 @@ bool MapCore::self_check(std::string* why)
     for (const auto& u : undo_)
         if (!std::binary_search(fold_tiles_.begin(), fold_tiles_.end(), u.first))
             return fail("undo journal holds a tile the last fold did not write");
-    (void)TX;
-    (void)TY;
-    (void)same_tile;
     if (have_criteria_ && !live_changed_) {
         const cov_criteria_t c = criteria();
         if (c.cells != criteria_.cells || c.cells_seen != criteria_.cells_seen ||
