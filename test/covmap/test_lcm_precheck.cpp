@@ -144,38 +144,23 @@ void expect_string_lengths_below_one_refused(const Msg& m, const std::string& ma
 
 const std::string kMarker = "libcov-marker-string";
 
+// The check above for a message of type Msg whose string field `field` holds the marker.
+template <typename Msg>
+void expect_field_refused(std::string Msg::*field)
+{
+    Msg m{};
+    m.*field = kMarker;
+    expect_string_lengths_below_one_refused(m, kMarker);
+}
+
 }  // namespace
 
 TEST(LcmPrecheck, StringLengthsBelowOneAreRefusedInEveryTypeWithAString)
 {
-    {
-        cov::coverage_status_t m{};
-        m.last_error = kMarker;
-        expect_string_lengths_below_one_refused(m, kMarker);
-    }
-    {
-        cov::coverage_resync_t m{};
-        m.requester = kMarker;
-        expect_string_lengths_below_one_refused(m, kMarker);
-    }
-    {
-        cov::mission_t m{};
-        m.planner = kMarker;
-        expect_string_lengths_below_one_refused(m, kMarker);
-    }
-    {
-        cov::mission_t m{};
-        m.reason = kMarker;
-        expect_string_lengths_below_one_refused(m, kMarker);
-    }
-    {
-        cov::sonar_t m{};
-        m.curve = kMarker;
-        expect_string_lengths_below_one_refused(m, kMarker);
-    }
-    {
-        cov::track_t m{};
-        m.reason = kMarker;
-        expect_string_lengths_below_one_refused(m, kMarker);
-    }
+    expect_field_refused(&cov::coverage_status_t::last_error);
+    expect_field_refused(&cov::coverage_resync_t::requester);
+    expect_field_refused(&cov::mission_t::planner);
+    expect_field_refused(&cov::mission_t::reason);
+    expect_field_refused(&cov::sonar_t::curve);
+    expect_field_refused(&cov::track_t::reason);
 }
