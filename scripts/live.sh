@@ -10,7 +10,11 @@
 # Exit status: 0 ok (replay equal, or replay skipped without --require-replay);
 # 1 a daemon failed, the mission did not finish in time, or the maps differ;
 # 2 bad usage or missing programs; 4 multicast LCM does not work on this host
-# (nothing was started); 5 covreplay missing and --require-replay given.
+# (nothing was started); 5 covreplay missing and --require-replay given;
+# 6 the maps differ and the recorded log is missing messages of fixed-rate
+# channels (lcm-logger fell behind: LCM 1.3.1 drops what does not fit its
+# 30-message queue), so the replay could not equal the live map (after
+# --retry-lost-log N reruns).
 set -u -o pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -30,6 +34,8 @@ recover=0
 kill_names=
 kills=0
 kill_seed=1
+retry_lost_log=0
+orig_args=("$@")
 
 usage() {
     cat <<EOF
@@ -61,6 +67,9 @@ checked), then replays the log with covreplay and compares the final maps.
                      (test/live/kill_on_create, given as KILL_ON_CREATE)
   --kills N          number of kills (default 6)
   --kill-seed S      seed of the kill times (default 1)
+  --retry-lost-log N run again, up to N times, when the maps differ because the log
+                     lost messages (exit 6; see covreplay --info "missing"); a
+                     difference with a complete log always fails at once (default 0)
   -h, --help         this help
 EOF
 }
@@ -81,6 +90,7 @@ while [ $# -gt 0 ]; do
     --kill) kill_names=$2; recover=1; [ "$kills" = 0 ] && kills=6; shift 2 ;;
     --kills) kills=$2; shift 2 ;;
     --kill-seed) kill_seed=$2; shift 2 ;;
+    --retry-lost-log) retry_lost_log=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "live.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -230,7 +240,12 @@ stop() {  # name, signal: signal it, wait, check the exit status
 
 echo "live.sh: LCM $url, config $config, speedup ${speedup}x, outputs in $out"
 t0=$(date +%s.%N)
-start lcm-logger "$LCM_LOGGER" --lcm-url="$url" -q -f "$out/live.lcmlog"
+# The log is what replay and --recover-log rebuild from: lcm-logger runs at a
+# higher priority where this user may raise one (root), as on a vehicle, so
+# that it is scheduled before its 30-message queue overflows.
+logger_nice=()
+nice -n -10 true 2>/dev/null && logger_nice=(nice -n -10)
+start lcm-logger "${logger_nice[@]}" "$LCM_LOGGER" --lcm-url="$url" -q -f "$out/live.lcmlog"
 sv=()
 rec=()
 if [ "$recover" = 1 ]; then
@@ -309,4 +324,20 @@ if [ -n "$live_sum" ] && [ "$live_sum" = "$replay_sum" ]; then
 fi
 echo "live.sh: MAPS DIFFER: live crc32 $live_sum, replay crc32 $replay_sum (kept in $out)" >&2
 keep=1
+# Is the log complete? covsim publishes HEADING, TRUTH and DVL at fixed rates
+# of message time, covnav NAV: a short gap in one of them is a lost message.
+"$COVREPLAY" --info "$out/live.lcmlog" >"$out/info.txt" 2>&1
+missing=$(sed -n 's/^fixed-rate channels: \([0-9]*\) messages missing.*/\1/p' "$out/info.txt")
+if [ -n "$missing" ] && [ "$missing" -gt 0 ]; then
+    echo "live.sh: the recorded log is missing $missing messages of fixed-rate channels" \
+         "(lcm-logger fell behind), so its replay cannot equal the live map:" >&2
+    awk 'NR == 2 || (NR > 2 && $6 ~ /^[0-9]+$/ && $6 > 0)' "$out/info.txt" >&2
+    if [ "$retry_lost_log" -gt 0 ]; then
+        echo "live.sh: running the mission again (--retry-lost-log: $((retry_lost_log - 1)) more after this one)" >&2
+        mv "$out/live.lcmlog" "$out/lost.lcmlog"
+        trap - EXIT
+        exec bash "${BASH_SOURCE[0]}" "${orig_args[@]}" --retry-lost-log $((retry_lost_log - 1))
+    fi
+    exit 6
+fi
 exit 1

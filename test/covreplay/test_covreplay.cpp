@@ -453,6 +453,42 @@ TEST(Cli, InfoReportsDamage)
     EXPECT_NE(c.out.find("offset " + std::to_string(m.garbage[0].first)), std::string::npos);
 }
 
+TEST(Cli, InfoCountsTheMessagesALogLostOnFixedRateChannels)
+{
+    // GIVEN the committed log (complete) and a copy of it without HEADING
+    // events 100-102 and DVL event 50, as a recorder that fell behind leaves it
+    const std::string d = scratch("info_lost");
+    LogReader r;
+    LogWriter w;
+    std::string err;
+    ASSERT_TRUE(r.open(kData + "/adaptive.lcmlog", &err)) << err;
+    ASSERT_TRUE(w.open(d + "/lost.lcmlog", &err)) << err;
+    LogEvent ev;
+    int heading = 0, dvl = 0;
+    while (r.next(&ev)) {
+        const std::string ch(ev.channel);
+        if (ch == "HEADING" && heading++ >= 100 && heading <= 103) continue;
+        if (ch == "DVL" && dvl++ == 50) continue;
+        w.write(ev.channel, ev.timestamp, ev.data, ev.size);
+    }
+    ASSERT_TRUE(w.close(&err)) << err;
+    // WHEN covreplay --info reads each
+    const Cli full = run_cli("--info " + kData + "/adaptive.lcmlog", "info_full");
+    const Cli lost = run_cli("--info " + d + "/lost.lcmlog", "info_lost");
+    // THEN the complete log has none missing; the copy names both channels
+    // with their counts at their message-time steps, and the total
+    ASSERT_EQ(full.status, 0) << full.err;
+    ASSERT_EQ(lost.status, 0) << lost.err;
+    EXPECT_NE(full.out.find("fixed-rate channels: 0 messages missing"), std::string::npos) << full.out;
+    EXPECT_NE(lost.out.find("fixed-rate channels: 4 messages missing"), std::string::npos) << lost.out;
+    auto row = [&](const std::string& ch) {
+        const size_t at = lost.out.find("\n" + ch + " ");
+        return at == std::string::npos ? std::string() : lost.out.substr(at + 1, lost.out.find('\n', at + 1) - at - 1);
+    };
+    EXPECT_NE(row("HEADING").find(" 0.100        3 "), std::string::npos) << row("HEADING");
+    EXPECT_NE(row("DVL").find(" 0.200        1 "), std::string::npos) << row("DVL");
+}
+
 TEST(Cli, DamagedLogReplaysAndNamesOffsetsAndChannels)
 {
     const std::string d = scratch("cli_damage");

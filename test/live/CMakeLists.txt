@@ -36,7 +36,11 @@ if(COV_LCM_LOGGER)
   endif()
   if(TARGET covreplay)
     list(APPEND _live_env "COVREPLAY=$<TARGET_FILE:covreplay>")
-    list(APPEND _live_args --require-replay)
+    # A run whose log lost messages (lcm-logger fell behind; shown by covreplay
+    # --info "missing" on the fixed-rate channels: seen about once in 25 runs
+    # on this 2-core machine when loaded) cannot replay to the live map: it is
+    # run once more. A difference with a complete log fails at once.
+    list(APPEND _live_args --require-replay --retry-lost-log 1)
   else()
     list(APPEND _live_env "COVREPLAY=/nonexistent/covreplay")
   endif()

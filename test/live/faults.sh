@@ -10,6 +10,8 @@
 # THEN  every mission completes, every recovery found its splice point, the
 #       replay of each log equals its live map, and every final map equals
 #       the undisturbed run's, bit for bit (grid CRC-32).
+#       (A run whose log lost messages, lcm-logger having fallen behind, is
+#       run once more: scripts/live.sh --retry-lost-log, exit 6.)
 #
 # usage: test/live/faults.sh KILLS SEED NAMES...   (NAMES: covmap, covnav,
 #        covplan or comma lists); environment as scripts/live.sh; exit 4 when
@@ -23,7 +25,8 @@ speedup=${FAULTS_SPEEDUP:-10}
 timeout=${FAULTS_TIMEOUT:-150}
 work=$(mktemp -d "${TMPDIR:-/tmp}/covfaults.XXXXXX") || exit 1
 trap 'rm -rf "$work"' EXIT
-common=(--random-port --lockstep --speedup "$speedup" --timeout "$timeout" --require-replay)
+common=(--random-port --lockstep --speedup "$speedup" --timeout "$timeout" --require-replay
+        --retry-lost-log 1)
 
 bash "$live" "${common[@]}" --recover --out "$work/ref" >"$work/ref.out" 2>&1
 rc=$?

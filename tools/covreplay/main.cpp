@@ -114,6 +114,8 @@ int run_info(const std::string& path, const Channels& ch)
     struct Info {
         int64_t n = 0, bytes = 0, first = 0, last = 0, other_fp = 0;
         int64_t fp = 0;
+        int64_t prev_utime = 0;
+        std::map<int64_t, int64_t> steps;  // message-time increment (us) -> count
     };
     std::map<std::string, Info> m;
     LogEvent ev;
@@ -127,6 +129,13 @@ int run_info(const std::string& path, const Channels& ch)
         } else if (fp != i.fp) {
             i.other_fp++;
         }
+        // message time (our types carry utime first): its increments show a
+        // fixed-rate channel's lost messages (a recorder that fell behind)
+        if (type_name_of(fp) && ev.size >= 16) {
+            const int64_t u = message_utime(ev.data, ev.size, 0);
+            if (i.prev_utime > 0 && u > i.prev_utime) i.steps[u - i.prev_utime]++;
+            if (u > 0) i.prev_utime = u;
+        }
         i.n++;
         i.bytes += ev.size;
         i.last = ev.timestamp;
@@ -138,7 +147,9 @@ int run_info(const std::string& path, const Channels& ch)
     std::printf("%s: %" PRIu64 " bytes, %" PRId64 " events, %zu channels, time span %.3f s "
                 "(timestamps %" PRId64 " .. %" PRId64 " us)\n",
                 path.c_str(), r.size(), events, m.size(), span, t0, t1);
-    std::printf("%-24s %10s %10s %12s  %s\n", "channel", "events", "rate_Hz", "bytes", "type");
+    std::printf("%-24s %10s %10s %12s %10s %8s  %s\n", "channel", "events", "rate_Hz", "bytes",
+                "step_s", "missing", "type");
+    int64_t missing_total = 0;
     for (const auto& kv : m) {
         const Info& i = kv.second;
         const double s = static_cast<double>(i.last - i.first) * 1e-6;
@@ -147,9 +158,38 @@ int run_info(const std::string& path, const Channels& ch)
         const char* t = type_name_of(i.fp);
         std::string type = t ? t : "?";
         if (i.other_fp) type += " (" + std::to_string(i.other_fp) + " with another fingerprint)";
-        std::printf("%-24s %10" PRId64 " %10s %12" PRId64 "  %s\n", kv.first.c_str(), i.n, rate,
-                    i.bytes, type.c_str());
+        // The fixed-rate types (covsim's HEADING, DVL and TRUTH at every step
+        // of simulated time, surfaced or not; covnav's NAV at every DVL), when
+        // one message-time step covers >= 99 % of the increments: an increment
+        // of k steps means k - 1 messages the log does not hold, or a pause of
+        // the publisher. (GPS, SONAR, VEHICLE pause or come with events.)
+        const std::string tn = t ? t : "";
+        const bool fixed_rate = tn == "cov.heading_t" || tn == "cov.dvl_t" ||
+                                tn == "cov.truth_t" || tn == "cov.nav_t";
+        char step[32] = "-", miss[32] = "-";
+        int64_t incs = 0, common = 0, common_n = 0;
+        for (const auto& st : i.steps) {
+            incs += st.second;
+            if (st.second > common_n) {
+                common = st.first;
+                common_n = st.second;
+            }
+        }
+        if (fixed_rate && incs >= 100 && common_n * 100 >= incs * 99) {
+            int64_t lost = 0;
+            for (const auto& st : i.steps) {
+                const int64_t k = (st.first + common / 2) / common;  // increment in steps
+                if (k >= 2) lost += (k - 1) * st.second;
+            }
+            std::snprintf(step, sizeof step, "%.3f", static_cast<double>(common) * 1e-6);
+            std::snprintf(miss, sizeof miss, "%" PRId64, lost);
+            missing_total += lost;
+        }
+        std::printf("%-24s %10" PRId64 " %10s %12" PRId64 " %10s %8s  %s\n", kv.first.c_str(), i.n,
+                    rate, i.bytes, step, miss, type.c_str());
     }
+    std::printf("fixed-rate channels: %" PRId64 " messages missing by message time%s\n",
+                missing_total, missing_total ? " (the recorder lost them, or a publisher paused)" : "");
     if (r.problem_count() == 0) {
         std::printf("damage: none\n");
     } else {
