@@ -66,7 +66,7 @@ cov_pose_sample_t at_time(const std::vector<cov_pose_sample_t>& tr, int64_t t)
 
 }  // namespace
 
-MapCore::MapCore(const MapConfig& cfg) : cfg_(cfg) {}
+MapCore::MapCore(const MapConfig& cfg) : cfg_(cfg), suffix_exact_(cfg.straight_tol_deg <= 75.0) {}
 
 MapCore::~MapCore()
 {
@@ -289,12 +289,42 @@ bool MapCore::apply_leg(cov_grid_t* g, Leg& leg, bool all)
     const cov_lookmodel_t* lm = lookmodel(leg.curve);
     if (!lm || leg.samples.size() < 2) return true;
     if (g == live_) live_changed_ = true;
+    const cov_pose_sample_t* s = leg.samples.data();
+    size_t n = leg.samples.size();
     double first = 0, last = 0;
-    cov_pass_span_m(leg.samples.data(), leg.samples.size(), &leg.axis, &first, &last);
+    if (all || !suffix_exact_) {
+        cov_pass_span_m(s, n, &leg.axis, &first, &last);
+    } else {
+        // The new part [a_done_m, last) of an open leg, from the samples that
+        // can matter: those from the last record at or before a_done_m on.
+        // The pass keeps the records (samples advancing along the axis); a
+        // suffix starting at a record keeps the same records after it, so
+        // every cell of the range is interpolated between the same two
+        // samples with the same doubles, and the suffix's band (its samples'
+        // cross-track extent, largest sigma and smallest heading cosine)
+        // still holds every cell the range can look at: the result is bit
+        // for bit that of the whole leg (suffix_exact_: the heading cosine
+        // stays above the pass's 0.25 floor). `last` is the largest along-
+        // track coordinate, i.e. the last record's, as cov_pass_span_m gives.
+        for (; leg.rec_scanned < n; leg.rec_scanned++) {
+            const cov_pose_sample_t& p = s[leg.rec_scanned];
+            const double a = cov_pass_along_m(&leg.axis, p.x_m, p.y_m);
+            if (leg.recs.empty() || a > leg.rec_max_m) {
+                leg.recs.push_back(leg.rec_scanned);
+                leg.rec_max_m = a;
+            }
+        }
+        auto along = [&](size_t i) { return cov_pass_along_m(&leg.axis, s[i].x_m, s[i].y_m); };
+        while (leg.rec_from + 1 < leg.recs.size() && along(leg.recs[leg.rec_from + 1]) <= leg.a_done_m)
+            leg.rec_from++;
+        last = leg.rec_max_m;
+        const size_t i0 = leg.recs[leg.rec_from];
+        s += i0;
+        n -= i0;
+    }
     const double from = all ? -INFINITY : leg.a_done_m;
     const double to = all ? leg.a_done_m : last;
-    cov_status_t st = cov_pass_apply_range(g, lm, leg.samples.data(), leg.samples.size(),
-                                           &leg.axis, from, to, nullptr);
+    cov_status_t st = cov_pass_apply_range(g, lm, s, n, &leg.axis, from, to, nullptr);
     if (!all && st == COV_OK) leg.a_done_m = last;
     if (st != COV_OK) last_error_ = std::string("pass update failed: ") + cov_status_str(st);
     return st == COV_OK;

@@ -173,6 +173,14 @@ class MapCore {
         double axis_heading_rad = 0;
         double a_done_m = 0;                     ///< applied up to (exclusive)
         bool open = true;
+        // Incremental application (apply_leg, all == false) of an open leg:
+        // the "records", samples whose along-track coordinate exceeds every
+        // earlier sample's (the samples cov_pass_traverse keeps), found once
+        // each, so that a NAV costs O(new samples), not O(leg).
+        std::vector<size_t> recs;   ///< indices of the records, in order
+        size_t rec_scanned = 0;     ///< samples [0, rec_scanned) examined
+        size_t rec_from = 0;        ///< recs[rec_from]: the last record at or before a_done_m
+        double rec_max_m = 0;       ///< along-track coordinate of the last record
     };
     explicit MapCore(const MapConfig& cfg);
     bool time_ok(int64_t utime, const char* what);
@@ -247,6 +255,10 @@ class MapCore {
     std::vector<uint8_t> requested_;  ///< named by a repair request since the last publication
     bool any_requested_ = false;
     bool live_changed_ = true;        ///< live_ written since the last publication
+    /// an open leg's headings stay within straight_tol_deg <= 75 deg of its
+    /// axis, so the pass's band never hits its 0.25 cosine floor and a suffix
+    /// of the leg gives the whole leg's looks (apply_leg)
+    bool suffix_exact_ = false;
     bool have_criteria_ = false;
     cov_criteria_t criteria_{};       ///< of live_ at the last publication
     std::vector<cov_criteria_part_t> parts_;  ///< per tile, of live_ at parts_stamp_
