@@ -543,18 +543,16 @@ std::vector<size_t> MapCore::tiles_written_since(const cov_grid_t* g, uint64_t g
     return out;
 }
 
-void MapCore::copy_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots)
+void MapCore::share_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots)
 {
+    // dst's tiles become src's (dropped where src has none), sharing src's
+    // memory until one of them writes the tile: live costs memory only for
+    // the tiles the open windows' legs wrote
     const int32_t TX = cov_grid_tiles_x(src);
     for (size_t i : slots) {
         const int32_t tx = static_cast<int32_t>(i % static_cast<size_t>(TX));
         const int32_t ty = static_cast<int32_t>(i / static_cast<size_t>(TX));
-        const cov_q16_t* a = cov_grid_tile(src, tx, ty);
-        if (!a) {
-            cov_grid_tile_drop(dst, tx, ty);  // reads as nothing seen, like src
-        } else if (cov_grid_tile_set(dst, tx, ty, a) != COV_OK) {
-            last_error_ = "out of memory copying map tiles";
-        }
+        if (cov_grid_tile_share(dst, src, tx, ty) != COV_OK) last_error_ = "map tile share failed";
     }
 }
 
@@ -573,6 +571,13 @@ void MapCore::clear_undo()
 {
     for (const auto& u : undo_) undo_mark_[u.first] = 0;
     undo_.clear();
+}
+
+size_t MapCore::memory_bytes() const
+{
+    // a tile live shares with base is held once
+    return cov_grid_memory_bytes(live_) + cov_grid_memory_bytes(base_) + undo_bytes() -
+           cov_grid_tiles_shared_with(live_, base_) * cov_grid_tile_bytes(live_);
 }
 
 size_t MapCore::undo_bytes() const
@@ -602,7 +607,7 @@ void MapCore::rebuild_live(bool all)
         std::sort(slots.begin(), slots.end());
         slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
     }
-    copy_tiles(live_, base_, slots);
+    share_tiles(live_, base_, slots);
     live_sync_gen_ = cov_grid_generation(live_);
     for (Leg& leg : legs_) apply_leg(live_, leg, true);
 }
@@ -803,9 +808,7 @@ void MapCore::publish(int64_t utime)
     s.p1 = cfg_.objective.p1;
     s.w_avg = cfg_.objective.w_avg;
     s.tiles = static_cast<int64_t>(cov_grid_tiles_allocated(live_));
-    s.memory_bytes = static_cast<int64_t>(cov_grid_memory_bytes(live_) +
-                                          cov_grid_memory_bytes(base_) +
-                                          undo_bytes());
+    s.memory_bytes = static_cast<int64_t>(memory_bytes());
     s.provisional_legs = static_cast<int64_t>(legs_.size());
     s.nav_accepted = counters_.nav_accepted;
     s.nav_rejected = counters_.nav_rejected;

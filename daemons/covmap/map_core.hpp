@@ -144,6 +144,9 @@ class MapCore {
     int64_t tile_version(int32_t tx, int32_t ty) const;
     int64_t publication() const { return publication_; }
     const cov_grid_t* base() const { return base_; }
+    /// heap bytes of the two grids and the undo journal, a tile live shares
+    /// with base counted once (COVERAGE_STATUS memory_bytes)
+    size_t memory_bytes() const;
     int64_t last_window_id() const { return last_window_; }
     int64_t last_utime() const { return last_utime_; }
     const MapCounters& counters() const { return counters_; }
@@ -198,7 +201,7 @@ class MapCore {
     void rebuild_live(bool all);
     std::vector<size_t> tiles_written_since(const cov_grid_t* g, uint64_t generation,
                                             const cov_grid_t* other) const;
-    void copy_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots);
+    void share_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots);
     void publish(int64_t utime);
 
     MapConfig cfg_;

@@ -11,13 +11,65 @@ struct cov_grid {
     cov_grid_config_t cfg;
     int32_t tiles_x, tiles_y;
     size_t tile_values; /* COV_TILE_CELLS * K */
-    cov_q16_t **tile;   /* tiles_x * tiles_y slots, NULL = unallocated */
+    cov_q16_t **tile;   /* tiles_x * tiles_y slots, NULL = unallocated; each
+                           points into a tile buffer (below), maybe shared */
     uint64_t *stamp;    /* generation of each tile's last change */
     uint64_t generation;
     size_t allocated;
     cov_grid_write_hook_t hook; /* before every tile change (NULL: none) */
     void *hook_ctx;
 };
+
+/* ---- tile buffers: reference counted, copied on write -----------------------
+ * A buffer is a header (its reference count) followed by the tile's values;
+ * grids hold pointers to the values. cov_grid_tile_share, cov_grid_assign and
+ * cov_grid_clone make grids point to the same buffer; every write path
+ * (cov_grid_tile_mut and the functions built on it, cov_grid_tile_restore)
+ * first gives the writing grid a buffer of its own (unshare), so sharing is
+ * never visible in a grid's values or stamps. Not atomic: grids that share
+ * tiles belong to one thread. */
+typedef struct {
+    size_t refs;
+    size_t pad; /* keeps the values 16-byte aligned */
+} tile_hdr_t;
+
+static tile_hdr_t *hdr_of(cov_q16_t *t) { return (tile_hdr_t *)(void *)((char *)t - sizeof(tile_hdr_t)); }
+
+static cov_q16_t *buf_new(size_t values)
+{
+    tile_hdr_t *h = malloc(sizeof *h + values * sizeof(cov_q16_t));
+    if (!h) return NULL;
+    h->refs = 1;
+    h->pad = 0;
+    return (cov_q16_t *)(void *)(h + 1);
+}
+
+static void buf_release(cov_q16_t *t)
+{
+    if (!t) return;
+    tile_hdr_t *h = hdr_of(t);
+    if (--h->refs == 0) free(h);
+}
+
+static cov_q16_t *buf_ref(cov_q16_t *t)
+{
+    hdr_of(t)->refs++;
+    return t;
+}
+
+/* Give slot s a buffer of its own (copy of the shared one). 0 on ENOMEM
+ * (then nothing changed). */
+static int unshare(cov_grid_t *g, size_t s)
+{
+    cov_q16_t *t = g->tile[s];
+    if (!t || hdr_of(t)->refs == 1) return 1;
+    cov_q16_t *c = buf_new(g->tile_values);
+    if (!c) return 0;
+    memcpy(c, t, g->tile_values * sizeof *c);
+    buf_release(t);
+    g->tile[s] = c;
+    return 1;
+}
 
 void cov_grid_set_write_hook(cov_grid_t *g, cov_grid_write_hook_t hook, void *ctx)
 {
@@ -68,7 +120,7 @@ void cov_grid_destroy(cov_grid_t *g)
     if (!g) return;
     if (g->tile) {
         size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
-        for (size_t i = 0; i < slots; i++) free(g->tile[i]);
+        for (size_t i = 0; i < slots; i++) buf_release(g->tile[i]);
     }
     free(g->tile);
     free(g->stamp);
@@ -92,19 +144,12 @@ cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src)
     if (!dst || !src || !same_geometry(dst, src)) return COV_EINVAL;
     if (dst == src) return COV_OK;
     size_t slots = (size_t)src->tiles_x * (size_t)src->tiles_y;
-    size_t bytes = src->tile_values * sizeof(cov_q16_t);
-    for (size_t i = 0; i < slots; i++) {
-        if (src->tile[i]) {
-            if (!dst->tile[i]) {
-                dst->tile[i] = malloc(bytes);
-                if (!dst->tile[i]) return COV_ENOMEM;
-                dst->allocated++;
-            }
-            memcpy(dst->tile[i], src->tile[i], bytes);
-        } else if (dst->tile[i]) {
-            free(dst->tile[i]);
-            dst->tile[i] = NULL;
-            dst->allocated--;
+    for (size_t i = 0; i < slots; i++) { /* share src's buffers: no copy until a write */
+        if (dst->tile[i] != src->tile[i]) {
+            if (dst->tile[i] && !src->tile[i]) dst->allocated--;
+            if (!dst->tile[i] && src->tile[i]) dst->allocated++;
+            buf_release(dst->tile[i]);
+            dst->tile[i] = src->tile[i] ? buf_ref(src->tile[i]) : NULL;
         }
         dst->stamp[i] = src->stamp[i];
     }
@@ -141,6 +186,7 @@ int cov_grid_equal(const cov_grid_t *a, const cov_grid_t *b)
     size_t slots = (size_t)a->tiles_x * (size_t)a->tiles_y;
     for (size_t i = 0; i < slots; i++) {
         const cov_q16_t *x = a->tile[i], *y = b->tile[i];
+        if (x == y) continue; /* the same buffer (or both unallocated) */
         if (x && y) {
             if (memcmp(x, y, a->tile_values * sizeof *x) != 0) return 0;
         } else if (!tile_all_ones(x, a->tile_values) || !tile_all_ones(y, a->tile_values)) {
@@ -203,10 +249,11 @@ static size_t slot(const cov_grid_t *g, int32_t tx, int32_t ty)
     return (size_t)ty * (size_t)g->tiles_x + (size_t)tx;
 }
 
+/* Slot s allocated (all ones if it was not); its buffer may be shared. */
 static cov_q16_t *alloc_tile(cov_grid_t *g, size_t s)
 {
     if (!g->tile[s]) {
-        cov_q16_t *t = malloc(g->tile_values * sizeof *t);
+        cov_q16_t *t = buf_new(g->tile_values);
         if (!t) return NULL;
         for (size_t i = 0; i < g->tile_values; i++) t[i] = COV_Q16_ONE;
         g->tile[s] = t;
@@ -235,9 +282,37 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty)
     if (!g || !tile_in_range(g, tx, ty)) return NULL;
     size_t s = slot(g, tx, ty);
     before_write(g, s);
+    if (!unshare(g, s)) return NULL;
     cov_q16_t *t = alloc_tile(g, s);
     if (t) g->stamp[s] = ++g->generation;
     return t;
+}
+
+cov_status_t cov_grid_tile_share(cov_grid_t *dst, const cov_grid_t *src, int32_t tx, int32_t ty)
+{
+    if (!dst || !src || !same_geometry(dst, src)) return COV_EINVAL;
+    if (!tile_in_range(dst, tx, ty)) return COV_ERANGE;
+    if (dst == src) return COV_OK;
+    size_t s = slot(dst, tx, ty);
+    cov_q16_t *t = src->tile[s];
+    if (!t) return cov_grid_tile_drop(dst, tx, ty);
+    before_write(dst, s);
+    if (dst->tile[s] != t) {
+        if (!dst->tile[s]) dst->allocated++;
+        buf_release(dst->tile[s]);
+        dst->tile[s] = buf_ref(t);
+    }
+    dst->stamp[s] = ++dst->generation;
+    return COV_OK;
+}
+
+size_t cov_grid_tiles_shared_with(const cov_grid_t *a, const cov_grid_t *b)
+{
+    if (!a || !b || !same_geometry(a, b)) return 0;
+    size_t n = 0, slots = (size_t)a->tiles_x * (size_t)a->tiles_y;
+    for (size_t i = 0; i < slots; i++)
+        if (a->tile[i] && a->tile[i] == b->tile[i]) n++;
+    return n;
 }
 
 cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data)
@@ -257,7 +332,7 @@ cov_status_t cov_grid_tile_drop(cov_grid_t *g, int32_t tx, int32_t ty)
     size_t s = slot(g, tx, ty);
     if (g->tile[s]) {
         before_write(g, s);
-        free(g->tile[s]);
+        buf_release(g->tile[s]);
         g->tile[s] = NULL;
         g->allocated--;
         g->stamp[s] = ++g->generation;
@@ -272,6 +347,7 @@ cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const 
     if (!tile_in_range(g, tx, ty)) return COV_ERANGE;
     size_t s = slot(g, tx, ty);
     before_write(g, s);
+    if (!unshare(g, s)) return COV_ENOMEM;
     cov_q16_t *t = alloc_tile(g, s);
     if (!t) return COV_ENOMEM;
     memcpy(t, data, g->tile_values * sizeof *t);

@@ -1,5 +1,7 @@
 // test_grid.cpp — libcov/src/grid.c through libcov/grid.h: configuration
 // checks, sparse tiles, cell addressing, clone/assign/equal, generation stamps.
+#include <cstring>
+
 #include "support.hpp"
 
 using namespace covtest;
@@ -201,6 +203,125 @@ TEST(GridCopy, CloneAssignEqual)
     EXPECT_FALSE(cov_grid_equal(nullptr, a.get()));
     cov_grid_t *x = nullptr;
     EXPECT_EQ(cov_grid_clone(nullptr, &x), COV_EINVAL);
+}
+
+// GIVEN two grids that share tiles (clone, cov_grid_tile_share) and two that
+// copy them instead (cov_grid_tile_set / cov_grid_tile_drop, no sharing)
+// WHEN the same 3000 random writes, drops, restores and shares are applied to
+// both pairs
+// THEN after every step each shared grid equals its copying twin in values,
+// stamps and generation (sharing never shows), and a write to one grid never
+// changes the other; at the end, tiles_shared_with counts the common buffers.
+TEST(GridShare, SharedTilesAreCopiedOnWriteAndNeverShowInValuesOrStamps)
+{
+    Grid x = make_grid(small_cfg());
+    std::mt19937_64 rng(0x5AAE);
+    for (int i = 0; i < 300; i++)
+        cov_grid_cell_mut(x.get(), (int32_t)(rng() % 70), (int32_t)(rng() % 40))[rng() % 8] =
+            (cov_q16_t)(rng() % 65535);
+    Grid y = clone(x.get());
+    EXPECT_EQ(cov_grid_tiles_shared_with(x.get(), y.get()), cov_grid_tiles_allocated(x.get()));
+    // the copying twins: a deep copy made tile by tile
+    Grid rx = make_grid(small_cfg()), ry = make_grid(small_cfg());
+    auto deep = [](cov_grid_t *dst, const cov_grid_t *src, int32_t tx, int32_t ty) {
+        const cov_q16_t *t = cov_grid_tile(src, tx, ty);
+        return t ? cov_grid_tile_set(dst, tx, ty, t) : cov_grid_tile_drop(dst, tx, ty);
+    };
+    for (int32_t ty = 0; ty < cov_grid_tiles_y(x.get()); ty++)
+        for (int32_t tx = 0; tx < cov_grid_tiles_x(x.get()); tx++) {
+            const cov_q16_t *t = cov_grid_tile(x.get(), tx, ty);
+            if (!t) continue;
+            ASSERT_EQ(cov_grid_tile_restore(rx.get(), tx, ty, t, cov_grid_tile_generation(x.get(), tx, ty)), COV_OK);
+            ASSERT_EQ(cov_grid_tile_restore(ry.get(), tx, ty, t, cov_grid_tile_generation(x.get(), tx, ty)), COV_OK);
+        }
+    ASSERT_EQ(cov_grid_set_generation(rx.get(), cov_grid_generation(x.get())), COV_OK);
+    ASSERT_EQ(cov_grid_set_generation(ry.get(), cov_grid_generation(x.get())), COV_OK);
+    const int32_t TX = cov_grid_tiles_x(x.get()), TY = cov_grid_tiles_y(x.get());
+    auto same = [&](const cov_grid_t *a, const cov_grid_t *b) {
+        if (!cov_grid_equal(a, b) || cov_grid_generation(a) != cov_grid_generation(b)) return false;
+        for (int32_t ty = 0; ty < TY; ty++)
+            for (int32_t tx = 0; tx < TX; tx++)
+                if (cov_grid_tile_generation(a, tx, ty) != cov_grid_tile_generation(b, tx, ty) ||
+                    (cov_grid_tile(a, tx, ty) == nullptr) != (cov_grid_tile(b, tx, ty) == nullptr))
+                    return false;
+        return true;
+    };
+    std::vector<cov_q16_t> buf(COV_TILE_CELLS * 8);
+    for (int step = 0; step < 3000; step++) {
+        const bool on_x = rng() & 1;
+        cov_grid_t *g = on_x ? x.get() : y.get(), *o = on_x ? y.get() : x.get();
+        cov_grid_t *rg = on_x ? rx.get() : ry.get(), *ro = on_x ? ry.get() : rx.get();
+        const int32_t tx = (int32_t)(rng() % (uint64_t)TX), ty = (int32_t)(rng() % (uint64_t)TY);
+        const Grid other_before = clone(o);  // shares o's tiles: changes only if o is written
+        std::vector<cov_q16_t> o_tile;
+        if (const cov_q16_t *t = cov_grid_tile(o, tx, ty)) o_tile.assign(t, t + buf.size());
+        switch (rng() % 5) {
+        case 0: { // write one cell
+            const int32_t ix = tx * COV_TILE_SIDE + (int32_t)(rng() % COV_TILE_SIDE);
+            const int32_t iy = ty * COV_TILE_SIDE + (int32_t)(rng() % COV_TILE_SIDE);
+            const int k = (int)(rng() % 8);
+            const cov_q16_t v = (cov_q16_t)(rng() % 65535);
+            cov_q16_t *c = cov_grid_cell_mut(g, ix, iy), *rc = cov_grid_cell_mut(rg, ix, iy);
+            ASSERT_EQ(c == nullptr, rc == nullptr);
+            if (c) {
+                c[k] = v;
+                rc[k] = v;
+            }
+            break;
+        }
+        case 1: // drop
+            ASSERT_EQ(cov_grid_tile_drop(g, tx, ty), cov_grid_tile_drop(rg, tx, ty));
+            break;
+        case 2: // restore with a stamp
+            for (auto &v : buf) v = (cov_q16_t)(rng() % 65536);
+            ASSERT_EQ(cov_grid_tile_restore(g, tx, ty, buf.data(), cov_grid_generation(g) + 1), COV_OK);
+            ASSERT_EQ(cov_grid_tile_restore(rg, tx, ty, buf.data(), cov_grid_generation(rg) + 1), COV_OK);
+            break;
+        default: // take the other grid's tile (shared) / a copy of it
+            ASSERT_EQ(cov_grid_tile_share(g, o, tx, ty), COV_OK);
+            ASSERT_EQ(deep(rg, ro, tx, ty), COV_OK);
+            break;
+        }
+        ASSERT_TRUE(same(x.get(), rx.get())) << "step " << step;
+        ASSERT_TRUE(same(y.get(), ry.get())) << "step " << step;
+        // the grid not operated on is unchanged, values and stamps
+        ASSERT_TRUE(same(o, other_before.get())) << "step " << step;
+        const cov_q16_t *t = cov_grid_tile(o, tx, ty);
+        ASSERT_EQ(t == nullptr, o_tile.empty()) << "step " << step;
+        if (t) {
+            ASSERT_EQ(std::memcmp(t, o_tile.data(), buf.size() * sizeof *t), 0) << "step " << step;
+        }
+    }
+    size_t common = 0;
+    for (int32_t ty = 0; ty < TY; ty++)
+        for (int32_t tx = 0; tx < TX; tx++)
+            if (cov_grid_tile(x.get(), tx, ty) && cov_grid_tile(x.get(), tx, ty) == cov_grid_tile(y.get(), tx, ty))
+                common++;
+    EXPECT_EQ(cov_grid_tiles_shared_with(x.get(), y.get()), common);
+    // a grid outlives the one it shares with (ASan: no use after free)
+    x.reset();
+    EXPECT_TRUE(same(y.get(), ry.get()));
+}
+
+// GIVEN bad arguments WHEN tiles are shared THEN EINVAL / ERANGE and nothing changes
+TEST(GridShare, BadArgumentsAreRefused)
+{
+    Grid a = make_grid(small_cfg()), b = make_grid(small_cfg());
+    cov_grid_cell_mut(a.get(), 3, 3)[0] = 7;
+    cov_grid_config_t other = small_cfg();
+    other.cell_m = 1.0;
+    Grid o = make_grid(other);
+    EXPECT_EQ(cov_grid_tile_share(b.get(), o.get(), 0, 0), COV_EINVAL);
+    EXPECT_EQ(cov_grid_tile_share(nullptr, a.get(), 0, 0), COV_EINVAL);
+    EXPECT_EQ(cov_grid_tile_share(b.get(), nullptr, 0, 0), COV_EINVAL);
+    EXPECT_EQ(cov_grid_tile_share(b.get(), a.get(), -1, 0), COV_ERANGE);
+    EXPECT_EQ(cov_grid_tile_share(b.get(), a.get(), 0, cov_grid_tiles_y(a.get())), COV_ERANGE);
+    EXPECT_EQ(cov_grid_tiles_allocated(b.get()), 0u);
+    EXPECT_EQ(cov_grid_generation(b.get()), 0u);
+    EXPECT_EQ(cov_grid_tiles_shared_with(a.get(), o.get()), 0u);
+    ASSERT_EQ(cov_grid_tile_share(b.get(), a.get(), 0, 0), COV_OK);
+    EXPECT_EQ(cov_grid_tiles_shared_with(a.get(), b.get()), 1u);
+    EXPECT_EQ(cov_grid_cell(b.get(), 3, 3)[0], 7);
 }
 
 } // namespace

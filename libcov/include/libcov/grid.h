@@ -20,7 +20,12 @@
  * Every change to a tile stamps it with the grid's next generation number, so
  * a publisher can send exactly the tiles changed since a generation.
  *
- * A grid is not thread-safe: one writer, no concurrent readers.
+ * Grids may share a tile's memory (cov_grid_tile_share, cov_grid_assign,
+ * cov_grid_clone): it is copied when one of them writes the tile, so sharing
+ * never shows in values or stamps, only in memory.
+ *
+ * A grid is not thread-safe: one writer, no concurrent readers; grids that
+ * share tiles (a clone and its source) belong to one thread.
  */
 #ifndef LIBCOV_GRID_H
 #define LIBCOV_GRID_H
@@ -56,10 +61,10 @@ typedef struct cov_grid cov_grid_t;
 cov_status_t cov_grid_create(const cov_grid_config_t *cfg, cov_grid_t **out);
 void cov_grid_destroy(cov_grid_t *g); /* NULL is a no-op */
 
-/* Deep copy of src into a new grid. */
+/* Copy of src into a new grid (its tiles shared until written). */
 cov_status_t cov_grid_clone(const cov_grid_t *src, cov_grid_t **out);
-/* Make dst equal to src (same geometry and levels required, else COV_EINVAL).
- * On COV_ENOMEM dst may hold a mix of old and new tiles. */
+/* Make dst equal to src, values and stamps (same geometry and levels
+ * required, else COV_EINVAL); dst then shares src's tiles until written. */
 cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src);
 /* 1 if both grids have the same geometry, levels and cell values (an
  * unallocated tile equals an allocated all-ones tile). */
@@ -94,6 +99,13 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.
  * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
 cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data);
+/* dst's tile (tx, ty) becomes src's, in values (same geometry and levels
+ * required): as cov_grid_tile_set with src's tile when src holds it (stamped),
+ * as cov_grid_tile_drop when not, but without a copy: the tile's memory is
+ * shared until either grid writes it. COV_OK, COV_EINVAL, COV_ERANGE. */
+cov_status_t cov_grid_tile_share(cov_grid_t *dst, const cov_grid_t *src, int32_t tx, int32_t ty);
+/* Number of tiles a and b hold in the same (shared) memory. */
+size_t cov_grid_tiles_shared_with(const cov_grid_t *a, const cov_grid_t *b);
 /* A hook called before every change of a tile (allocation included):
  * cov_grid_tile_reserve of an unallocated tile, cov_grid_tile_mut (and so
  * cov_grid_cell_mut, cov_grid_tile_set), cov_grid_tile_drop and
@@ -123,7 +135,8 @@ cov_status_t cov_grid_set_generation(cov_grid_t *g, uint64_t generation);
 int cov_grid_next_tile(const cov_grid_t *g, size_t *cursor, int32_t *tx, int32_t *ty);
 
 size_t cov_grid_tiles_allocated(const cov_grid_t *g);
-/* Heap bytes held by the grid (directory + tiles). */
+/* Heap bytes held by the grid (directory + tiles; a shared tile counts in
+ * full in each grid that holds it). */
 size_t cov_grid_memory_bytes(const cov_grid_t *g);
 /* Bytes of one tile's histogram data. */
 size_t cov_grid_tile_bytes(const cov_grid_t *g);
