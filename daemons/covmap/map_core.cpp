@@ -72,6 +72,7 @@ MapCore::~MapCore()
 {
     cov_grid_destroy(base_);
     cov_grid_destroy(live_);
+    cov_grid_destroy(pub_);
     cov_region_destroy(region_);
     cov_workspace_destroy(workspace_);
     for (auto& kv : models_) cov_lookmodel_destroy(kv.second);
@@ -131,7 +132,8 @@ std::unique_ptr<MapCore> MapCore::create(const MapConfig& cfg, const CurveSet& e
                     std::to_string(cfg.height_m) + " m at cell_m " + std::to_string(cfg.cell_m) +
                     " m is " + std::to_string(map_tiles(gc.width_cells, gc.height_cells)) +
                     " tiles of 32 x 32 cells; at most " + std::to_string(kMaxMapTiles));
-    if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK)
+    if (cov_grid_create(&gc, &c->base_) != COV_OK || cov_grid_create(&gc, &c->live_) != COV_OK ||
+        cov_grid_create(&gc, &c->pub_) != COV_OK)
         return fail("[map] grid geometry invalid or too large");
     {
         const size_t n = static_cast<size_t>(cov_grid_tiles_x(c->live_)) *
@@ -575,9 +577,9 @@ void MapCore::clear_undo()
 
 size_t MapCore::memory_bytes() const
 {
-    // a tile live shares with base is held once
-    return cov_grid_memory_bytes(live_) + cov_grid_memory_bytes(base_) + undo_bytes() -
-           cov_grid_tiles_shared_with(live_, base_) * cov_grid_tile_bytes(live_);
+    // a tile buffer the grids share is held once
+    const cov_grid_t* g[3] = {live_, base_, pub_};
+    return cov_grid_memory_bytes_of(g, 3) + undo_bytes();
 }
 
 size_t MapCore::undo_bytes() const
@@ -641,7 +643,25 @@ bool MapCore::self_check(std::string* why)
             c.met17 != criteria_.met17)
             return fail("incremental criteria differ from a full evaluation");
     }
+    // what publish() compares with: every tile not written since the last
+    // publication is, byte for byte, the one published (else a changed tile
+    // could go unsent)
+    if (publication_ > 0) {
+        for (int32_t ty = 0; ty < cov_grid_tiles_y(live_); ty++)
+            for (int32_t tx = 0; tx < cov_grid_tiles_x(live_); tx++)
+                if (cov_grid_tile_generation(live_, tx, ty) <= live_pub_gen_ &&
+                    differs_from_published(tx, ty))
+                    return fail("a tile unwritten since the last publication differs from the published one");
+    }
     return true;
+}
+
+bool MapCore::differs_from_published(int32_t tx, int32_t ty) const
+{
+    const cov_q16_t* a = cov_grid_tile(live_, tx, ty);
+    const cov_q16_t* b = cov_grid_tile(pub_, tx, ty);
+    if (a == b) return false;  // the same memory (or both nothing seen)
+    return std::memcmp(a ? a : ones_.data(), b ? b : ones_.data(), cov_grid_tile_bytes(live_)) != 0;
 }
 
 cov_criteria_t MapCore::criteria() const
@@ -707,29 +727,33 @@ void MapCore::publish(int64_t utime)
         return static_cast<size_t>(ty) * static_cast<size_t>(TX) + static_cast<size_t>(tx);
     };
     // A tile the subscribers hold can differ from live only if it was written
-    // since the last publication (stamped after live_pub_gen_): those are sent
-    // (a written tile whose bytes came out the same is sent again, with a new
-    // version; no copy of the published map is kept to tell). A full
-    // publication sends every allocated tile; a repair request adds the named
-    // tiles that are in the table.
+    // since the last publication (stamped after live_pub_gen_), and then only
+    // if its bytes differ from the published ones (pub_, which shares live's
+    // tile memory: it costs a copy only of the tiles live wrote since): those
+    // are sent with a new version. A full publication sends every allocated
+    // tile; a repair request adds the named tiles that are in the table.
     for (int32_t ty = 0; ty < TY; ty++)
         for (int32_t tx = 0; tx < TX; tx++) {
             const size_t i = idx(tx, ty);
             const bool asked = any_requested_ && requested_[i];
             const bool written = cov_grid_tile_generation(live_, tx, ty) > live_pub_gen_;
-            if (full ? cov_grid_tile(live_, tx, ty) != nullptr : (written || (asked && version_[i] > 0))) {
-                send.push_back({tx, ty, written});
-                if (!full && !written) ++counters_.tiles_resent;
+            const bool changed = written && differs_from_published(tx, ty);
+            if (written) cov_grid_tile_share(pub_, live_, tx, ty);  // the same bytes now
+            if (full ? cov_grid_tile(live_, tx, ty) != nullptr : (changed || (asked && version_[i] > 0))) {
+                send.push_back({tx, ty, changed});
+                if (!full && !changed) ++counters_.tiles_resent;
+            } else if (written && !changed) {
+                ++counters_.tiles_unchanged;
             }
         }
+    if (full) cov_grid_assign(pub_, live_);  // the subscribers now hold exactly live
     if (any_requested_) {
         std::fill(requested_.begin(), requested_.end(), 0);
         any_requested_ = false;
     }
     // A full batch always carries at least one tile, so that a mirror that
     // needs a resync can recognise it even while the map is still empty.
-    if (full && send.empty())
-        send.push_back({0, 0, cov_grid_tile_generation(live_, 0, 0) > live_pub_gen_});
+    if (full && send.empty()) send.push_back({0, 0, false});
     ++publication_;
     // versions: a written tile takes this publication's number; after a full
     // publication a tile live does not hold is all ones (version 0, not in the

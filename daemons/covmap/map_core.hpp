@@ -87,6 +87,7 @@ struct MapCounters {
     int64_t resync_full = 0;       ///< of those, answered with the whole map
     int64_t tiles_requested = 0;   ///< tiles named by per-tile requests (valid, distinct)
     int64_t tiles_resent = 0;      ///< unchanged tiles re-sent because a request named them
+    int64_t tiles_unchanged = 0;   ///< written tiles not sent: their bytes equal the published ones
     int64_t redo_deferred = 0;     ///< re-published windows held for the next publication
 };
 
@@ -162,7 +163,9 @@ class MapCore {
     /// incrementally and compare (O(map), never called by the daemons):
     /// live == base + the open windows' legs applied at once; the undo journal
     /// holds only the last fold's tiles; the cached criteria == a full evaluation
-    /// of live, bit for bit. false and *why on the first difference. (That a
+    /// of live, bit for bit; a tile unwritten since the last publication equals
+    /// the published copy publish() compares with. false and *why on the first
+    /// difference. (That a
     /// loss-free mirror equals live after every publication is checked by the
     /// tests and the fuzz target with a real TileMirror.)
     bool self_check(std::string* why);
@@ -203,6 +206,8 @@ class MapCore {
                                             const cov_grid_t* other) const;
     void share_tiles(cov_grid_t* dst, const cov_grid_t* src, const std::vector<size_t>& slots);
     void publish(int64_t utime);
+    /// live's tile differs in bytes from the copy last published (pub_)
+    bool differs_from_published(int32_t tx, int32_t ty) const;
 
     MapConfig cfg_;
     cov_levels_t levels_{};
@@ -218,6 +223,7 @@ class MapCore {
     bool has_pending_redo_ = false;
     uint64_t live_sync_gen_ = 0;       ///< live_'s generation when it last equalled base_ + legs
     uint64_t live_pub_gen_ = 0;        ///< live_'s generation at the last publication
+    cov_grid_t* pub_ = nullptr;        ///< the tiles as last published (sharing live's memory)
     std::vector<cov_q16_t> ones_;      ///< one tile of "nothing seen"
     cov_workspace_t* workspace_ = nullptr;
     cov_region_t* region_ = nullptr;

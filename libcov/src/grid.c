@@ -306,6 +306,28 @@ cov_status_t cov_grid_tile_share(cov_grid_t *dst, const cov_grid_t *src, int32_t
     return COV_OK;
 }
 
+size_t cov_grid_memory_bytes_of(const cov_grid_t *const *grids, size_t n)
+{
+    if (!grids || n == 0 || !grids[0]) return 0;
+    size_t bytes = 0;
+    for (size_t j = 0; j < n; j++) {
+        if (!grids[j] || !same_geometry(grids[0], grids[j])) return 0;
+        bytes += sizeof *grids[j] +
+                 (size_t)grids[j]->tiles_x * (size_t)grids[j]->tiles_y * (sizeof *grids[j]->tile + sizeof *grids[j]->stamp);
+    }
+    const size_t slots = (size_t)grids[0]->tiles_x * (size_t)grids[0]->tiles_y;
+    const size_t tb = cov_grid_tile_bytes(grids[0]);
+    for (size_t i = 0; i < slots; i++)
+        for (size_t j = 0; j < n; j++) {
+            const cov_q16_t *t = grids[j]->tile[i];
+            if (!t) continue;
+            size_t prev = 0;
+            while (prev < j && grids[prev]->tile[i] != t) prev++;
+            if (prev == j) bytes += tb; /* first grid holding this buffer */
+        }
+    return bytes;
+}
+
 size_t cov_grid_tiles_shared_with(const cov_grid_t *a, const cov_grid_t *b)
 {
     if (!a || !b || !same_geometry(a, b)) return 0;

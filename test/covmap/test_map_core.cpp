@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "map_fixture.hpp"
+#include "mirror.hpp"
 #include "tile_codec.hpp"
 
 using namespace covtest;
@@ -328,6 +329,58 @@ TEST(MapCore, ArrivalOrderOfSonarAndVehicleDoesNotChangeTheMap)
 }
 
 // ---- per-tile repair: versions, the status table, requests -------------------
+
+TEST(MapCore, ATileRewrittenWithTheSameBytesIsNotSentAgain)
+{
+    // GIVEN a folded 2-leg survey whose every publication a mirror received
+    Survey sv = make_survey(14, 2);
+    auto core = make_core();
+    cov::TileMirror mirror;
+    auto deliver = [&]() {
+        auto out = core->take_output();
+        for (const auto& t : out.tiles) EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kApplied);
+        if (out.has_status) mirror.check_status(out.status);
+        return out;
+    };
+    for (const auto& e : sv.events) {
+        ASSERT_TRUE(feed(*core, e));
+        deliver();
+    }
+    core->publish_now();
+    deliver();
+    ASSERT_TRUE(mirror.exact());
+    std::vector<const Event*> trajs;
+    for (const auto& e : sv.events)
+        if (e.kind == Event::kTrajectory) trajs.push_back(&e);
+    const int64_t v = core->tile_version(0, 0), unchanged0 = core->counters().tiles_unchanged;
+    // WHEN covnav re-publishes the last window with the same smoothed poses:
+    // the refold rewrites its tiles with the same bytes
+    auto again = trajs.back()->traj;
+    again.utime += 1000;
+    ASSERT_TRUE(core->on_trajectory(again)) << core->last_error();
+    core->publish_now();
+    auto out = deliver();
+    // THEN no tile is sent, none gets a new version, they are counted, and the
+    // mirror is still exact
+    EXPECT_TRUE(out.tiles.empty()) << out.tiles.size() << " tiles sent";
+    EXPECT_GT(core->counters().tiles_unchanged, unchanged0);
+    EXPECT_EQ(core->tile_version(0, 0), v);
+    EXPECT_TRUE(mirror.exact());
+    EXPECT_TRUE(cov_grid_equal(mirror.grid(), core->live()));
+    // WHEN it is re-published moved 5 m east
+    auto moved = again;
+    moved.utime += 1000;
+    for (auto& p : moved.samples) p.x_m += 5.0;
+    ASSERT_TRUE(core->on_trajectory(moved));
+    core->publish_now();
+    out = deliver();
+    // THEN the changed tiles are sent (with this publication's version) and the
+    // mirror equals the new map
+    EXPECT_FALSE(out.tiles.empty());
+    for (const auto& t : out.tiles) EXPECT_EQ(t.version, t.publication);
+    EXPECT_TRUE(mirror.exact());
+    EXPECT_TRUE(cov_grid_equal(mirror.grid(), core->live()));
+}
 
 TEST(MapCore, TileVersionsAndTheStatusTableDescribeThePublishedMap)
 {

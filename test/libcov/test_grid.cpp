@@ -303,6 +303,31 @@ TEST(GridShare, SharedTilesAreCopiedOnWriteAndNeverShowInValuesOrStamps)
     EXPECT_TRUE(same(y.get(), ry.get()));
 }
 
+// GIVEN a grid and its clone (all tiles shared)
+// WHEN their memory together is asked, before and after one write to the clone
+// THEN a shared tile counts once, a tile the write copied twice; grids of
+// another geometry give 0
+TEST(GridShare, MemoryOfGridsTogetherCountsASharedTileOnce)
+{
+    Grid a = make_grid(small_cfg());
+    for (int32_t i = 0; i < 60; i += 7) cov_grid_cell_mut(a.get(), i, i % 40)[0] = 5;
+    Grid b = clone(a.get());
+    const size_t dir = cov_grid_memory_bytes(b.get()) -
+                       cov_grid_tiles_allocated(b.get()) * cov_grid_tile_bytes(b.get());
+    const cov_grid_t *both[2] = {a.get(), b.get()};
+    EXPECT_EQ(cov_grid_memory_bytes_of(both, 2), cov_grid_memory_bytes(a.get()) + dir);
+    cov_grid_cell_mut(b.get(), 0, 0)[1] = 9;
+    EXPECT_EQ(cov_grid_memory_bytes_of(both, 2),
+              cov_grid_memory_bytes(a.get()) + dir + cov_grid_tile_bytes(a.get()));
+    EXPECT_EQ(cov_grid_memory_bytes_of(both, 1), cov_grid_memory_bytes(a.get()));
+    cov_grid_config_t other = small_cfg();
+    other.cell_m = 1.0;
+    Grid o = make_grid(other);
+    const cov_grid_t *mixed[2] = {a.get(), o.get()};
+    EXPECT_EQ(cov_grid_memory_bytes_of(mixed, 2), 0u);
+    EXPECT_EQ(cov_grid_memory_bytes_of(nullptr, 2), 0u);
+}
+
 // GIVEN bad arguments WHEN tiles are shared THEN EINVAL / ERANGE and nothing changes
 TEST(GridShare, BadArgumentsAreRefused)
 {

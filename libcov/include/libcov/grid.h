@@ -138,6 +138,9 @@ size_t cov_grid_tiles_allocated(const cov_grid_t *g);
 /* Heap bytes held by the grid (directory + tiles; a shared tile counts in
  * full in each grid that holds it). */
 size_t cov_grid_memory_bytes(const cov_grid_t *g);
+/* Heap bytes the n grids (same geometry and levels, else 0) hold together,
+ * a tile buffer they share counted once. */
+size_t cov_grid_memory_bytes_of(const cov_grid_t *const *grids, size_t n);
 /* Bytes of one tile's histogram data. */
 size_t cov_grid_tile_bytes(const cov_grid_t *g);
 
