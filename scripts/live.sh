@@ -244,7 +244,8 @@ t0=$(date +%s.%N)
 # higher priority where this user may raise one (root), as on a vehicle, so
 # that it is scheduled before its 30-message queue overflows.
 logger_nice=()
-nice -n -10 true 2>/dev/null && logger_nice=(nice -n -10)
+# (GNU nice runs the command even when it may not raise the priority: compare)
+[ "$(nice -n -10 nice 2>/dev/null)" -lt "$(nice)" ] 2>/dev/null && logger_nice=(nice -n -10)
 start lcm-logger "${logger_nice[@]}" "$LCM_LOGGER" --lcm-url="$url" -q -f "$out/live.lcmlog"
 sv=()
 rec=()
