@@ -326,7 +326,7 @@ fi
 echo "live.sh: MAPS DIFFER: live crc32 $live_sum, replay crc32 $replay_sum (kept in $out)" >&2
 keep=1
 # Is the log complete? covsim publishes HEADING, TRUTH and DVL at fixed rates
-# of message time, covnav NAV: a short gap in one of them is a lost message.
+# of message time, covnav NAV: a gap in one of them is a lost message.
 "$COVREPLAY" --info "$out/live.lcmlog" >"$out/info.txt" 2>&1
 missing=$(sed -n 's/^fixed-rate channels: \([0-9]*\) messages missing.*/\1/p' "$out/info.txt")
 if [ -n "$missing" ] && [ "$missing" -gt 0 ]; then
