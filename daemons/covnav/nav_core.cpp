@@ -156,7 +156,8 @@ InputResult NavCore::add_heading(const HeadingSample& h)
   InputResult r;
   if (!std::isfinite(h.heading_rad) || !std::isfinite(h.std_rad)) {
     r.reason = Reject::kNonFinite;
-  } else if (std::fabs(h.heading_rad) > 4.0 * kPi || h.std_rad > 1.0) {
+  } else if (std::fabs(h.heading_rad) > 4.0 * kPi || h.std_rad > 1.0 ||
+             !utime_plausible(h.utime)) {
     r.reason = Reject::kAbsurdValue;
   } else if (have_heading_ && h.utime <= heading_utime_) {
     r.reason = Reject::kTimeBackwards;
@@ -183,8 +184,9 @@ InputResult NavCore::add_dvl(const DvlSample& d, NavSink* sink)
   if (d.valid && (!std::isfinite(d.forward_mps) || !std::isfinite(d.starboard_mps) ||
                   !std::isfinite(d.fom_mps))) {
     r.reason = Reject::kNonFinite;
-  } else if (d.valid && (std::hypot(d.forward_mps, d.starboard_mps) > p_.max_speed_mps ||
-                         d.fom_mps > 1.0)) {
+  } else if (!utime_plausible(d.utime) ||
+             (d.valid && (std::hypot(d.forward_mps, d.starboard_mps) > p_.max_speed_mps ||
+                          d.fom_mps > 1.0))) {
     r.reason = Reject::kAbsurdValue;
   } else if (have_dvl_ && d.utime <= last_dvl_utime_) {
     r.reason = Reject::kTimeBackwards;
@@ -259,7 +261,8 @@ GpsResult NavCore::add_gps(const GpsSample& g, NavSink* sink)
     r.reason = Reject::kNonFinite;
   } else if (g.fix_quality <= 0) {
     r.reason = Reject::kNoFix;
-  } else if (g.h_std_m > 1000.0 || !frame_.to_local(g.lat_deg, g.lon_deg, &zx, &zy) ||
+  } else if (!utime_plausible(g.utime) || g.h_std_m > 1000.0 ||
+             !frame_.to_local(g.lat_deg, g.lon_deg, &zx, &zy) ||
              std::hypot(zx, zy) > 1e6) {
     r.reason = Reject::kAbsurdValue;
   } else if (dived_) {

@@ -394,6 +394,57 @@ TEST(NavCore, AnOutlierAmongTheFirstFixesDoesNotInitialiseTheFilter)
   EXPECT_EQ(core.counters().gps_rejected, 0);
 }
 
+TEST(NavCore, StampsAtOrBeforeTheEpochAreRefusedBeforeAnyTimeArithmetic)
+{
+  // GIVEN an uninitialised core holding one candidate fix at a real time
+  // (the state in which a fuzzed fix stamped near INT64_MIN once overflowed
+  // the pairwise agreement check)
+  const GeoOrigin origin;
+  nav::NavCore core(nav::NavParams{}, origin);
+  const LocalFrame frame(origin);
+  const int64_t t0 = 1700000002000000;
+  GpsSample g;
+  g.utime = t0;
+  frame.to_geodetic(10.0, 20.0, &g.lat_deg, &g.lon_deg);
+  g.h_std_m = 2.0;
+  g.fix_quality = 1;
+  ASSERT_EQ(core.add_gps(g, nullptr).reason, nav::Reject::kNotInitialised);
+  // WHEN fixes, pings and headings stamped INT64_MIN, -1 and 0 arrive
+  for (const int64_t bad : {std::numeric_limits<int64_t>::min(), int64_t{-1}, int64_t{0}}) {
+    g.utime = bad;
+    // THEN each is refused as an absurd value and counted
+    EXPECT_EQ(core.add_gps(g, nullptr).reason, nav::Reject::kAbsurdValue) << bad;
+    DvlSample d;
+    d.utime = bad;
+    d.valid = true;
+    d.forward_mps = 1.5;
+    d.fom_mps = 0.02;
+    EXPECT_EQ(core.add_dvl(d, nullptr).reason, nav::Reject::kAbsurdValue) << bad;
+    HeadingSample h;
+    h.utime = bad;
+    EXPECT_EQ(core.add_heading(h).reason, nav::Reject::kAbsurdValue) << bad;
+  }
+  EXPECT_EQ(core.counters().gps_invalid, 3);
+  EXPECT_EQ(core.counters().dvl_rejected, 3);
+  EXPECT_EQ(core.counters().heading_rejected, 3);
+  // AND the candidate is still pending: the next fix is the second, not the first
+  EXPECT_FALSE(core.initialised());
+  EXPECT_EQ(core.counters().gps_init_pending, 1);
+}
+
+TEST(NavCore, TimeDifferenceIsDefinedForAnyTwoStamps)
+{
+  // GIVEN stamps whose integer difference fits, and two whose difference overflows int64_t
+  // WHEN dt_s THEN the first is exact and the others keep sign and magnitude
+  EXPECT_EQ(dt_s(1700000000000000, 1700000001500000), 1.5);
+  EXPECT_EQ(dt_s(1700000001500000, 1700000000000000), -1.5);
+  const int64_t lo = std::numeric_limits<int64_t>::min();
+  const int64_t hi = std::numeric_limits<int64_t>::max();
+  EXPECT_NEAR(dt_s(lo, hi), 18446744073709.551615, 1e-2);
+  EXPECT_NEAR(dt_s(hi, lo), -18446744073709.551615, 1e-2);
+  EXPECT_NEAR(dt_s(lo, 1700000002000000), 9223372036854.775808 + 1700000002.0, 1e-2);
+}
+
 TEST(NavCore, DeterministicForTheSameSeed)
 {
   // GIVEN the same seed twice WHEN run THEN bit-identical NAV streams

@@ -31,11 +31,21 @@ inline double wrap_pi(double a)
   if (a < 0.0) a += 2.0 * kPi;
   return a - kPi;
 }
-/** Seconds between two utimes (b - a). */
+/** Seconds between two utimes (b - a). Defined for any two values: where
+ *  the integer difference would overflow (a corrupt stamp), it is taken in
+ *  double precision instead, which keeps its sign and magnitude. */
 constexpr double dt_s(int64_t a_utime, int64_t b_utime)
 {
-  return static_cast<double>(b_utime - a_utime) / kUsPerS;
+  int64_t d = 0;
+  if (__builtin_sub_overflow(b_utime, a_utime, &d))
+    return (static_cast<double>(b_utime) - static_cast<double>(a_utime)) / kUsPerS;
+  return static_cast<double>(d) / kUsPerS;
 }
+
+/** A message time a core accepts: after the epoch. utime <= 0 is what an
+ *  unset or corrupt stamp reads; refusing it keeps every utime difference of
+ *  accepted messages within int64_t. */
+constexpr bool utime_plausible(int64_t utime) { return utime > 0; }
 
 /** DVL bottom-track ping (cov::dvl_t). */
 struct DvlSample {
