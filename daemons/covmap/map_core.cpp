@@ -3,6 +3,8 @@
 
 #include "tile_codec.hpp"
 
+#include "cov/common/samples.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -10,15 +12,7 @@
 namespace cov {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
-
-double wrap_pi(double a)
-{
-    a = std::fmod(a + kPi, 2.0 * kPi);
-    if (a < 0) a += 2.0 * kPi;
-    return a - kPi;
-}
 
 bool finite_all(std::initializer_list<double> v)
 {
@@ -194,10 +188,8 @@ bool MapCore::reject(int64_t* counter, const std::string& why)
 bool MapCore::time_ok(int64_t utime, const char* what)
 {
     (void)what;
-    if (utime <= 0) return false;
-    if (last_utime_ > 0 &&
-        utime > last_utime_ + static_cast<int64_t>(cfg_.max_time_jump_s * 1e6))
-        return false;
+    if (!utime_plausible(utime)) return false;
+    if (last_utime_ > 0 && dt_s(last_utime_, utime) > cfg_.max_time_jump_s) return false;
     return true;
 }
 
@@ -422,7 +414,7 @@ bool MapCore::on_trajectory(const nav_trajectory_t& m)
         const nav_sample_t& p = m.samples[i];
         if (!finite_all({p.x_m, p.y_m, p.heading_rad}) ||
             !cov2_ok(p.pos_cov, cfg_.max_position_std_m) ||
-            (i > 0 && p.utime < m.samples[i - 1].utime) || p.utime <= 0)
+            (i > 0 && p.utime < m.samples[i - 1].utime) || !utime_plausible(p.utime))
             return reject(rej, "NAV_TRAJECTORY sample " + std::to_string(i) +
                                    " invalid (non-finite, covariance not PSD, or time order)");
         cov_pose_sample_t s{};

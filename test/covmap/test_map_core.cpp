@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -290,6 +291,12 @@ TEST(MapCore, BadInputIsRejectedCountedAndLeavesTheMapUnchanged)
     m = good;
     m.utime = good.utime + static_cast<int64_t>(2 * 86400e6);
     expect_rejected(m, "far future");
+    m = good;
+    m.utime = std::numeric_limits<int64_t>::max();  // corrupt: + the jump would overflow
+    expect_rejected(m, "INT64_MAX");
+    m = good;
+    m.utime = std::numeric_limits<int64_t>::min();
+    expect_rejected(m, "INT64_MIN");
     cov::sonar_t so{};
     so.utime = good.utime;
     so.on = true;

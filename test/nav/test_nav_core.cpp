@@ -409,8 +409,9 @@ TEST(NavCore, StampsAtOrBeforeTheEpochAreRefusedBeforeAnyTimeArithmetic)
   g.h_std_m = 2.0;
   g.fix_quality = 1;
   ASSERT_EQ(core.add_gps(g, nullptr).reason, nav::Reject::kNotInitialised);
-  // WHEN fixes, pings and headings stamped INT64_MIN, -1 and 0 arrive
-  for (const int64_t bad : {std::numeric_limits<int64_t>::min(), int64_t{-1}, int64_t{0}}) {
+  // WHEN fixes, pings and headings stamped INT64_MIN, -1, 0, 2^62 and INT64_MAX arrive
+  for (const int64_t bad : {std::numeric_limits<int64_t>::min(), int64_t{-1}, int64_t{0},
+                            kUtimeMax, std::numeric_limits<int64_t>::max()}) {
     g.utime = bad;
     // THEN each is refused as an absurd value and counted
     EXPECT_EQ(core.add_gps(g, nullptr).reason, nav::Reject::kAbsurdValue) << bad;
@@ -424,9 +425,9 @@ TEST(NavCore, StampsAtOrBeforeTheEpochAreRefusedBeforeAnyTimeArithmetic)
     h.utime = bad;
     EXPECT_EQ(core.add_heading(h).reason, nav::Reject::kAbsurdValue) << bad;
   }
-  EXPECT_EQ(core.counters().gps_invalid, 3);
-  EXPECT_EQ(core.counters().dvl_rejected, 3);
-  EXPECT_EQ(core.counters().heading_rejected, 3);
+  EXPECT_EQ(core.counters().gps_invalid, 5);
+  EXPECT_EQ(core.counters().dvl_rejected, 5);
+  EXPECT_EQ(core.counters().heading_rejected, 5);
   // AND the candidate is still pending: the next fix is the second, not the first
   EXPECT_FALSE(core.initialised());
   EXPECT_EQ(core.counters().gps_init_pending, 1);

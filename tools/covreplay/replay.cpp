@@ -545,7 +545,7 @@ bool Replayer::run(LogReader& log, const LogScan& scan, LogWriter* out, ReplayRe
     res->garbage_bytes = static_cast<int64_t>(log.garbage_bytes());
     res->truncated = log.truncated();
     res->end_utime = last_input_utime;
-    res->log_span_s = static_cast<double>(last_input_utime - t_start) * 1e-6;
+    res->log_span_s = dt_s(t_start, last_input_utime);
     res->criteria = I.est->criteria();
     cov_criteria_confident_mean(I.est->live(), I.est->region(), 1.0 - I.cfg.plan.confidence,
                                 &res->confident_mean);

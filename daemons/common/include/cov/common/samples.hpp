@@ -42,10 +42,13 @@ constexpr double dt_s(int64_t a_utime, int64_t b_utime)
   return static_cast<double>(d) / kUsPerS;
 }
 
-/** A message time a core accepts: after the epoch. utime <= 0 is what an
- *  unset or corrupt stamp reads; refusing it keeps every utime difference of
- *  accepted messages within int64_t. */
-constexpr bool utime_plausible(int64_t utime) { return utime > 0; }
+/** Latest message time a core accepts: 2^62 us, ~146,000 years after the epoch. */
+constexpr int64_t kUtimeMax = int64_t{1} << 62;
+/** A message time a core accepts: after the epoch and before kUtimeMax.
+ *  utime <= 0 is what an unset stamp reads, and anything near INT64_MAX is a
+ *  corrupt one; refusing both keeps every difference of two accepted stamps,
+ *  and every accepted stamp plus a configured period, within int64_t. */
+constexpr bool utime_plausible(int64_t utime) { return utime > 0 && utime < kUtimeMax; }
 
 /** DVL bottom-track ping (cov::dvl_t). */
 struct DvlSample {
