@@ -3,9 +3,30 @@
  */
 #include "libcov/criteria.h"
 
+#include <float.h>
 #include <math.h>
 
 #include "libcov/hist.h"
+
+/* 0.5 + sum / N, rounded toward less coverage: never above the exact mean of
+ * the per-cell values whose double-precision sum is `sum`. With u = 2^-53:
+ * `terms` non-negative per-cell gains were summed, each <= 1 and computed in
+ * at most 3K + 2 roundings (cov_hist_mean, cov_hist_lower_shortfall: a
+ * difference, a product and a sum per level), so off by at most (3K + 2) u
+ * each; their recursive sums (per tile, then the tiles: at most 2 terms
+ * additions) add at most 2 terms u sum; the subtraction and the division below
+ * at most 2 u sum. The deduction
+ *     err = 2u (2 terms + 2) (sum + K + 3)
+ * exceeds all of that (with a factor 2 for the second-order terms); one step
+ * down after the addition covers its rounding. Nothing summed: exactly 0.5. */
+static double mean_toward_less(double sum, size_t terms, int K, size_t N)
+{
+    if (terms == 0 || !(sum > 0.0)) return 0.5;
+    const double err = DBL_EPSILON * (2.0 * (double)terms + 2.0) * (sum + (double)K + 3.0);
+    const double g = sum - err;
+    if (!(g > 0.0)) return 0.5;
+    return nextafter(0.5 + g / (double)N, 0.0);
+}
 
 cov_status_t cov_objective_check(const cov_objective_t *o)
 {
@@ -94,7 +115,7 @@ cov_status_t cov_criteria_from_parts(const cov_criteria_part_t *parts, size_t n,
     cov_criteria_t r;
     r.cells = N;
     r.cells_seen = seen;
-    r.mean = 0.5 + sum_gain / (double)N;
+    r.mean = mean_toward_less(sum_gain, seen, COV_K_MAX, N);
     if (obj->p2 <= 0.0) n16 = N; /* every cell, seen or not, has P(W >= w) >= 0 */
     r.frac16 = (double)n16 / (double)N;
     r.met16 = r.frac16 > obj->p1;
@@ -144,6 +165,7 @@ double cov_hist_lower_shortfall(const cov_levels_t *lv, const cov_q16_t *cell, d
 typedef struct {
     const cov_levels_t *lv;
     double alpha, sum_gain;
+    size_t terms;
 } les_ctx_t;
 
 static void les_cell(void *vctx, const cov_q16_t *c)
@@ -151,6 +173,7 @@ static void les_cell(void *vctx, const cov_q16_t *c)
     les_ctx_t *e = vctx;
     if (c[0] == COV_Q16_ONE) return; /* M_1 = 1: the lowest alpha are all 0.5 */
     e->sum_gain += cov_hist_lower_shortfall(e->lv, c, e->alpha) - 0.5;
+    e->terms++;
 }
 
 cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
@@ -159,11 +182,12 @@ cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t
     if (!g || !region || !mean_bound || !(alpha > 0.0) || alpha > 1.0) return COV_EINVAL;
     const size_t N = cov_region_cells(region);
     if (N == 0) return COV_EINVAL;
-    les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0};
+    les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0, 0};
     size_t cur = 0;
     int32_t tx, ty;
     while (cov_grid_next_tile(g, &cur, &tx, &ty))
         for_each_region_cell_of_tile(g, region, tx, ty, les_cell, &e);
-    *mean_bound = 0.5 + e.sum_gain / (double)N;
+    /* one running sum over the cells; the shortfall takes K + 3 roundings too */
+    *mean_bound = mean_toward_less(e.sum_gain, e.terms, e.lv->k, N);
     return COV_OK;
 }

@@ -1,6 +1,8 @@
 // test_criteria.cpp — libcov/src/criteria.c through libcov/criteria.h:
 // criteria (16) and (17) on constructed maps (exact counts, strict '>'
 // boundaries, unallocated cells at E[W] = 0.5, holes), and against the reference.
+#include <cstdio>
+
 #include "support.hpp"
 
 using namespace covtest;
@@ -235,4 +237,85 @@ TEST(ConfidentMean, LowerShortfallBoundsTheQuantileAndNeverExceedsTheMean)
         ASSERT_LE(a05, a10 + 1e-12);
         ASSERT_GE(a05, 0.5 - 1e-12);
     }
+}
+
+// The exact lower Riemann mean of one cell (0.5 + sum_k (w_k - w_{k-1})(1 - M_k),
+// the values exact: M_k = (q + 1) / 2^16, the w_k the stored doubles) in long
+// double, whose 64-bit significand makes its rounding ~2^11 times smaller than
+// the double path's.
+long double exact_cell_mean(const cov_levels_t& lv, const cov_q16_t* c)
+{
+    long double sum = 0.0L, prev = 0.5L;
+    for (int k = 0; k < lv.k; k++) {
+        const long double w = lv.w[k];
+        sum += (w - prev) * (1.0L - static_cast<long double>(cov_q16_to_miss(c[k])));
+        prev = w;
+    }
+    return sum;  // the gain over 0.5
+}
+
+// GIVEN 20 seeded maps of 256 x 256 cells (64 tiles, K = 16) whose cells hold
+//       random histograms (a quarter never seen)
+// WHEN the mean of (17) and the confident mean at alpha = 1 (the same lower
+//      Riemann mean) are evaluated
+// THEN neither is ever above the exact mean (long double, compensated sum),
+//      and neither is more than 1e-9 below it;
+// AND the plain double formula 0.5 + sum / N, which this replaces, is above
+//      the exact mean for some of these maps (so the test can tell them apart).
+TEST(Criteria, MeanIsRoundedTowardLessCoverageAgainstAnExactSum)
+{
+    const double must[] = {0.9, 0.985};
+    cov_levels_t lv;
+    ASSERT_EQ(cov_levels_default(16, must, 2, &lv), COV_OK);
+    const cov_grid_config_t cfg = grid_config(0.0, 0.0, 1.0, 256, 256, lv);
+    Region all = region_rect(cfg, 0.0, 0.0, 256.0, 256.0);
+    ASSERT_EQ(cov_region_cells(all.get()), 65536u);
+    const cov_objective_t o{0.95, 0.5, 0.5, 0.9};
+    int plain_above = 0;
+    long double plain_excess = 0.0L, deducted = 0.0L;  // largest, for the printout
+    for (uint64_t seed = 1; seed <= 20; seed++) {
+        std::mt19937_64 rng(seed);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        Grid g = make_grid(cfg);
+        long double exact = 0.0L, comp = 0.0L;  // Neumaier's compensated sum
+        double plain = 0.0;                     // the tile-then-sum order of the old code
+        for (int32_t ty = 0; ty < 8; ty++)
+            for (int32_t tx = 0; tx < 8; tx++) {
+                double tile_sum = 0.0;
+                for (int32_t cy = 0; cy < COV_TILE_SIDE; cy++)
+                    for (int32_t cx = 0; cx < COV_TILE_SIDE; cx++) {
+                        cov_q16_t* c = cov_grid_cell_mut(g.get(), tx * COV_TILE_SIDE + cx,
+                                                         ty * COV_TILE_SIDE + cy);
+                        ASSERT_NE(c, nullptr);
+                        if (u(rng) < 0.25) continue;  // never seen: stays all ones
+                        std::vector<double> m(16);
+                        for (auto& x : m) x = u(rng);
+                        std::sort(m.begin(), m.end());
+                        for (int k = 0; k < 16; k++) c[k] = cov_q16_from_miss(m[static_cast<size_t>(k)]);
+                        const long double x = exact_cell_mean(lv, c);
+                        const long double t = exact + x;
+                        comp += std::fabs(exact) >= std::fabs(x) ? (exact - t) + x : (x - t) + exact;
+                        exact = t;
+                        tile_sum += cov_hist_mean(&lv, c) - 0.5;
+                    }
+                plain += tile_sum;
+            }
+        const long double ref = 0.5L + (exact + comp) / 65536.0L;
+        cov_criteria_t c{};
+        ASSERT_EQ(cov_criteria_eval(g.get(), all.get(), &o, &c), COV_OK);
+        double conf = 0.0;
+        ASSERT_EQ(cov_criteria_confident_mean(g.get(), all.get(), 1.0, &conf), COV_OK);
+        EXPECT_LE(static_cast<long double>(c.mean), ref) << "seed " << seed;
+        EXPECT_LE(static_cast<long double>(conf), ref) << "seed " << seed;
+        EXPECT_GT(static_cast<long double>(c.mean), ref - 1e-9L) << "seed " << seed;
+        EXPECT_GT(static_cast<long double>(conf), ref - 1e-9L) << "seed " << seed;
+        const long double ex = static_cast<long double>(0.5 + plain / 65536.0) - ref;
+        if (ex > 0.0L) plain_above++;
+        plain_excess = std::max(plain_excess, ex);
+        deducted = std::max(deducted, ref - static_cast<long double>(c.mean));
+    }
+    EXPECT_GT(plain_above, 0) << "no map where the plain double mean rounds above the exact one";
+    std::printf("plain double mean above the exact one for %d of 20 maps, by up to %.3Lg; "
+                "the mean of (17) below it by up to %.3Lg\n",
+                plain_above, plain_excess, deducted);
 }
