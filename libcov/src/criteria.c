@@ -11,9 +11,9 @@
 /* 0.5 + sum / N, rounded toward less coverage: never above the exact mean of
  * the per-cell values whose double-precision sum is `sum`. With u = 2^-53:
  * `terms` non-negative per-cell gains were summed, each <= 1 and computed in
- * at most 3K + 2 roundings (cov_hist_mean, cov_hist_lower_shortfall: a
- * difference, a product and a sum per level), so off by at most (3K + 2) u
- * each; their recursive sums (per tile, then the tiles: at most 2 terms
+ * at most 3K + 5 roundings (cov_hist_mean, cov_hist_lower_shortfall: a
+ * difference, a product and a sum per level, then a division and the - 0.5),
+ * so off by at most (3K + 5) u each, within the 4 (K + 3) u per term below; their recursive sums (per tile, then the tiles: at most 2 terms
  * additions) add at most 2 terms u sum; the subtraction and the division below
  * at most 2 u sum. The deduction
  *     err = 2u (2 terms + 2) (sum + K + 3)
@@ -187,7 +187,8 @@ cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t
     int32_t tx, ty;
     while (cov_grid_next_tile(g, &cur, &tx, &ty))
         for_each_region_cell_of_tile(g, region, tx, ty, les_cell, &e);
-    /* one running sum over the cells; the shortfall takes K + 3 roundings too */
+    /* one running sum over the cells; a shortfall takes at most 3K + 5 roundings, within
+     * the per-cell share of the deduction, 4 (K + 3) u */
     *mean_bound = mean_toward_less(e.sum_gain, e.terms, e.lv->k, N);
     return COV_OK;
 }
