@@ -165,9 +165,8 @@ class MapCore {
     /// holds only the last fold's tiles; the cached criteria == a full evaluation
     /// of live, bit for bit; a tile unwritten since the last publication equals
     /// the published copy publish() compares with. false and *why on the first
-    /// difference. (That a
-    /// loss-free mirror equals live after every publication is checked by the
-    /// tests and the fuzz target with a real TileMirror.)
+    /// difference. (That a loss-free mirror equals live after every publication
+    /// is checked by the tests and the fuzz target with a real TileMirror.)
     bool self_check(std::string* why);
 
   private:

@@ -204,11 +204,16 @@ size_t cov_grid_tiles_allocated(const cov_grid_t *g) { return g->allocated; }
 size_t cov_grid_tile_bytes(const cov_grid_t *g) { return g->tile_values * sizeof(cov_q16_t); }
 uint64_t cov_grid_generation(const cov_grid_t *g) { return g->generation; }
 
+/* The grid's own heap bytes without its tiles: the struct and the directory. */
+static size_t directory_bytes(const cov_grid_t *g)
+{
+    const size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
+    return sizeof *g + slots * (sizeof *g->tile + sizeof *g->stamp);
+}
+
 size_t cov_grid_memory_bytes(const cov_grid_t *g)
 {
-    size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
-    return sizeof *g + slots * (sizeof *g->tile + sizeof *g->stamp) +
-           g->allocated * cov_grid_tile_bytes(g);
+    return directory_bytes(g) + g->allocated * cov_grid_tile_bytes(g);
 }
 
 cov_status_t cov_grid_set_generation(cov_grid_t *g, uint64_t generation)
@@ -312,8 +317,7 @@ size_t cov_grid_memory_bytes_of(const cov_grid_t *const *grids, size_t n)
     size_t bytes = 0;
     for (size_t j = 0; j < n; j++) {
         if (!grids[j] || !same_geometry(grids[0], grids[j])) return 0;
-        bytes += sizeof *grids[j] +
-                 (size_t)grids[j]->tiles_x * (size_t)grids[j]->tiles_y * (sizeof *grids[j]->tile + sizeof *grids[j]->stamp);
+        bytes += directory_bytes(grids[j]);
     }
     const size_t slots = (size_t)grids[0]->tiles_x * (size_t)grids[0]->tiles_y;
     const size_t tb = cov_grid_tile_bytes(grids[0]);
