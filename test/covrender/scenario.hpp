@@ -39,29 +39,16 @@ extern "C" {
 #include "libcov/cov.h"
 #include "libcov/mapfile.h"
 }
+#include "libcov/handles.hpp"
 
 namespace covrender_test {
 
-struct GridDel {
-    void operator()(cov_grid_t *g) const { cov_grid_destroy(g); }
-};
-struct CurveDel {
-    void operator()(cov_curve_t *c) const { cov_curve_destroy(c); }
-};
-struct LookDel {
-    void operator()(cov_lookmodel_t *l) const { cov_lookmodel_destroy(l); }
-};
-struct WsDel {
-    void operator()(cov_workspace_t *w) const { cov_workspace_destroy(w); }
-};
-struct RegDel {
-    void operator()(cov_region_t *r) const { cov_region_destroy(r); }
-};
-using Grid = std::unique_ptr<cov_grid_t, GridDel>;
-using Curve = std::unique_ptr<cov_curve_t, CurveDel>;
-using LookModel = std::unique_ptr<cov_lookmodel_t, LookDel>;
-using Workspace = std::unique_ptr<cov_workspace_t, WsDel>;
-using Region = std::unique_ptr<cov_region_t, RegDel>;
+// RAII owners: the project-wide deleters of libcov/handles.hpp.
+using Grid = cov::GridPtr;
+using Curve = cov::CurvePtr;
+using LookModel = cov::LookModelPtr;
+using Workspace = cov::WorkspacePtr;
+using Region = cov::RegionPtr;
 
 inline void check(cov_status_t st, const char *what) {
     if (st != COV_OK)

@@ -26,6 +26,7 @@
 extern "C" {
 #include "libcov/cov.h"
 }
+#include "libcov/handles.hpp"
 
 #ifndef COV_TEST_DATA_DIR
 #error "COV_TEST_DATA_DIR must be defined by the build (path of test/libcov/data)"
@@ -42,31 +43,13 @@ constexpr double kHeavyScale = 0.25;
 constexpr double kHeavyScale = 1.0;
 #endif
 
-// ---- RAII ------------------------------------------------------------------
-struct CurveDel {
-    void operator()(cov_curve_t *c) const { cov_curve_destroy(c); }
-};
-struct LookDel {
-    void operator()(cov_lookmodel_t *l) const { cov_lookmodel_destroy(l); }
-};
-struct GridDel {
-    void operator()(cov_grid_t *g) const { cov_grid_destroy(g); }
-};
-struct RefDel {
-    void operator()(cov_refgrid_t *r) const { cov_refgrid_destroy(r); }
-};
-struct WsDel {
-    void operator()(cov_workspace_t *w) const { cov_workspace_destroy(w); }
-};
-struct RegDel {
-    void operator()(cov_region_t *r) const { cov_region_destroy(r); }
-};
-using Curve = std::unique_ptr<cov_curve_t, CurveDel>;
-using LookModel = std::unique_ptr<cov_lookmodel_t, LookDel>;
-using Grid = std::unique_ptr<cov_grid_t, GridDel>;
-using RefGrid = std::unique_ptr<cov_refgrid_t, RefDel>;
-using Workspace = std::unique_ptr<cov_workspace_t, WsDel>;
-using Region = std::unique_ptr<cov_region_t, RegDel>;
+// RAII owners: the project-wide deleters of libcov/handles.hpp.
+using Curve = cov::CurvePtr;
+using LookModel = cov::LookModelPtr;
+using Grid = cov::GridPtr;
+using RefGrid = cov::RefGridPtr;
+using Workspace = cov::WorkspacePtr;
+using Region = cov::RegionPtr;
 
 inline std::string data_path(const std::string &name) {
     return std::string(COV_TEST_DATA_DIR) + "/" + name;
