@@ -13,7 +13,7 @@ PKGS=(
   zlib1g-dev
   libgtest-dev libbenchmark-dev
   python3
-  clang-format
+  clang-format pmccabe
 )
 missing=()
 for p in "${PKGS[@]}"; do

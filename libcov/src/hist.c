@@ -162,3 +162,10 @@ double cov_histd_p_ge(const cov_levels_t *levels, const double *miss, double w) 
         return 0.0;
     return 1.0 - miss[j];
 }
+
+float cov_float_at_or_below(double v) {
+    float f = (float)v;
+    if ((double)f > v)
+        f = nextafterf(f, -INFINITY);
+    return f;
+}

@@ -10,13 +10,6 @@ extern "C" {
 
 namespace cov::gis {
 
-float float_at_or_below(double v) {
-    float f = static_cast<float>(v);
-    if (static_cast<double>(f) > v)
-        f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-    return f;
-}
-
 CoverageLayers coverage_layers(const cov_grid_t *g, const cov_region_t *region,
                                const cov_objective_t &obj) {
     const cov_grid_config_t *cfg = cov_grid_config(g);
@@ -44,8 +37,8 @@ CoverageLayers coverage_layers(const cov_grid_t *g, const cov_region_t *region,
             const double p = c ? cov_hist_p_ge(&cfg->levels, c, obj.w_thresh) : 0.0;
             const bool meets = obj.p2 <= 0.0 || (mean - 0.5 > 0.0 && p >= obj.p2);
             const size_t i = L.index(ix, row);
-            L.mean[i] = float_at_or_below(mean);
-            L.p_ge[i] = float_at_or_below(p);
+            L.mean[i] = cov_float_at_or_below(mean);
+            L.p_ge[i] = cov_float_at_or_below(p);
             L.fail16[i] = meets ? 0.0f : 1.0f;
             L.workspace_cells++;
             L.failing_cells += meets ? 0 : 1;

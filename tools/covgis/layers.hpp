@@ -39,9 +39,6 @@ struct CoverageLayers {
     size_t index(int col, int row) const { return (size_t)row * (size_t)cols + (size_t)col; }
 };
 
-/// The largest float <= v (v finite).
-float float_at_or_below(double v);
-
 /// Fields of grid g over region (NULL: every cell is in the workspace), with
 /// obj's w_thresh and p2. Cannot fail for a valid grid and objective.
 CoverageLayers coverage_layers(const cov_grid_t *g, const cov_region_t *region,

@@ -65,7 +65,8 @@ std::uint8_t grey_of_mean(double mean) {
         t = 0.0;
     if (t > 1.0)
         t = 1.0;
-    return static_cast<std::uint8_t>(std::lround(245.0 - 170.0 * t));
+    // Lighter is less coverage: round toward the lighter grey.
+    return static_cast<std::uint8_t>(std::ceil(245.0 - 170.0 * t));
 }
 
 int lut_index(double v, double lo, double hi) {
@@ -74,7 +75,8 @@ int lut_index(double v, double lo, double hi) {
         t = 0.0;
     if (t > 1.0)
         t = 1.0;
-    return static_cast<int>(std::lround(t * 255.0));
+    // The colour at or below the value, never the next one up.
+    return static_cast<int>(std::floor(t * 255.0));
 }
 
 // ---- geometry -------------------------------------------------------------------
@@ -120,7 +122,7 @@ template <typename F> cv::Mat1f per_cell(const cov_grid_t *g, float unseen, F &&
                 const int ix = tx * COV_TILE_SIDE + cx;
                 if (ix >= cfg->width_cells)
                     break;
-                row[ix] = static_cast<float>(
+                row[ix] = cov_float_at_or_below(
                     fn(&cfg->levels, t + (size_t)((cy * COV_TILE_SIDE) + cx) * (size_t)k));
             }
         }

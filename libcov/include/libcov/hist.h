@@ -111,6 +111,10 @@ double cov_hist_p_ge(const cov_levels_t *levels, const cov_q16_t *cell, double w
 double cov_histd_mean(const cov_levels_t *levels, const double *miss);
 double cov_histd_p_ge(const cov_levels_t *levels, const double *miss, double w);
 
+/* The largest float not above v: images and rasters store the lower bounds above
+ * in single precision, and rounding to nearest could raise them. */
+float cov_float_at_or_below(double v);
+
 #ifdef __cplusplus
 }
 #endif
