@@ -1,0 +1,60 @@
+// leg_geometry.hpp - candidate generation: where a survey leg at offset d runs.
+//
+// Legs run north-south (heading 0 or pi) across the workspace's bounding box,
+// offset d east (m, local frame), run_in_m beyond the box at both ends so the
+// vehicle is settled when it enters it. A leg starts at the end nearer the
+// vehicle. Candidate offsets are snapped to grid-cell centres, since the
+// scorer (pass_scorer.hpp) works on grid columns.
+//
+// This is the one place that knows the leg shape: partial legs and other
+// headings (issue 15) change this file and the scorer's look geometry, not the
+// strategies' selection rules.
+#ifndef COV_COVPLAN_LEG_GEOMETRY_HPP
+#define COV_COVPLAN_LEG_GEOMETRY_HPP
+
+#include <vector>
+
+#include "libcov/cov.h"
+
+namespace cov {
+
+/// A leg's end points (m, local frame) and direction of travel.
+struct Leg {
+    double offset_m = 0; ///< d: the leg's east coordinate
+    double start_x_m = 0, start_y_m = 0, end_x_m = 0, end_y_m = 0;
+    bool north = true; ///< heading 0 (else pi)
+};
+
+class LegGeometry {
+  public:
+    /// bounds: the workspace's bounding box (m); run_in_m >= 0.
+    LegGeometry(double xmin_m, double ymin_m, double xmax_m, double ymax_m, double run_in_m);
+
+    double xmin_m() const { return xmin_; }
+    double xmax_m() const { return xmax_; }
+    double ymin_m() const { return ymin_; }
+    double ymax_m() const { return ymax_; }
+    /// The southern / northern end of every leg (m).
+    double south_end_m() const { return ymin_ - run_in_; }
+    double north_end_m() const { return ymax_ + run_in_; }
+    /// A leg's length (m).
+    double length_m() const { return (ymax_ - ymin_) + 2 * run_in_; }
+    /// Whether a leg begun from a vehicle at northing vy_m heads north (its
+    /// southern end is the nearer, ties north).
+    bool heads_north_from(double vy_m) const;
+    /// The leg at offset d flown from a vehicle at northing vy_m.
+    Leg leg_at(double offset_m, double vy_m) const;
+    /// Offsets lo, lo + step, ... <= hi (+1e-9), each snapped to the centre of
+    /// its grid column; step > 0.
+    static std::vector<double> offsets(const cov_grid_config_t &grid, double lo_m, double hi_m,
+                                       double step_m);
+    /// x snapped to the centre of its grid column.
+    static double snap_m(const cov_grid_config_t &grid, double x_m);
+
+  private:
+    double xmin_, ymin_, xmax_, ymax_, run_in_;
+};
+
+} // namespace cov
+
+#endif // COV_COVPLAN_LEG_GEOMETRY_HPP

@@ -1,0 +1,112 @@
+// pass_scorer.hpp - candidate scoring: what one predicted pass along a leg adds
+// to the map (eqs. 30, 32) and the predicted mean confidence of a strip of the
+// workspace after it (the left side of (33)).
+//
+// A pass at offset d, heading north or south, is predicted under the drift
+// model (drift_model.hpp): in along-track band b the vehicle flies at
+// d + e_b with cross-track std sigma_b. The scorer turns that into a look
+// table [band][cell offset] -> K miss probabilities (cov_look_miss_exact),
+// rebuilt when the direction or the drift model changes.
+//
+// Per decision it caches what depends on the map cell only, filled one grid
+// column at a time when a candidate first reads it: the cell mean E[W] (rows
+// of the workspace) and, on the EER rows, the K+1 entropies H(E[max(v, W)]) of
+// cov_eer_from_look for a look in each bin. A candidate then costs O(K) per
+// cell instead of O(K^2) + 2(K+1) log2, and the ~40 candidates of a decision
+// share the work. The same doubles in the same order as cov_eer_from_look /
+// cov_hist_mean: the same decisions as without the cache.
+//
+// Not thread-safe; no I/O; never throws after construction.
+#ifndef COV_COVPLAN_PASS_SCORER_HPP
+#define COV_COVPLAN_PASS_SCORER_HPP
+
+#include <cstdint>
+#include <vector>
+
+#include "drift_model.hpp"
+#include "leg_geometry.hpp"
+#include "libcov/cov.h"
+#include "libcov/handles.hpp"
+#include "plan_types.hpp"
+
+namespace cov {
+
+/// The score of one candidate pass.
+struct PassScore {
+    double benefit_bits = 0; ///< B(d): expected entropy reduction over the cells looked at
+    double area_mean = 0;    ///< predicted mean confidence over the strip (1 if empty)
+    double area_cells = 0;   ///< workspace cells in the strip
+};
+
+class PassScorer {
+  public:
+    /// curve and ws are borrowed and must outlive the scorer.
+    PassScorer(const PlanConfig &cfg, const cov_curve_t *curve, const cov_workspace_t *ws,
+               const LegGeometry &legs);
+
+    /// Adopt the map's geometry and levels (rebuilding the look model and the
+    /// workspace region when they change). false: the map cannot be planned on.
+    bool prepare(const cov_grid_t *map);
+    /// Forget the column cache: call whenever the map may have changed.
+    void begin_decision(const cov_grid_t *map);
+    /// Score a pass at offset d_m heading north or south, with the strip
+    /// x in (x_from_m, x_to_m] (x_from_m may be -INFINITY). false if d is
+    /// outside the grid or the map cannot be planned on.
+    bool score(const cov_grid_t *map, double d_m, bool north, double x_from_m, double x_to_m,
+               PassScore *out);
+
+    /// Fold the smoothed trajectory of a track flown at offset_m (see DriftModel).
+    void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north);
+    const DriftModel &drift() const { return drift_; }
+    const cov_grid_config_t &grid() const { return geom_; }
+    const cov_levels_t &levels() const { return levels_; }
+    /// The workspace's cells on the current grid (nullptr before prepare()).
+    const cov_region_t *region() const { return region_.get(); }
+
+  private:
+    struct Column {
+        bool ready = false;
+        std::vector<double> mean; ///< rows cache_r0_.., NaN outside the workspace
+        std::vector<double> ent;  ///< EER rows (iy % eer_step == 0): K+1 values each
+    };
+    /// One grid row's contribution to a candidate.
+    struct RowScan {
+        const cov_grid_t *map;
+        bool north;
+        int jd, c0, c1;
+        double x_from, x_to;
+        double area_sum = 0, area_n = 0, B = 0;
+    };
+    const Column &column(int32_t ix);
+    void build_looks(bool north);
+    void build_band(bool north, int band);
+    void scan_row(RowScan *s, int32_t iy) const;
+
+    PlanConfig cfg_;
+    const cov_curve_t *curve_;
+    const cov_workspace_t *ws_;
+    LegGeometry legs_;
+    DriftModel drift_;
+    LookModelPtr lm_; ///< for the map's levels (rebuilt if they change)
+    cov_levels_t levels_{};
+    cov_grid_config_t geom_{};
+    RegionPtr region_;
+
+    // look table for the current direction: [band][offset + R] -> K values
+    int R_ = 0;
+    int shift_[2][DriftModel::kBands] = {}; ///< per band: drift offset in cells
+    bool looks_north_ = true;
+    bool looks_valid_ = false;
+    std::vector<cov_q16_t> look_q_;
+    std::vector<double> look_d_;
+    std::vector<uint8_t> look_nonzero_;
+
+    // the per-decision column cache (begin_decision() at each decide/evaluate)
+    const cov_grid_t *cache_map_ = nullptr;
+    int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
+    std::vector<Column> columns_;
+};
+
+} // namespace cov
+
+#endif // COV_COVPLAN_PASS_SCORER_HPP

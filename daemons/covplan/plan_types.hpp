@@ -1,0 +1,58 @@
+// plan_types.hpp - the planner's configuration and decision, shared by PlanCore,
+// its strategies (planner.hpp) and the callers that build a PlanConfig.
+#ifndef COV_COVPLAN_PLAN_TYPES_HPP
+#define COV_COVPLAN_PLAN_TYPES_HPP
+
+#include <string>
+#include <vector>
+
+#include "libcov/cov.h"
+
+namespace cov {
+
+enum class PlannerKind { kAdaptive, kLawnmower, kOverlap };
+enum class StopRule { kExpectation, kConfident };
+
+const char *planner_name(PlannerKind k);
+/// false (and *k unchanged) if s is not a planner name.
+bool parse_planner(const std::string &s, PlannerKind *k);
+/// The planner named s; throws cov::ConfigError naming s and the allowed names.
+PlannerKind planner_from_name(const std::string &s);
+const char *stop_rule_name(StopRule r);
+bool parse_stop_rule(const std::string &s, StopRule *r);
+
+struct PlanConfig {
+    PlannerKind planner = PlannerKind::kAdaptive;
+    StopRule stop_rule = StopRule::kExpectation;
+    double confidence = 0.95; ///< for StopRule::kConfident
+    cov_objective_t objective{0.9, 0.95, 0.95, 0.985};
+    std::vector<double> workspace_xy_m; ///< polygon, local metres (x0,y0,x1,y1,...)
+    std::string curve = "cobble-10m";   ///< seabed curve assumed for planning
+    double run_in_m = 20.0;             ///< leg extension beyond the box at each end
+    double sigma0_m = 2.0;              ///< predicted cross-track std at the start of a leg
+    double sigma_growth = 0.005;        ///< its growth per metre along the leg (m/m)
+    double candidate_step_m = 2.0;      ///< coarse candidate spacing
+    double gap_margin = 0.02;           ///< a column below w_avg - this is a gap
+    double gap_min_width_m = 5.0;       ///< narrower gaps are left to the cleanup
+    int max_tracks = 40;                ///< hard stop
+    double overlap_drift_m = 6.0;       ///< overlap baseline: worst expected drift per side
+    int eval_row_step = 4;              ///< rows skipped when predicting (speed)
+};
+
+struct PlanDecision {
+    bool done = false;          ///< stop: objective met (or max_tracks / baseline list done)
+    bool objective_met = false; ///< the stop rule holds
+    int track_index = -1;       ///< 0, 1, ... of the returned track
+    double start_x_m = 0, start_y_m = 0, end_x_m = 0, end_y_m = 0;
+    double offset_m = 0; ///< d: the leg's east coordinate
+    std::string reason;
+    double predicted_area_mean = 0; ///< (33) left side for the chosen d (adaptive)
+    double benefit_bits = 0;        ///< B(d) for the chosen d (adaptive)
+    int candidates = 0;             ///< candidates evaluated
+    cov_criteria_t criteria{};      ///< (16), (17) of the map decided on
+    double confident_mean = 0;      ///< the confident lower bound of the map
+};
+
+} // namespace cov
+
+#endif // COV_COVPLAN_PLAN_TYPES_HPP

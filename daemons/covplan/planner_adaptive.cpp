@@ -1,0 +1,273 @@
+// planner_adaptive.cpp - see planner_adaptive.hpp.
+#include "planner_adaptive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace cov {
+
+double no_gap_behind_m(const cov_curve_t *curve, double w_avg, double sigma0_m) {
+    const double reach = cov_curve_reach_m(curve);
+    double r_in = 0;
+    for (double y = 0; y <= reach; y += 0.05)
+        if (cov_curve_eval(curve, y) >= w_avg) {
+            r_in = y;
+            break;
+        }
+    return r_in + 2.0 * sigma0_m;
+}
+
+namespace {
+
+const char *phase_name(AdaptivePlanner::Phase p) {
+    switch (p) {
+    case AdaptivePlanner::Phase::kGapRevisit:
+        return "gap revisit";
+    case AdaptivePlanner::Phase::kSweep:
+        return "sweep";
+    case AdaptivePlanner::Phase::kSweepRelaxed:
+        return "sweep (33 relaxed)";
+    case AdaptivePlanner::Phase::kCleanup:
+        return "cleanup";
+    }
+    return "?";
+}
+
+/// Per grid column: the sum and count of the workspace cell means, every
+/// second row (for gap detection).
+void column_means(const cov_grid_t *map, const PassScorer &sc, std::vector<double> *sum,
+                  std::vector<double> *cnt) {
+    const cov_grid_config_t &g = sc.grid();
+    const int nx = g.width_cells;
+    sum->assign(static_cast<size_t>(nx), 0.0);
+    cnt->assign(static_cast<size_t>(nx), 0.0);
+    for (int32_t iy = 0; iy < g.height_cells; iy += 2)
+        for (int32_t ix = 0; ix < nx; ix++) {
+            if (!cov_region_contains_cell(sc.region(), ix, iy))
+                continue;
+            const cov_q16_t *c = cov_grid_cell(map, ix, iy);
+            (*sum)[static_cast<size_t>(ix)] += c ? cov_hist_mean(&sc.levels(), c) : 0.5;
+            (*cnt)[static_cast<size_t>(ix)] += 1;
+        }
+}
+
+} // namespace
+
+AdaptivePlanner::AdaptivePlanner(const PlanContext &ctx)
+    : Planner(ctx), reach_m_(cov_curve_reach_m(ctx.curve)) {}
+
+bool AdaptivePlanner::score(const cov_grid_t *map, double d_m, bool north, PassScore *out) {
+    const double x_from = have_frontier_ ? frontier_ - ctx_.behind_m : -INFINITY;
+    return score_behind(map, d_m, north, x_from, out);
+}
+
+AdaptivePlanner::Cand AdaptivePlanner::eval(Round *r, double d_m) {
+    Cand c;
+    c.d = d_m;
+    PassScore s;
+    const bool ok = r->phase == Phase::kGapRevisit
+                        ? ctx_.scorer.score(r->map, d_m, r->north, r->gap_lo, r->gap_hi, &s)
+                        : score(r->map, d_m, r->north, &s);
+    if (ok) {
+        c.B = s.benefit_bits;
+        c.area = s.area_mean;
+        c.feasible = c.area >= ctx_.cfg.objective.w_avg;
+    }
+    r->candidates++;
+    return c;
+}
+
+std::vector<AdaptivePlanner::Cand> AdaptivePlanner::eval_all(Round *r,
+                                                             const std::vector<double> &offsets) {
+    std::vector<Cand> out;
+    out.reserve(offsets.size());
+    for (double d : offsets)
+        out.push_back(eval(r, d));
+    return out;
+}
+
+bool AdaptivePlanner::find_gap(const cov_grid_t *map, Round *r, double *centre_m) const {
+    std::vector<double> sum, cnt;
+    column_means(map, ctx_.scorer, &sum, &cnt);
+    const cov_grid_config_t &g = ctx_.scorer.grid();
+    const double cell = g.cell_m;
+    const double x_front = frontier_ - ctx_.behind_m;
+    const double low = ctx_.cfg.objective.w_avg - ctx_.cfg.gap_margin;
+    int best_len = 0, best_start = -1, run = 0;
+    for (int32_t ix = 0; ix < g.width_cells; ix++) {
+        const size_t i = static_cast<size_t>(ix);
+        const double x = g.origin_x_m + (ix + 0.5) * cell;
+        const bool gap = x <= x_front && cnt[i] > 0 && sum[i] / cnt[i] < low;
+        run = gap ? run + 1 : 0;
+        if (run > best_len) {
+            best_len = run;
+            best_start = ix - run + 1;
+        }
+    }
+    if (!(best_len * cell >= ctx_.cfg.gap_min_width_m))
+        return false;
+    *centre_m = g.origin_x_m + (best_start + 0.5 * best_len) * cell;
+    r->gap_lo = g.origin_x_m + best_start * cell;
+    r->gap_hi = r->gap_lo + best_len * cell;
+    return true;
+}
+
+namespace {
+
+using Cands = std::vector<AdaptivePlanner::Cand>;
+
+/// The largest B (the first of equals), among the feasible ones if asked.
+const AdaptivePlanner::Cand *max_benefit(const Cands &cs, bool feasible_only) {
+    const AdaptivePlanner::Cand *best = nullptr;
+    for (const auto &c : cs) {
+        if (feasible_only && !c.feasible)
+            continue;
+        if (!best || c.B > best->B)
+            best = &c;
+    }
+    return best;
+}
+
+/// The pass that best fills the gap (predicted mean over it), then the larger B.
+const AdaptivePlanner::Cand *best_fill(const Cands &cs) {
+    const AdaptivePlanner::Cand *best = nullptr;
+    for (const auto &c : cs)
+        if (c.B > 1e-9 && (!best || c.area > best->area + 1e-9 ||
+                           (std::fabs(c.area - best->area) <= 1e-9 && c.B > best->B)))
+            best = &c;
+    return best;
+}
+
+/// No candidate meets (33): the one whose strip comes closest, advancing as
+/// little as needed.
+const AdaptivePlanner::Cand *closest_to_objective(const Cands &cs) {
+    const AdaptivePlanner::Cand *best = nullptr;
+    for (const auto &c : cs)
+        if (c.B > 1e-9 && (!best || c.area > best->area + 1e-12))
+            best = &c;
+    return best;
+}
+
+} // namespace
+
+const AdaptivePlanner::Cand *AdaptivePlanner::first_choice(Round *r, std::vector<Cand> *cands) {
+    const double step = ctx_.cfg.candidate_step_m;
+    double lo = 0, hi = 0, centre = 0;
+    if (have_frontier_ && !sweep_done_ && find_gap(r->map, r, &centre)) {
+        r->phase = Phase::kGapRevisit;
+        lo = centre - reach_m_;
+        hi = centre + reach_m_;
+    } else if (!sweep_done_) {
+        r->phase = Phase::kSweep;
+        lo = have_frontier_ ? frontier_ + step : ctx_.legs.xmin_m() - 0.5 * reach_m_;
+        hi = (have_frontier_ ? frontier_ : ctx_.legs.xmin_m()) + 2.0 * reach_m_;
+    } else {
+        return nullptr;
+    }
+    *cands = eval_all(r, LegGeometry::offsets(ctx_.scorer.grid(), lo, hi, step));
+    if (r->phase == Phase::kGapRevisit)
+        return best_fill(*cands);
+    const Cand *best = max_benefit(*cands, true);
+    if (!best) {
+        best = closest_to_objective(*cands);
+        if (best)
+            r->phase = Phase::kSweepRelaxed;
+    }
+    if (!best || best->B <= 1e-9) {
+        sweep_done_ = true; // nothing ahead adds information
+        return nullptr;
+    }
+    return best;
+}
+
+AdaptivePlanner::Cand AdaptivePlanner::refine(Round *r, const Cand &best) {
+    // around the best at cell resolution
+    const double step = ctx_.cfg.candidate_step_m;
+    const double fine_step = std::max(ctx_.scorer.grid().cell_m, step / 4);
+    const std::vector<Cand> fine = eval_all(
+        r, LegGeometry::offsets(ctx_.scorer.grid(), best.d - step, best.d + step, fine_step));
+    Cand chosen = best;
+    const Cand *f = nullptr;
+    switch (r->phase) {
+    case Phase::kSweep:
+        f = max_benefit(fine, true);
+        if (f && f->B > chosen.B && (!have_frontier_ || f->d > frontier_))
+            chosen = *f;
+        break;
+    case Phase::kCleanup:
+        f = max_benefit(fine, false);
+        if (f && f->B > chosen.B)
+            chosen = *f;
+        break;
+    case Phase::kGapRevisit:
+        for (const auto &c : fine)
+            if (c.B > 1e-9 && c.area > chosen.area + 1e-9)
+                chosen = c;
+        break;
+    case Phase::kSweepRelaxed:
+        break; // the strip that came closest stands
+    }
+    return chosen;
+}
+
+void AdaptivePlanner::advance_frontier(const Round &r, double d_m) {
+    if (r.phase != Phase::kSweep && r.phase != Phase::kSweepRelaxed)
+        return;
+    frontier_ = d_m;
+    have_frontier_ = true;
+    if (frontier_ - ctx_.behind_m >= ctx_.legs.xmax_m())
+        sweep_done_ = true; // the strips reached the east edge
+}
+
+std::string AdaptivePlanner::reason(const Round &r, const Cand &c) {
+    char buf[200];
+    if (r.phase == Phase::kGapRevisit)
+        std::snprintf(buf, sizeof buf,
+                      "gap revisit: x %.1f..%.1f m, d=%.1f m, predicted gap mean %.4f, B=%.0f bits",
+                      r.gap_lo, r.gap_hi, c.d, c.area, c.B);
+    else
+        std::snprintf(buf, sizeof buf, "%s: max EER d=%.1f m, B=%.0f bits, area-behind mean %.4f",
+                      phase_name(r.phase), c.d, c.B, c.area);
+    return buf;
+}
+
+PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
+    PlanChoice out;
+    if (in.objective_met) {
+        out.done = true;
+        out.reason = std::string("objective met (") + stop_rule_name(ctx_.cfg.stop_rule) + ")";
+        return out;
+    }
+    if (in.tracks_planned >= ctx_.cfg.max_tracks) {
+        out.done = true;
+        out.reason = "max_tracks reached with the objective not met";
+        return out;
+    }
+    Round r{in.map, ctx_.legs.heads_north_from(in.vehicle_y_m)};
+    std::vector<Cand> cands;
+    const Cand *best = first_choice(&r, &cands);
+    if (!best) {
+        r.phase = Phase::kCleanup;
+        const double step = 2.0 * ctx_.cfg.candidate_step_m;
+        cands = eval_all(&r, LegGeometry::offsets(ctx_.scorer.grid(), ctx_.legs.xmin_m(),
+                                                  ctx_.legs.xmax_m(), step));
+        best = max_benefit(cands, false);
+    }
+    out.candidates = r.candidates;
+    if (!best || best->B <= 1e-9) {
+        out.done = true;
+        out.reason = "no track can add information; objective not met";
+        return out;
+    }
+    const Cand chosen = refine(&r, *best);
+    advance_frontier(r, chosen.d);
+    out.offset_m = chosen.d;
+    out.benefit_bits = chosen.B;
+    out.predicted_area_mean = chosen.area;
+    out.candidates = r.candidates;
+    out.reason = reason(r, chosen);
+    return out;
+}
+
+} // namespace cov
