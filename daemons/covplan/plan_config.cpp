@@ -13,8 +13,7 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     TomlTable t(root, "plan");
     std::string planner = planner_name(c.planner), stop = stop_rule_name(c.stop_rule);
     t.string("planner", &planner);
-    if (!parse_planner(planner, &c.planner))
-        t.error("planner", "'" + planner + "' is not adaptive, lawnmower or overlap");
+    c.planner = planner_from_name(planner); // ConfigError naming it and the allowed names
     t.string("stop_rule", &stop);
     if (!parse_stop_rule(stop, &c.stop_rule))
         t.error("stop_rule", "'" + stop + "' is not expectation or confident");

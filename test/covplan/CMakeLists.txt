@@ -1,4 +1,12 @@
-# covplan: the LCM shell over memq:// (the planner core's own tests are the lead's).
+# covplan: the planner strategies (constructed maps), and the LCM shell over memq://
+# (the planner core's own tests are in test/plan).
+if(NOT TARGET cov_plan)
+  return()
+endif()
+add_executable(test_planners test_planners.cpp)
+target_link_libraries(test_planners PRIVATE cov_plan cov_plan_config GTest::gtest_main)
+gtest_discover_tests(test_planners DISCOVERY_MODE PRE_TEST TEST_PREFIX "covplan.")
+
 if(NOT TARGET cov_plan_shell)
   return()
 endif()
