@@ -3,7 +3,7 @@
 if(NOT TARGET cov_plan)
   return()
 endif()
-add_executable(test_planners test_planners.cpp)
+add_executable(test_planners test_planners.cpp test_plan_pieces.cpp)
 target_link_libraries(test_planners PRIVATE cov_plan cov_plan_config GTest::gtest_main)
 gtest_discover_tests(test_planners DISCOVERY_MODE PRE_TEST TEST_PREFIX "covplan.")
 
