@@ -1,6 +1,5 @@
 // covmission - closed-loop survey missions on a virtual clock (deterministic
 // for a seed): simulator + covnav + covmap + covplan cores in one process.
-#include <getopt.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -15,10 +14,12 @@
 #include <thread>
 #include <vector>
 
+#include "cov/common/cli.hpp"
 #include "cov/common/daemon.hpp"
 #include "cov/common/toml_table.hpp"
 #include "covnav/nav_config.hpp"
 #include "covsim/sim_config.hpp"
+#include "libcov/handles.hpp"
 #include "libcov/mapfile.h"
 #include "map_config.hpp"
 #include "mission.hpp"
@@ -44,48 +45,6 @@ bool write_mission_gis(const Mission &m, const MissionConfig &mc, const std::str
 #endif
 
 namespace {
-
-void usage(FILE *f) {
-    std::fprintf(
-        f,
-        "usage: covmission [options]\n"
-        "Runs closed-loop survey missions: simulated vehicle + navigation (EKF + RTS) +\n"
-        "coverage map + track planner, on a virtual clock, deterministic for a seed.\n"
-        "\n"
-        "  --planner P        adaptive | lawnmower | overlap, or a comma list (default adaptive)\n"
-        "  --stop-rule R      expectation (criterion 17) | confident (default from [plan])\n"
-        "  --seed N           first seed (default 1)\n"
-        "  --runs N           N seeded missions per planner (default 1); summary.json then\n"
-        "                     holds every run and the aggregates per planner\n"
-        "  --jobs N           missions run in parallel with --runs (default 1)\n"
-        "  --seabed X         seabed curve: cobble-10m | sand-10m | clay-10m (default [map])\n"
-        "  --config FILE      libcov.toml (default: the repository's daemons/etc/libcov.toml\n"
-        "                     if present, else built-in defaults)\n"
-        "  --out DIR          output folder (default out/mission)\n"
-        "  --drop-nav F       drop the fraction F in [0, 1) of the NAV messages between the\n"
-        "                     navigation core and the estimated map core (default 0)\n"
-        "  --drop-tiles F     drop the fraction F in [0, 1) of the COVERAGE_TILE messages and\n"
-        "                     COVERAGE_RESYNC requests between the map core and the planner's\n"
-        "                     mirror (default 0); the mirror repairs tile by tile\n"
-        "                     (losses are drawn from generators seeded by the mission seed)\n"
-        "  --no-log           do not write the LCM log (single run)\n"
-        "  --no-images        do not render PNGs (single run)\n"
-        "  --gis              also write DIR/gis/: coverage.tif (GeoTIFF, UTM), GeoJSON/KML\n"
-        "                     of the workspace, gaps, legs, paths, GPS fixes, plan.csv\n"
-        "                     (single run; docs/gis.md)   --gis-cog   the same, COG raster\n"
-        "  --quiet            no progress bar\n"
-        "  -h, --help         this help      --version   print the version\n"
-        "\n"
-        "Single run writes: DIR/mission.lcmlog (every channel, lcm-logplayer readable),\n"
-        "DIR/map.covmap (estimated), desired/believed/actual.covmap, DIR/summary.json and\n"
-        "the PNGs (fig1.png, fig9.png, mean.png, ...). wall_time_s, planner_ms and\n"
-        "track_wall_time_s (wall seconds from the start to each track's decision) are wall-\n"
-        "clock measurements: they are the only fields that differ between two runs of a seed.\n"
-        "summary.json \"loss\": messages dropped, gaps the mirror detected, repair requests,\n"
-        "tiles repaired, and whether every decision was taken on an exact mirror;\n"
-        "\"honesty16\": per cell, the share where the estimate claims P(W >= w_thresh) >= p2\n"
-        "and the actual map does not.\n");
-}
 
 bool mkdirs(const std::string &p) {
     std::string cur;
@@ -194,15 +153,102 @@ bool write_nav_report(const std::string &dir, const cov::Mission &m) {
     return true;
 }
 
+const cov::cli::Program kProgram{
+    "covmission",
+    COV_VERSION,
+    "usage: covmission [options]",
+    "Runs closed-loop survey missions: simulated vehicle + navigation (EKF + RTS) +\n"
+    "coverage map + track planner, on a virtual clock, deterministic for a seed.",
+    "Single run writes: DIR/mission.lcmlog (every channel, lcm-logplayer readable),\n"
+    "DIR/map.covmap (estimated), desired/believed/actual.covmap, DIR/summary.json and\n"
+    "the PNGs (fig1.png, fig9.png, mean_confidence.png, ...). wall_time_s, planner_ms and\n"
+    "track_wall_time_s (wall seconds from the start to each track's decision) are wall-\n"
+    "clock measurements: they are the only fields that differ between two runs of a seed.\n"
+    "summary.json \"loss\": messages dropped, gaps the mirror detected, repair requests,\n"
+    "tiles repaired, and whether every decision was taken on an exact mirror;\n"
+    "\"honesty16\": per cell, the share where the estimate claims P(W >= w_thresh) >= p2\n"
+    "and the actual map does not.\n"
+    "\n"
+    "Exit status: 0 done, 1 a mission failed or an output could not be written, 2 bad\n"
+    "option or configuration.",
+    2,
+    0,
+    true,
+    false};
+
 struct Options {
     std::vector<std::string> planners{"adaptive"};
     std::string stop_rule, seabed, config, out = "out/mission";
-    uint64_t seed = 1;
+    unsigned long long seed = 1;
     int runs = 1, jobs = 1;
     double drop_nav = 0, drop_tiles = 0;
     bool log = true, images = true, quiet = false;
     bool gis = false, gis_cog = false;
 };
+
+// --planner: one planner or a comma list, each adaptive | lawnmower | overlap.
+cov::cli::Setter planner_list(std::vector<std::string> *out) {
+    return [out](const char *arg) -> std::string {
+        out->clear();
+        std::stringstream ss(arg);
+        std::string p;
+        while (std::getline(ss, p, ',')) {
+            cov::PlannerKind k;
+            if (!cov::parse_planner(p, &k))
+                return p == arg ? "is not adaptive, lawnmower or overlap"
+                                : "names '" + p + "', not adaptive, lawnmower or overlap";
+            out->push_back(p);
+        }
+        return out->empty() ? "names no planner" : "";
+    };
+}
+
+std::vector<cov::cli::Option> option_table(Options *o) {
+    namespace cli = cov::cli;
+    auto gis_cog = [o](const char *) {
+        o->gis = o->gis_cog = true;
+        return std::string();
+    };
+    return {
+        {"planner", 0, "P", "adaptive | lawnmower | overlap, or a comma list (default adaptive)",
+         planner_list(&o->planners)},
+        {"stop-rule", 0, "R", "expectation (criterion 17) | confident (default from [plan])",
+         cli::text(&o->stop_rule)},
+        {"seed", 0, "N", "first seed (default 1)", cli::integer(&o->seed, 0, 1ULL << 40)},
+        {"runs", 0, "N",
+         "N seeded missions per planner (default 1); summary.json then\n"
+         "holds every run and the aggregates per planner",
+         cli::integer(&o->runs, 1, 100000)},
+        {"jobs", 0, "N", "missions run in parallel with --runs (default 1)",
+         cli::integer(&o->jobs, 1, 64)},
+        {"seabed", 0, "X", "seabed curve: cobble-10m | sand-10m | clay-10m (default [map])",
+         cli::text(&o->seabed)},
+        {"config", 0, "FILE",
+         "libcov.toml (default: the repository's daemons/etc/libcov.toml\n"
+         "if present, else built-in defaults)",
+         cli::text(&o->config)},
+        {"out", 0, "DIR", "output folder (default out/mission)", cli::text(&o->out)},
+        {"drop-nav", 0, "F",
+         "drop the fraction F in [0, 1) of the NAV messages between the\n"
+         "navigation core and the estimated map core (default 0)",
+         cli::fraction(&o->drop_nav)},
+        {"drop-tiles", 0, "F",
+         "drop the fraction F in [0, 1) of the COVERAGE_TILE messages and\n"
+         "COVERAGE_RESYNC requests between the map core and the planner's\n"
+         "mirror (default 0); the mirror repairs tile by tile\n"
+         "(losses are drawn from generators seeded by the mission seed)",
+         cli::fraction(&o->drop_tiles)},
+        {"no-log", 0, "", "do not write the LCM log (single run)", cli::flag(&o->log, false)},
+        {"no-images", 0, "", "do not render PNGs (single run)", cli::flag(&o->images, false)},
+        {"gis", 0, "",
+         "also write DIR/gis/: coverage.tif (GeoTIFF, UTM), GeoJSON/KML\n"
+         "of the workspace, gaps, legs, paths, GPS fixes, plan.csv\n"
+         "(single run; docs/gis.md)",
+         cli::flag(&o->gis)},
+        {"gis-cog", 0, "", "the same as --gis, COG raster", gis_cog},
+        {"quiet", 0, "", "no progress bar", cli::flag(&o->quiet)},
+    };
+}
 
 cov::MissionConfig load_config(const Options &o) {
     toml::table root;
@@ -254,237 +300,51 @@ bool save_map(const std::string &path, const cov_grid_t *g, const cov::MissionCo
     return true;
 }
 
-} // namespace
-
-int main(int argc, char **argv) {
-    cov::keep_freed_heap();
-    Options o;
-    enum {
-        O_PLANNER = 256,
-        O_STOP,
-        O_SEED,
-        O_RUNS,
-        O_JOBS,
-        O_SEABED,
-        O_CONFIG,
-        O_OUT,
-        O_NOLOG,
-        O_NOIMG,
-        O_QUIET,
-        O_VERSION,
-        O_DROP_NAV,
-        O_DROP_TILES,
-        O_GIS,
-        O_GIS_COG
-    };
-    static const option opts[] = {{"planner", required_argument, nullptr, O_PLANNER},
-                                  {"stop-rule", required_argument, nullptr, O_STOP},
-                                  {"seed", required_argument, nullptr, O_SEED},
-                                  {"runs", required_argument, nullptr, O_RUNS},
-                                  {"jobs", required_argument, nullptr, O_JOBS},
-                                  {"seabed", required_argument, nullptr, O_SEABED},
-                                  {"config", required_argument, nullptr, O_CONFIG},
-                                  {"out", required_argument, nullptr, O_OUT},
-                                  {"drop-nav", required_argument, nullptr, O_DROP_NAV},
-                                  {"drop-tiles", required_argument, nullptr, O_DROP_TILES},
-                                  {"no-log", no_argument, nullptr, O_NOLOG},
-                                  {"no-images", no_argument, nullptr, O_NOIMG},
-                                  {"quiet", no_argument, nullptr, O_QUIET},
-                                  {"gis", no_argument, nullptr, O_GIS},
-                                  {"gis-cog", no_argument, nullptr, O_GIS_COG},
-                                  {"help", no_argument, nullptr, 'h'},
-                                  {"version", no_argument, nullptr, O_VERSION},
-                                  {nullptr, 0, nullptr, 0}};
-    int c;
-    auto int_arg = [](const char *name, const char *v, long lo, long hi, long *out) {
-        char *end = nullptr;
-        errno = 0;
-        long x = std::strtol(v, &end, 10);
-        if (errno || end == v || *end || x < lo || x > hi) {
-            std::fprintf(stderr, "covmission: --%s '%s' must be an integer in %ld..%ld\n", name, v,
-                         lo, hi);
-            return false;
-        }
-        *out = x;
-        return true;
-    };
-    auto fraction_arg = [](const char *name, const char *v, double *out) {
-        char *end = nullptr;
-        errno = 0;
-        const double x = std::strtod(v, &end);
-        if (errno || end == v || *end || !std::isfinite(x) || x < 0 || x >= 1) {
-            std::fprintf(stderr, "covmission: --%s '%s' must be a fraction in [0, 1) (e.g. 0.3)\n",
-                         name, v);
-            return false;
-        }
-        *out = x;
-        return true;
-    };
-    long v;
-    while ((c = getopt_long(argc, argv, "h", opts, nullptr)) != -1) {
-        switch (c) {
-        case O_PLANNER: {
-            o.planners.clear();
-            std::stringstream ss(optarg);
-            std::string p;
-            while (std::getline(ss, p, ',')) {
-                cov::PlannerKind k;
-                if (!cov::parse_planner(p, &k)) {
-                    std::fprintf(
-                        stderr,
-                        "covmission: --planner '%s' is not adaptive, lawnmower or overlap\n",
-                        p.c_str());
-                    return 2;
-                }
-                o.planners.push_back(p);
-            }
-            if (o.planners.empty())
-                return 2;
-            break;
-        }
-        case O_STOP:
-            o.stop_rule = optarg;
-            break;
-        case O_SEED:
-            if (!int_arg("seed", optarg, 0, 1L << 40, &v))
-                return 2;
-            o.seed = static_cast<uint64_t>(v);
-            break;
-        case O_RUNS:
-            if (!int_arg("runs", optarg, 1, 100000, &v))
-                return 2;
-            o.runs = static_cast<int>(v);
-            break;
-        case O_JOBS:
-            if (!int_arg("jobs", optarg, 1, 64, &v))
-                return 2;
-            o.jobs = static_cast<int>(v);
-            break;
-        case O_SEABED:
-            o.seabed = optarg;
-            break;
-        case O_CONFIG:
-            o.config = optarg;
-            break;
-        case O_OUT:
-            o.out = optarg;
-            break;
-        case O_DROP_NAV:
-            if (!fraction_arg("drop-nav", optarg, &o.drop_nav))
-                return 2;
-            break;
-        case O_DROP_TILES:
-            if (!fraction_arg("drop-tiles", optarg, &o.drop_tiles))
-                return 2;
-            break;
-        case O_NOLOG:
-            o.log = false;
-            break;
-        case O_NOIMG:
-            o.images = false;
-            break;
-        case O_QUIET:
-            o.quiet = true;
-            break;
-        case O_GIS_COG:
-            o.gis_cog = true;
-            o.gis = true;
-            break;
-        case O_GIS:
-            o.gis = true;
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        case O_VERSION:
-            std::printf("covmission %s\n", COV_VERSION);
-            return 0;
-        default:
-            usage(stderr);
-            return 2;
-        }
-    }
-    if (optind < argc) {
-        std::fprintf(stderr, "covmission: unexpected argument '%s'\n", argv[optind]);
-        return 2;
-    }
-    cov::MissionConfig base;
+// The base config of every run: the file, --seabed, --stop-rule and the loss
+// fractions; 0, or 2 with the message printed.
+int load_base(const Options &o, cov::MissionConfig *base) {
     try {
-        base = load_config(o);
+        *base = load_config(o);
         cov_curve_t *test = nullptr;
-        if (cov_curve_preset(base.map.default_curve.c_str(), &test) != COV_OK)
-            throw cov::ConfigError("--seabed '" + base.map.default_curve +
+        if (cov_curve_preset(base->map.default_curve.c_str(), &test) != COV_OK)
+            throw cov::ConfigError("--seabed '" + base->map.default_curve +
                                    "' is not cobble-10m, sand-10m or clay-10m");
-        cov_curve_destroy(test);
-        base.drop_nav = o.drop_nav;
-        base.drop_tiles = o.drop_tiles;
+        cov::CurvePtr owned(test);
+        base->drop_nav = o.drop_nav;
+        base->drop_tiles = o.drop_tiles;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "covmission: %s\n", e.what());
         return 2;
     }
-    if (!mkdirs(o.out)) {
-        std::fprintf(stderr, "covmission: cannot create --out '%s': %s\n", o.out.c_str(),
-                     std::strerror(errno));
-        return 1;
-    }
-    const bool single = o.runs == 1 && o.planners.size() == 1;
-    const bool tty = !o.quiet && isatty(STDERR_FILENO);
+    return 0;
+}
 
-    if (single) {
-        cov::MissionConfig mc = base;
-        cov::parse_planner(o.planners[0], &mc.plan.planner);
-        mc.sim.seed = o.seed;
-        if (o.log)
-            mc.log_path = o.out + "/mission.lcmlog";
-        cov::Mission m(mc);
-        m.keep_snapshots(o.images);
-        cov::MissionResult r;
-        try {
-            r = m.run();
-        } catch (const std::exception &e) {
-            std::fprintf(stderr, "covmission: %s\n", e.what());
-            return 1;
-        }
-        bool ok = save_map(o.out + "/map.covmap", m.estimated(), mc) &&
-                  save_map(o.out + "/desired.covmap", m.desired(), mc) &&
-                  save_map(o.out + "/believed.covmap", m.believed(), mc) &&
-                  save_map(o.out + "/actual.covmap", m.actual(), mc);
-        ok = write_nav_report(o.out, m) && ok;
-        std::ofstream js(o.out + "/summary.json");
-        js << "{\n" << run_json(r, "  ") << ",\n  \"tracks_list\": [\n";
-        for (size_t i = 0; i < r.track_list.size(); i++) {
-            const auto &t = r.track_list[i];
-            js << "    {\"id\": " << t.id << ", \"start_m\": [" << jnum(t.start_x_m) << ", "
-               << jnum(t.start_y_m) << "], \"end_m\": [" << jnum(t.end_x_m) << ", "
-               << jnum(t.end_y_m) << "], \"reason\": " << jstr(t.reason) << "}"
-               << (i + 1 < r.track_list.size() ? "," : "") << "\n";
-        }
-        js << "  ],\n  \"track_wall_time_s\": [";
-        for (size_t i = 0; i < r.track_list.size(); i++)
-            js << (i ? ", " : "") << jnum(r.track_list[i].wall_s);
-        js << "]\n}\n";
-#ifdef COV_HAVE_RENDER
-        if (o.images)
-            ok = cov::render_mission_pngs(m, mc, o.out) && ok;
-#endif
-#ifdef COV_HAVE_GIS
-        if (o.gis)
-            ok = cov::write_mission_gis(m, mc, o.out, o.gis_cog) && ok;
-#else
-        if (o.gis) {
-            std::fprintf(stderr, "covmission: --gis: this build has no GDAL (COV_WITH_GDAL=OFF)\n");
-            ok = false;
-        }
-#endif
-        std::printf("covmission: %s seed %llu: %s after %d tracks; coverage desired %.4f believed "
-                    "%.4f estimated %.4f actual %.4f; outputs in %s/\n",
-                    r.planner.c_str(), static_cast<unsigned long long>(r.seed),
-                    r.complete ? "complete" : "NOT complete", r.tracks, r.cov_desired,
-                    r.cov_believed, r.cov_estimated, r.cov_actual, o.out.c_str());
-        if (r.loss.drop_nav > 0 || r.loss.drop_tiles > 0) {
-            const cov::MissionLoss &L = r.loss;
-            std::printf(
-                "covmission: loss: NAV %lld/%lld dropped, tiles %lld/%lld dropped, requests "
+void write_single_summary(const std::string &path, const cov::MissionResult &r) {
+    std::ofstream js(path);
+    js << "{\n" << run_json(r, "  ") << ",\n  \"tracks_list\": [\n";
+    for (size_t i = 0; i < r.track_list.size(); i++) {
+        const auto &t = r.track_list[i];
+        js << "    {\"id\": " << t.id << ", \"start_m\": [" << jnum(t.start_x_m) << ", "
+           << jnum(t.start_y_m) << "], \"end_m\": [" << jnum(t.end_x_m) << ", " << jnum(t.end_y_m)
+           << "], \"reason\": " << jstr(t.reason) << "}" << (i + 1 < r.track_list.size() ? "," : "")
+           << "\n";
+    }
+    js << "  ],\n  \"track_wall_time_s\": [";
+    for (size_t i = 0; i < r.track_list.size(); i++)
+        js << (i ? ", " : "") << jnum(r.track_list[i].wall_s);
+    js << "]\n}\n";
+}
+
+void print_single(const cov::MissionResult &r, const std::string &out) {
+    std::printf("covmission: %s seed %llu: %s after %d tracks; coverage desired %.4f believed "
+                "%.4f estimated %.4f actual %.4f; outputs in %s/\n",
+                r.planner.c_str(), static_cast<unsigned long long>(r.seed),
+                r.complete ? "complete" : "NOT complete", r.tracks, r.cov_desired, r.cov_believed,
+                r.cov_estimated, r.cov_actual, out.c_str());
+    if (r.loss.drop_nav <= 0 && r.loss.drop_tiles <= 0)
+        return;
+    const cov::MissionLoss &L = r.loss;
+    std::printf("covmission: loss: NAV %lld/%lld dropped, tiles %lld/%lld dropped, requests "
                 "%lld/%lld dropped; mirror: %lld gaps detected, %lld tiles missing, %lld "
                 "repaired; decisions %d, on an exact mirror %d (equal to the map %d), "
                 "deferred %d\n",
@@ -495,21 +355,61 @@ int main(int argc, char **argv) {
                 static_cast<long long>(L.tiles_missing_detected),
                 static_cast<long long>(L.tiles_repaired), L.decisions, L.decisions_on_exact_mirror,
                 L.decisions_mirror_equal_map, L.decisions_deferred);
-        }
-        return ok ? 0 : 1;
-    }
+}
 
-    // many runs
-    struct Job {
-        std::string planner;
-        uint64_t seed;
-        cov::MissionResult r;
-        std::string error;
-    };
-    std::vector<Job> jobs;
-    for (const auto &p : o.planners)
-        for (int i = 0; i < o.runs; i++)
-            jobs.push_back({p, o.seed + static_cast<uint64_t>(i), {}, ""});
+// The GeoTIFF / vector files of a single run (or the refusal of a build without GDAL).
+bool write_gis(const cov::Mission &m, const cov::MissionConfig &mc, const Options &o) {
+    if (!o.gis)
+        return true;
+#ifdef COV_HAVE_GIS
+    return cov::write_mission_gis(m, mc, o.out, o.gis_cog);
+#else
+    (void)m;
+    (void)mc;
+    std::fprintf(stderr, "covmission: --gis: this build has no GDAL (COV_WITH_GDAL=OFF)\n");
+    return false;
+#endif
+}
+
+int run_single(const Options &o, const cov::MissionConfig &base) {
+    cov::MissionConfig mc = base;
+    cov::parse_planner(o.planners[0], &mc.plan.planner);
+    mc.sim.seed = o.seed;
+    if (o.log)
+        mc.log_path = o.out + "/mission.lcmlog";
+    cov::Mission m(mc);
+    m.keep_snapshots(o.images);
+    cov::MissionResult r;
+    try {
+        r = m.run();
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "covmission: %s\n", e.what());
+        return 1;
+    }
+    bool ok = save_map(o.out + "/map.covmap", m.estimated(), mc) &&
+              save_map(o.out + "/desired.covmap", m.desired(), mc) &&
+              save_map(o.out + "/believed.covmap", m.believed(), mc) &&
+              save_map(o.out + "/actual.covmap", m.actual(), mc);
+    ok = write_nav_report(o.out, m) && ok;
+    write_single_summary(o.out + "/summary.json", r);
+#ifdef COV_HAVE_RENDER
+    if (o.images)
+        ok = cov::render_mission_pngs(m, mc, o.out) && ok;
+#endif
+    ok = write_gis(m, mc, o) && ok;
+    print_single(r, o.out);
+    return ok ? 0 : 1;
+}
+
+struct Job {
+    std::string planner;
+    uint64_t seed;
+    cov::MissionResult r;
+    std::string error;
+};
+
+// Runs every job on o.jobs threads, with a progress bar on a terminal.
+void run_jobs(const cov::MissionConfig &base, std::vector<Job> *jobs, int threads, bool tty) {
     std::mutex mu;
     size_t next = 0, finished = 0;
     auto worker = [&]() {
@@ -517,42 +417,115 @@ int main(int argc, char **argv) {
             size_t i;
             {
                 std::lock_guard<std::mutex> l(mu);
-                if (next >= jobs.size())
+                if (next >= jobs->size())
                     return;
                 i = next++;
             }
+            Job &job = (*jobs)[i];
             cov::MissionConfig mc = base;
-            cov::parse_planner(jobs[i].planner, &mc.plan.planner);
-            mc.sim.seed = jobs[i].seed;
+            cov::parse_planner(job.planner, &mc.plan.planner);
+            mc.sim.seed = job.seed;
             try {
                 cov::Mission m(mc);
-                jobs[i].r = m.run();
+                job.r = m.run();
             } catch (const std::exception &e) {
-                jobs[i].error = e.what();
+                job.error = e.what();
             }
             std::lock_guard<std::mutex> l(mu);
             finished++;
             if (tty) {
-                const int w = 40, filled = static_cast<int>(w * finished / jobs.size());
+                const int w = 40, filled = static_cast<int>(w * finished / jobs->size());
                 std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu missions", filled,
                              "########################################", w - filled, "", finished,
-                             jobs.size());
+                             jobs->size());
             }
         }
     };
     std::vector<std::thread> th;
-    for (int j = 0; j < o.jobs; j++)
+    for (int j = 0; j < threads; j++)
         th.emplace_back(worker);
     for (auto &t : th)
         t.join();
     if (tty)
         std::fprintf(stderr, "\n");
-    for (const auto &j : jobs)
-        if (!j.error.empty()) {
-            std::fprintf(stderr, "covmission: %s seed %llu: %s\n", j.planner.c_str(),
-                         static_cast<unsigned long long>(j.seed), j.error.c_str());
-            return 1;
-        }
+}
+
+// One planner's aggregates over its runs.
+struct Aggregate {
+    double n = 0, succ = 0, honest = 0, tracks = 0, len = 0, est = 0, act = 0, complete = 0;
+    double pm = 0, pmax = 0, actual_min = 1, exact_runs = 0, gaps = 0, repaired = 0;
+    double surf = 0, surf_in = 0, nis_sum = 0, win = 0, win_in = 0, nees_sum = 0, resets = 0;
+    double over_max = -1;
+
+    void add(const cov::MissionResult &r, double w_avg) {
+        n++;
+        succ += r.cov_actual >= w_avg;
+        honest += r.cov_estimated <= r.cov_actual + 0.005;
+        tracks += r.tracks;
+        len += r.path_length_m;
+        est += r.cov_estimated;
+        act += r.cov_actual;
+        complete += r.complete;
+        pm += r.planner_ms_mean;
+        pmax = std::max(pmax, r.planner_ms_max);
+        actual_min = std::min(actual_min, r.cov_actual);
+        const cov::MissionLoss &L = r.loss;
+        exact_runs += L.decisions_on_exact_mirror == L.decisions &&
+                      L.decisions_mirror_equal_map == L.decisions;
+        gaps += static_cast<double>(L.gaps_detected);
+        repaired += static_cast<double>(L.tiles_repaired);
+        const cov::nav::NavReportTotals &N = r.nav;
+        surf += static_cast<double>(N.surfacings);
+        surf_in += static_cast<double>(N.surfacings_in_band);
+        nis_sum += N.mean_surfacing_nis * static_cast<double>(N.surfacings);
+        win += static_cast<double>(N.windows);
+        win_in += static_cast<double>(N.windows_in_band);
+        nees_sum += N.mean_window_nees * static_cast<double>(N.windows);
+        resets += static_cast<double>(N.resets);
+        over_max = std::max(over_max, r.cov_estimated - r.cov_actual);
+    }
+    double nis_mean() const { return surf > 0 ? nis_sum / surf : 0; }
+    double nis_in() const { return surf > 0 ? surf_in / surf : 0; }
+    double nees_mean() const { return win > 0 ? nees_sum / win : 0; }
+    double nees_in() const { return win > 0 ? win_in / win : 0; }
+};
+
+std::string aggregate_json(const Aggregate &a) {
+    std::ostringstream js;
+    const double n = a.n;
+    js << "{\"runs\": " << n << ", \"success_rate\": " << jnum(a.succ / n)
+       << ", \"honest_rate\": " << jnum(a.honest / n)
+       << ", \"complete_rate\": " << jnum(a.complete / n)
+       << ", \"mean_tracks\": " << jnum(a.tracks / n)
+       << ", \"mean_path_length_m\": " << jnum(a.len / n)
+       << ", \"mean_estimated\": " << jnum(a.est / n) << ", \"mean_actual\": " << jnum(a.act / n)
+       << ", \"min_actual\": " << jnum(a.actual_min) << ", \"planner_ms_mean\": " << jnum(a.pm / n)
+       << ", \"planner_ms_max\": " << jnum(a.pmax)
+       << ", \"runs_all_decisions_exact\": " << a.exact_runs
+       << ", \"mean_gaps_detected\": " << jnum(a.gaps / n)
+       << ", \"mean_tiles_repaired\": " << jnum(a.repaired / n)
+       << ", \"nav\": {\"surfacings\": " << a.surf
+       << ", \"mean_surfacing_nis\": " << jnum(a.nis_mean())
+       << ", \"surfacings_in_band\": " << jnum(a.nis_in()) << ", \"windows\": " << a.win
+       << ", \"mean_window_nees\": " << jnum(a.nees_mean())
+       << ", \"windows_in_band\": " << jnum(a.nees_in()) << ", \"resets\": " << a.resets
+       << ", \"max_estimated_minus_actual\": " << jnum(a.over_max) << "}}";
+    return js.str();
+}
+
+void print_aggregate(const std::string &p, const Aggregate &a) {
+    const double n = a.n;
+    std::printf("%-10s runs %3.0f  success %.2f  honest %.2f  tracks %.1f  path %.0f m  "
+                "estimated %.4f  actual %.4f (min %.4f)  exact decisions %.0f/%.0f runs\n",
+                p.c_str(), n, a.succ / n, a.honest / n, a.tracks / n, a.len / n, a.est / n,
+                a.act / n, a.actual_min, a.exact_runs, n);
+    std::printf("%-10s nav: %.0f surfacings, mean NIS %.2f, %.1f %% in the 95 %% band; "
+                "window NEES mean %.2f, %.1f %% in band; %.0f resets; max est-act %+.4f\n",
+                p.c_str(), a.surf, a.nis_mean(), 100 * a.nis_in(), a.nees_mean(), 100 * a.nees_in(),
+                a.resets, a.over_max);
+}
+
+void write_many_summary(const Options &o, const std::vector<Job> &jobs, double w_avg) {
     std::ofstream js(o.out + "/summary.json");
     js << "{\n  \"runs\": [\n";
     for (size_t i = 0; i < jobs.size(); i++)
@@ -560,73 +533,53 @@ int main(int argc, char **argv) {
            << run_json(jobs[i].r, "      ") << "\n    }" << (i + 1 < jobs.size() ? "," : "")
            << "\n";
     js << "  ],\n  \"aggregates\": {\n";
-    const double w_avg = base.map.objective.w_avg;
     for (size_t pi = 0; pi < o.planners.size(); pi++) {
         const std::string &p = o.planners[pi];
-        double n = 0, succ = 0, honest = 0, tracks = 0, len = 0, est = 0, act = 0, complete = 0;
-        double pm = 0, pmax = 0, actual_min = 1, exact_runs = 0, gaps = 0, repaired = 0;
-        double surf = 0, surf_in = 0, nis_sum = 0, win = 0, win_in = 0, nees_sum = 0, resets = 0;
-        double over_max = -1;
-        for (const auto &j : jobs) {
-            if (j.planner != p)
-                continue;
-            n++;
-            succ += j.r.cov_actual >= w_avg;
-            honest += j.r.cov_estimated <= j.r.cov_actual + 0.005;
-            tracks += j.r.tracks;
-            len += j.r.path_length_m;
-            est += j.r.cov_estimated;
-            act += j.r.cov_actual;
-            complete += j.r.complete;
-            pm += j.r.planner_ms_mean;
-            pmax = std::max(pmax, j.r.planner_ms_max);
-            actual_min = std::min(actual_min, j.r.cov_actual);
-            const cov::MissionLoss &L = j.r.loss;
-            exact_runs += L.decisions_on_exact_mirror == L.decisions &&
-                          L.decisions_mirror_equal_map == L.decisions;
-            gaps += static_cast<double>(L.gaps_detected);
-            repaired += static_cast<double>(L.tiles_repaired);
-            const cov::nav::NavReportTotals &N = j.r.nav;
-            surf += static_cast<double>(N.surfacings);
-            surf_in += static_cast<double>(N.surfacings_in_band);
-            nis_sum += N.mean_surfacing_nis * static_cast<double>(N.surfacings);
-            win += static_cast<double>(N.windows);
-            win_in += static_cast<double>(N.windows_in_band);
-            nees_sum += N.mean_window_nees * static_cast<double>(N.windows);
-            resets += static_cast<double>(N.resets);
-            over_max = std::max(over_max, j.r.cov_estimated - j.r.cov_actual);
-        }
-        const double nis_mean = surf > 0 ? nis_sum / surf : 0,
-                     nis_in = surf > 0 ? surf_in / surf : 0;
-        const double nees_mean = win > 0 ? nees_sum / win : 0, nees_in = win > 0 ? win_in / win : 0;
-        js << "    " << jstr(p) << ": {\"runs\": " << n << ", \"success_rate\": " << jnum(succ / n)
-           << ", \"honest_rate\": " << jnum(honest / n)
-           << ", \"complete_rate\": " << jnum(complete / n)
-           << ", \"mean_tracks\": " << jnum(tracks / n)
-           << ", \"mean_path_length_m\": " << jnum(len / n)
-           << ", \"mean_estimated\": " << jnum(est / n) << ", \"mean_actual\": " << jnum(act / n)
-           << ", \"min_actual\": " << jnum(actual_min) << ", \"planner_ms_mean\": " << jnum(pm / n)
-           << ", \"planner_ms_max\": " << jnum(pmax)
-           << ", \"runs_all_decisions_exact\": " << exact_runs
-           << ", \"mean_gaps_detected\": " << jnum(gaps / n)
-           << ", \"mean_tiles_repaired\": " << jnum(repaired / n)
-           << ", \"nav\": {\"surfacings\": " << surf
-           << ", \"mean_surfacing_nis\": " << jnum(nis_mean)
-           << ", \"surfacings_in_band\": " << jnum(nis_in) << ", \"windows\": " << win
-           << ", \"mean_window_nees\": " << jnum(nees_mean)
-           << ", \"windows_in_band\": " << jnum(nees_in) << ", \"resets\": " << resets
-           << ", \"max_estimated_minus_actual\": " << jnum(over_max) << "}}"
+        Aggregate a;
+        for (const auto &j : jobs)
+            if (j.planner == p)
+                a.add(j.r, w_avg);
+        js << "    " << jstr(p) << ": " << aggregate_json(a)
            << (pi + 1 < o.planners.size() ? "," : "") << "\n";
-        std::printf("%-10s runs %3.0f  success %.2f  honest %.2f  tracks %.1f  path %.0f m  "
-                    "estimated %.4f  actual %.4f (min %.4f)  exact decisions %.0f/%.0f runs\n",
-                    p.c_str(), n, succ / n, honest / n, tracks / n, len / n, est / n, act / n,
-                    actual_min, exact_runs, n);
-        std::printf("%-10s nav: %.0f surfacings, mean NIS %.2f, %.1f %% in the 95 %% band; "
-                    "window NEES mean %.2f, %.1f %% in band; %.0f resets; max est-act %+.4f\n",
-                    p.c_str(), surf, nis_mean, 100 * nis_in, nees_mean, 100 * nees_in, resets,
-                    over_max);
+        print_aggregate(p, a);
     }
     js << "  }\n}\n";
+}
+
+int run_many(const Options &o, const cov::MissionConfig &base) {
+    std::vector<Job> jobs;
+    for (const auto &p : o.planners)
+        for (int i = 0; i < o.runs; i++)
+            jobs.push_back({p, o.seed + static_cast<uint64_t>(i), {}, ""});
+    run_jobs(base, &jobs, o.jobs, !o.quiet && isatty(STDERR_FILENO));
+    for (const auto &j : jobs)
+        if (!j.error.empty()) {
+            std::fprintf(stderr, "covmission: %s seed %llu: %s\n", j.planner.c_str(),
+                         static_cast<unsigned long long>(j.seed), j.error.c_str());
+            return 1;
+        }
+    write_many_summary(o, jobs, base.map.objective.w_avg);
     std::printf("covmission: summary in %s/summary.json\n", o.out.c_str());
     return 0;
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    cov::keep_freed_heap();
+    Options o;
+    const cov::cli::Parsed args = cov::cli::parse(kProgram, option_table(&o), argc, argv);
+    if (args.exit)
+        return args.code;
+    cov::MissionConfig base;
+    if (const int rc = load_base(o, &base))
+        return rc;
+    if (!mkdirs(o.out)) {
+        std::fprintf(stderr, "covmission: cannot create --out '%s': %s\n", o.out.c_str(),
+                     std::strerror(errno));
+        return 1;
+    }
+    if (o.runs == 1 && o.planners.size() == 1)
+        return run_single(o, base);
+    return run_many(o, base);
 }
