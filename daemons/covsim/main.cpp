@@ -4,8 +4,6 @@
 // ON_TRACK, off otherwise, published on every change and at 1 Hz of simulated
 // time; a change is ordered like covmission's (off before the VEHICLE message
 // that leaves ON_TRACK, on after the one that enters it).
-#include <getopt.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <cstdlib>
 #include <exception>
 #include <lcm/lcm-cpp.hpp>
+#include <limits>
 #include <string>
 #include <thread>
 #include <utility>
@@ -21,6 +20,7 @@
 #include <cov/sim_status_t.hpp>
 #include <cov/sonar_t.hpp>
 
+#include "cov/common/cli.hpp"
 #include "cov/common/daemon.hpp"
 #include "cov/common/lcm_convert.hpp"
 #include "cov/common/toml_table.hpp"
@@ -33,52 +33,89 @@ struct Channels {
                 track = "TRACK", status = "SIM_STATUS", sonar = "SONAR", depth = "DEPTH";
 };
 
-void usage(FILE *f) {
-    std::fprintf(
-        f,
-        "Usage: covsim [OPTION]...\n"
-        "Simulated AUV (seeded, deterministic): follows TRACK commands and publishes DVL,\n"
-        "HEADING, GPS (surfaced; the glider profile also in the first metres of a dive),\n"
-        "DEPTH ([sim] depth_rate_hz), VEHICLE, TRUTH, SONAR (on while ON_TRACK; on change\n"
-        "and at 1 Hz of simulated time) and SIM_STATUS. The sensor errors come from\n"
-        "[sim] profile = default | low-cost-auv | glider (docs/simulator.md).\n"
-        "\n"
-        "  -c, --config=FILE          config file ([origin], [sim]) (default %s)\n"
-        "  -u, --lcm-url=URL          LCM provider URL\n"
-        "  -s, --speedup=N            simulated seconds per wall-clock second (default 1, max "
-        "1000)\n"
-        "  -d, --duration=S           stop after S simulated seconds (default: run until "
-        "signalled)\n"
-        "      --seed=N               override [sim] seed\n"
-        "      --seabed=CURVE         SONAR seabed curve: cobble-10m | sand-10m | clay-10m or an\n"
-        "                             id of [map.curves] (default [sim] seabed_curve)\n"
-        "      --settle-ms=MS         wall-clock pause before each VEHICLE mode change, so that\n"
-        "                             NAV already due reaches covmap first (default 0: off;\n"
-        "                             covmap orders SONAR/VEHICLE by utime, none is needed)\n"
-        "      --lockstep             deterministic live runs: simulated time stands still while\n"
-        "                             the planner owes a decision (at start until the first\n"
-        "                             TRACK, and after each track from the first GPS fix until\n"
-        "                             the next TRACK), as covmission does in-process; steps of\n"
-        "                             0.1 s of simulated time. The same seed then gives the\n"
-        "                             same messages whatever the planner's or a restarted\n"
-        "                             daemon's wall-clock delay; after TRACK -1 (done) time\n"
-        "                             stops for good\n"
-        "      --lockstep-timeout=S   give up holding after S wall-clock seconds and run on to\n"
-        "                             the next fix (default 60; a refused fix gives no window)\n"
-        "      --auto-tracks          follow the built-in lawnmower over the [sim] box while no\n"
-        "                             TRACK command has been received\n"
-        "      --dvl-channel=NAME     (default DVL)      --heading-channel=NAME (default HEADING)\n"
-        "      --gps-channel=NAME     (default GPS)      --vehicle-channel=NAME (default VEHICLE)\n"
-        "      --truth-channel=NAME   (default TRUTH)    --track-channel=NAME   (default TRACK)\n"
-        "      --status-channel=NAME  (default SIM_STATUS) --sonar-channel=NAME   (default SONAR)\n"
-        "      --depth-channel=NAME   (default DEPTH)\n"
-        "  -h, --help                 this help\n"
-        "  -V, --version              version\n",
-        COV_DEFAULT_CONFIG);
-}
-
 /** SONAR heartbeat period, simulated time, us (sonar_t: "at 1 Hz"). */
 constexpr int64_t kSonarHeartbeatUs = 1000000;
+
+struct Options {
+    std::string config = COV_DEFAULT_CONFIG, url, seabed;
+    double speedup = 1.0, duration_s = -1.0;
+    long long seed = -1;
+    bool auto_tracks = false, lockstep = false;
+    double lockstep_timeout_s = 60.0;
+    double settle_ms = 0.0;
+    Channels ch;
+};
+
+cov::cli::Program program() {
+    return {"covsim",
+            COV_VERSION,
+            "Usage: covsim [OPTION]...",
+            "Simulated AUV (seeded, deterministic): follows TRACK commands and publishes DVL,\n"
+            "HEADING, GPS (surfaced; the glider profile also in the first metres of a dive),\n"
+            "DEPTH ([sim] depth_rate_hz), VEHICLE, TRUTH, SONAR (on while ON_TRACK; on change\n"
+            "and at 1 Hz of simulated time) and SIM_STATUS. The sensor errors come from\n"
+            "[sim] profile = default | low-cost-auv | glider (docs/simulator.md).",
+            "Exit status: 0 on SIGINT/SIGTERM or after --duration, 1 on bad options or\n"
+            "configuration, 2 on LCM failure.",
+            1,
+            0,
+            true,
+            true};
+}
+
+std::vector<cov::cli::Option> option_table(Options *o) {
+    namespace cli = cov::cli;
+    Channels &ch = o->ch;
+    const double inf = std::numeric_limits<double>::infinity();
+    return {
+        {"config", 'c', "FILE",
+         "config file ([origin], [sim]) (default " + std::string(COV_DEFAULT_CONFIG) + ")",
+         cli::text(&o->config)},
+        {"lcm-url", 'u', "URL", "LCM provider URL", cli::text(&o->url)},
+        {"speedup", 's', "N", "simulated seconds per wall-clock second (default 1, max 1000)",
+         cli::number(&o->speedup, 0.0, 1000.0, "s per s", true)},
+        {"duration", 'd', "S", "stop after S simulated seconds (default: run until signalled)",
+         cli::number(&o->duration_s, 0.0, inf, "s", true)},
+        {"seed", 0, "N", "override [sim] seed",
+         cli::integer(&o->seed, 0, std::numeric_limits<long long>::max())},
+        {"seabed", 0, "CURVE",
+         "SONAR seabed curve: cobble-10m | sand-10m | clay-10m or an\n"
+         "id of [map.curves] (default [sim] seabed_curve)",
+         cli::text(&o->seabed)},
+        {"settle-ms", 0, "MS",
+         "wall-clock pause before each VEHICLE mode change, so that\n"
+         "NAV already due reaches covmap first (default 0: off;\n"
+         "covmap orders SONAR/VEHICLE by utime, none is needed)",
+         cli::number(&o->settle_ms, 0.0, 1000.0, "ms")},
+        {"lockstep", 0, "",
+         "deterministic live runs: simulated time stands still while\n"
+         "the planner owes a decision (at start until the first\n"
+         "TRACK, and after each track from the first GPS fix until\n"
+         "the next TRACK), as covmission does in-process; steps of\n"
+         "0.1 s of simulated time. The same seed then gives the\n"
+         "same messages whatever the planner's or a restarted\n"
+         "daemon's wall-clock delay; after TRACK -1 (done) time\n"
+         "stops for good",
+         cli::flag(&o->lockstep)},
+        {"lockstep-timeout", 0, "S",
+         "give up holding after S wall-clock seconds and run on to\n"
+         "the next fix (default 60, max 3600; a refused fix gives no window)",
+         cli::number(&o->lockstep_timeout_s, 0.0, 3600.0, "s", true)},
+        {"auto-tracks", 0, "",
+         "follow the built-in lawnmower over the [sim] box while no\n"
+         "TRACK command has been received",
+         cli::flag(&o->auto_tracks)},
+        {"track-channel", 0, "NAME", "input  (default TRACK)", cli::text(&ch.track)},
+        {"dvl-channel", 0, "NAME", "output (default DVL)", cli::text(&ch.dvl)},
+        {"heading-channel", 0, "NAME", "output (default HEADING)", cli::text(&ch.heading)},
+        {"gps-channel", 0, "NAME", "output (default GPS)", cli::text(&ch.gps)},
+        {"vehicle-channel", 0, "NAME", "output (default VEHICLE)", cli::text(&ch.vehicle)},
+        {"truth-channel", 0, "NAME", "output (default TRUTH)", cli::text(&ch.truth)},
+        {"status-channel", 0, "NAME", "output (default SIM_STATUS)", cli::text(&ch.status)},
+        {"sonar-channel", 0, "NAME", "output (default SONAR)", cli::text(&ch.sonar)},
+        {"depth-channel", 0, "NAME", "output (default DEPTH)", cli::text(&ch.depth)},
+    };
+}
 
 class Publisher : public cov::sim::SimSink {
   public:
@@ -239,235 +276,132 @@ class Lockstep {
     int64_t released_at_gps_ = -1, hold_since_us_ = -1, timeouts_ = 0;
 };
 
-} // namespace
+// [sim] of the config file, then --seed and --seabed; throws on a bad value.
+void load_config(const Options &o, cov::sim::SimParams *params, std::string *curve) {
+    const toml::table root = cov::parse_toml_file(o.config);
+    cov::sim::SimDaemonConfig dc = cov::sim::load_sim_daemon_config(root);
+    *params = dc.params;
+    *curve = dc.seabed_curve;
+    if (o.seed >= 0)
+        params->seed = static_cast<uint64_t>(o.seed);
+    if (!o.seabed.empty()) {
+        std::string why;
+        if (!cov::sim::seabed_curve_known(root, o.seabed, &why))
+            throw cov::ConfigError("--seabed: " + why);
+        *curve = o.seabed;
+    }
+}
 
-int main(int argc, char **argv) {
-    cov::RateLimitedLog::set_program("covsim");
-    std::string config = COV_DEFAULT_CONFIG, url;
-    double speedup = 1.0, duration_s = -1.0;
-    long long seed = -1;
-    bool auto_tracks = false, lockstep = false;
-    double lockstep_timeout_s = 60.0;
-    Channels ch;
-    std::string seabed;
-    double settle_ms = 0.0;
-    enum {
-        kSeed = 1000,
-        kAuto,
-        kDvl,
-        kHeading,
-        kGps,
-        kVehicle,
-        kTruth,
-        kTrack,
-        kStatus,
-        kSeabed,
-        kSonar,
-        kSettle,
-        kLockstep,
-        kLockTimeout,
-        kDepth
-    };
-    static const struct option opts[] = {
-        {"config", required_argument, nullptr, 'c'},
-        {"lcm-url", required_argument, nullptr, 'u'},
-        {"speedup", required_argument, nullptr, 's'},
-        {"duration", required_argument, nullptr, 'd'},
-        {"seed", required_argument, nullptr, kSeed},
-        {"auto-tracks", no_argument, nullptr, kAuto},
-        {"lockstep", no_argument, nullptr, kLockstep},
-        {"lockstep-timeout", required_argument, nullptr, kLockTimeout},
-        {"seabed", required_argument, nullptr, kSeabed},
-        {"settle-ms", required_argument, nullptr, kSettle},
-        {"sonar-channel", required_argument, nullptr, kSonar},
-        {"depth-channel", required_argument, nullptr, kDepth},
-        {"dvl-channel", required_argument, nullptr, kDvl},
-        {"heading-channel", required_argument, nullptr, kHeading},
-        {"gps-channel", required_argument, nullptr, kGps},
-        {"vehicle-channel", required_argument, nullptr, kVehicle},
-        {"truth-channel", required_argument, nullptr, kTruth},
-        {"track-channel", required_argument, nullptr, kTrack},
-        {"status-channel", required_argument, nullptr, kStatus},
-        {"help", no_argument, nullptr, 'h'},
-        {"version", no_argument, nullptr, 'V'},
-        {nullptr, 0, nullptr, 0}};
-    int o;
-    char *end = nullptr;
-    while ((o = getopt_long(argc, argv, "c:u:s:d:hV", opts, nullptr)) != -1) {
-        switch (o) {
-        case 'c':
-            config = optarg;
-            break;
-        case 'u':
-            url = optarg;
-            break;
-        case 's':
-            speedup = std::strtod(optarg, &end);
-            if (*end != '\0' || !(speedup > 0.0 && speedup <= 1000.0)) {
-                std::fprintf(stderr, "covsim: --speedup must be in (0, 1000]\n");
-                return 1;
-            }
-            break;
-        case 'd':
-            duration_s = std::strtod(optarg, &end);
-            if (*end != '\0' || !(duration_s > 0.0)) {
-                std::fprintf(stderr, "covsim: --duration must be > 0\n");
-                return 1;
-            }
-            break;
-        case kSeed:
-            seed = std::strtoll(optarg, &end, 10);
-            if (*end != '\0' || seed < 0) {
-                std::fprintf(stderr, "covsim: --seed must be a non-negative integer\n");
-                return 1;
-            }
-            break;
-        case kAuto:
-            auto_tracks = true;
-            break;
-        case kLockstep:
-            lockstep = true;
-            break;
-        case kLockTimeout:
-            lockstep_timeout_s = std::strtod(optarg, &end);
-            if (*end != '\0' || !(lockstep_timeout_s > 0.0 && lockstep_timeout_s <= 3600.0)) {
-                std::fprintf(stderr, "covsim: --lockstep-timeout '%s' must be in (0, 3600] s\n",
-                             optarg);
-                return 1;
-            }
-            break;
-        case kDvl:
-            ch.dvl = optarg;
-            break;
-        case kHeading:
-            ch.heading = optarg;
-            break;
-        case kGps:
-            ch.gps = optarg;
-            break;
-        case kVehicle:
-            ch.vehicle = optarg;
-            break;
-        case kTruth:
-            ch.truth = optarg;
-            break;
-        case kTrack:
-            ch.track = optarg;
-            break;
-        case kStatus:
-            ch.status = optarg;
-            break;
-        case kSeabed:
-            seabed = optarg;
-            break;
-        case kSettle:
-            settle_ms = std::strtod(optarg, &end);
-            if (*end != '\0' || !(settle_ms >= 0.0 && settle_ms <= 1000.0)) {
-                std::fprintf(stderr, "covsim: --settle-ms must be in [0, 1000]\n");
-                return 1;
-            }
-            break;
-        case kSonar:
-            ch.sonar = optarg;
-            break;
-        case kDepth:
-            ch.depth = optarg;
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        case 'V':
-            std::printf("covsim %s\n", COV_VERSION);
-            return 0;
-        default:
-            usage(stderr);
-            return 1;
-        }
-    }
-    cov::sim::SimParams params;
-    std::string curve;
-    try {
-        const toml::table root = cov::parse_toml_file(config);
-        cov::sim::SimDaemonConfig dc = cov::sim::load_sim_daemon_config(root);
-        params = dc.params;
-        curve = dc.seabed_curve;
-        if (seed >= 0)
-            params.seed = static_cast<uint64_t>(seed);
-        if (!seabed.empty()) {
-            std::string why;
-            if (!cov::sim::seabed_curve_known(root, seabed, &why))
-                throw cov::ConfigError("--seabed: " + why);
-            curve = seabed;
-        }
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "covsim: %s\n", e.what());
-        return 1;
-    }
-    lcm::LCM lcm(url);
-    if (!lcm.good()) {
-        std::fprintf(stderr, "covsim: cannot create LCM with URL '%s'\n", url.c_str());
-        return 2;
-    }
-    cov::sim::Sim sim(params);
-    Publisher pub(&lcm, ch, &sim, curve, static_cast<int64_t>(settle_ms * 1000.0));
-    TrackInbox inbox;
-    inbox.sim = &sim;
-    lcm::Subscription *sub = lcm.subscribe(ch.track, &TrackInbox::on_track, &inbox);
-    sub->setQueueCapacity(cov::kLcmQueueCapacity);
-    const std::vector<cov::TrackCommand> lawnmower = cov::sim::lawnmower_tracks(params);
-    size_t next_auto = 0;
-    if (!cov::install_shutdown_handlers())
-        return 2;
+/** The periodic work: advance the simulation (real time x speedup, or lockstep), SIM_STATUS. */
+class SimLoop {
+  public:
+    SimLoop(const Options &o, lcm::LCM *lcm, cov::sim::Sim *sim, Publisher *pub,
+            const TrackInbox *inbox)
+        : o_(o), lcm_(lcm), sim_(sim), pub_(pub), inbox_(inbox),
+          lawnmower_(cov::sim::lawnmower_tracks(sim->params())),
+          lock_(*pub, *inbox, static_cast<int64_t>(o.lockstep_timeout_s * 1e6)),
+          wall0_(cov::monotonic_us()), sim0_(sim->utime()), last_now_us_(wall0_) {}
 
-    pub.publish_sonar(false, sim.utime()); // the initial state: surfaced, off
-    const int64_t wall0 = cov::monotonic_us();
-    const int64_t sim0 = sim.utime();
-    Lockstep lock(pub, inbox, static_cast<int64_t>(lockstep_timeout_s * 1e6));
-    int64_t budget_us = 0, last_now_us = wall0;
-    constexpr int64_t kLockStepUs = 100000; // as covmission: 0.1 s of simulated time per step
-    cov::PeriodicTask tasks[2];
-    tasks[0].period_us = 20000; // advance the simulation at 50 Hz of wall time
-    tasks[0].fn = [&](int64_t now) {
-        if (lockstep) {
-            budget_us += static_cast<int64_t>(static_cast<double>(now - last_now_us) * speedup);
-            last_now_us = now;
-            budget_us = std::min<int64_t>(budget_us, 20 * kLockStepUs);
-            while (budget_us >= kLockStepUs) {
-                if (lock.hold(now)) {
-                    budget_us = 0;
-                    break;
-                }
-                sim.step_to(sim.utime() + kLockStepUs, pub);
-                budget_us -= kLockStepUs;
-            }
-            if (duration_s > 0.0 && cov::dt_s(sim0, sim.utime()) >= duration_s)
-                cov::request_shutdown();
-            return;
-        }
-        if (auto_tracks && !inbox.received && sim.idle() && next_auto < lawnmower.size())
-            sim.command_track(lawnmower[next_auto++]);
-        const int64_t target =
-            sim0 + static_cast<int64_t>(static_cast<double>(now - wall0) * speedup);
-        sim.step_to(target, pub);
-        if (duration_s > 0.0 && cov::dt_s(sim0, sim.utime()) >= duration_s)
+    /** 50 Hz of wall time: step the simulation to now. */
+    void advance(int64_t now) {
+        if (o_.lockstep)
+            step_lockstep(now);
+        else
+            step_realtime(now);
+        if (o_.duration_s > 0.0 && cov::dt_s(sim0_, sim_->utime()) >= o_.duration_s)
             cov::request_shutdown();
-    };
-    tasks[1].period_us = 1000000;
-    tasks[1].fn = [&](int64_t) {
+    }
+
+    /** 1 Hz of wall time: SIM_STATUS. */
+    void publish_status() {
         cov::sim_status_t s;
-        const cov::sim::SimCounters &c = sim.counters();
-        s.utime = sim.utime();
-        s.speedup = speedup;
-        s.track_id = sim.track_id();
-        s.mode = static_cast<int8_t>(sim.mode());
+        const cov::sim::SimCounters &c = sim_->counters();
+        s.utime = sim_->utime();
+        s.speedup = o_.speedup;
+        s.track_id = sim_->track_id();
+        s.mode = static_cast<int8_t>(sim_->mode());
         s.dvl_published = c.dvl;
         s.heading_published = c.heading;
         s.gps_published = c.gps;
         s.gps_outliers = c.gps_outliers;
         s.tracks_received = c.tracks_received;
         s.tracks_rejected = c.tracks_rejected;
-        lcm.publish(ch.status, &s);
-    };
+        lcm_->publish(o_.ch.status, &s);
+    }
+
+  private:
+    static constexpr int64_t kLockStepUs = 100000; // as covmission: 0.1 s of simulated time
+
+    void step_lockstep(int64_t now) {
+        budget_us_ += static_cast<int64_t>(static_cast<double>(now - last_now_us_) * o_.speedup);
+        last_now_us_ = now;
+        budget_us_ = std::min<int64_t>(budget_us_, 20 * kLockStepUs);
+        while (budget_us_ >= kLockStepUs) {
+            if (lock_.hold(now)) {
+                budget_us_ = 0;
+                break;
+            }
+            sim_->step_to(sim_->utime() + kLockStepUs, *pub_);
+            budget_us_ -= kLockStepUs;
+        }
+    }
+
+    void step_realtime(int64_t now) {
+        if (o_.auto_tracks && !inbox_->received && sim_->idle() && next_auto_ < lawnmower_.size())
+            sim_->command_track(lawnmower_[next_auto_++]);
+        const int64_t target =
+            sim0_ + static_cast<int64_t>(static_cast<double>(now - wall0_) * o_.speedup);
+        sim_->step_to(target, *pub_);
+    }
+
+    const Options &o_;
+    lcm::LCM *lcm_;
+    cov::sim::Sim *sim_;
+    Publisher *pub_;
+    const TrackInbox *inbox_;
+    const std::vector<cov::TrackCommand> lawnmower_;
+    size_t next_auto_ = 0;
+    Lockstep lock_;
+    int64_t wall0_, sim0_;
+    int64_t budget_us_ = 0, last_now_us_;
+};
+
+} // namespace
+
+int main(int argc, char **argv) {
+    cov::RateLimitedLog::set_program("covsim");
+    Options o;
+    const cov::cli::Parsed args = cov::cli::parse(program(), option_table(&o), argc, argv);
+    if (args.exit)
+        return args.code;
+    cov::sim::SimParams params;
+    std::string curve;
+    try {
+        load_config(o, &params, &curve);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "covsim: %s\n", e.what());
+        return 1;
+    }
+    lcm::LCM lcm(o.url);
+    if (!lcm.good()) {
+        std::fprintf(stderr, "covsim: cannot create LCM with URL '%s'\n", o.url.c_str());
+        return 2;
+    }
+    cov::sim::Sim sim(params);
+    Publisher pub(&lcm, o.ch, &sim, curve, static_cast<int64_t>(o.settle_ms * 1000.0));
+    TrackInbox inbox;
+    inbox.sim = &sim;
+    lcm::Subscription *sub = lcm.subscribe(o.ch.track, &TrackInbox::on_track, &inbox);
+    sub->setQueueCapacity(cov::kLcmQueueCapacity);
+    if (!cov::install_shutdown_handlers())
+        return 2;
+    pub.publish_sonar(false, sim.utime()); // the initial state: surfaced, off
+    SimLoop loop(o, &lcm, &sim, &pub, &inbox);
+    cov::PeriodicTask tasks[2];
+    tasks[0].period_us = 20000; // advance the simulation at 50 Hz of wall time
+    tasks[0].fn = [&](int64_t now) { loop.advance(now); };
+    tasks[1].period_us = 1000000;
+    tasks[1].fn = [&](int64_t) { loop.publish_status(); };
     const int rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 2, 20);
     lcm.unsubscribe(sub);
     return rc == 0 ? 0 : 2;

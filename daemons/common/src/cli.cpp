@@ -236,15 +236,16 @@ Setter integer(unsigned long long *out, unsigned long long lo, unsigned long lon
     };
 }
 
-Setter number(double *out, double lo, double hi, const char *unit) {
+Setter number(double *out, double lo, double hi, const char *unit, bool lo_open) {
     const std::string u = unit;
-    return [out, lo, hi, u](const char *a) {
+    return [out, lo, hi, u, lo_open](const char *a) {
         double v = 0;
         if (!to_number(a, &v))
             return "is not a number (" + u + ")";
-        if (!(v >= lo && v <= hi)) {
+        if (!((lo_open ? v > lo : v >= lo) && v <= hi)) {
             char b[128];
-            std::snprintf(b, sizeof b, "must be in [%g, %g] (%s)", lo, hi, u.c_str());
+            std::snprintf(b, sizeof b, "must be in %c%g, %g] (%s)", lo_open ? '(' : '[', lo, hi,
+                          u.c_str());
             return std::string(b);
         }
         *out = v;

@@ -82,8 +82,8 @@ Setter integer(long long *out, long long lo, long long hi);
 Setter integer(int *out, int lo, int hi);
 /** An unsigned decimal integer in [lo, hi]. */
 Setter integer(unsigned long long *out, unsigned long long lo, unsigned long long hi);
-/** A finite number in [lo, hi] (closed) with its unit named in the message. */
-Setter number(double *out, double lo, double hi, const char *unit);
+/** A finite number in [lo, hi] ((lo, hi] when lo_open) with its unit named in the message. */
+Setter number(double *out, double lo, double hi, const char *unit, bool lo_open = false);
 /** A fraction in [0, 1). */
 Setter fraction(double *out);
 
