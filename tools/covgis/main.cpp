@@ -2,7 +2,6 @@
 // a GeoTIFF of E[W], P(W >= w_thresh) and the criterion-16 mask in the
 // origin's UTM zone, and GeoJSON / KML of the workspace, the coverage gaps,
 // the planned legs, the paths and the GPS fixes, plus the plan as CSV.
-#include <getopt.h>
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -14,10 +13,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "cov/common/cli.hpp"
 #include "cov/common/toml_table.hpp"
 #include "export.hpp"
 #include "logtracks.hpp"
 #include "map_config.hpp"
+
+#include "libcov/handles.hpp"
 
 extern "C" {
 #include "libcov/mapfile.h"
@@ -33,45 +35,6 @@ struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-struct GridDel {
-    void operator()(cov_grid_t *g) const { cov_grid_destroy(g); }
-};
-struct WsDel {
-    void operator()(cov_workspace_t *w) const { cov_workspace_destroy(w); }
-};
-struct RegDel {
-    void operator()(cov_region_t *r) const { cov_region_destroy(r); }
-};
-
-void usage(FILE *f) {
-    std::fprintf(
-        f,
-        "usage: covgis --map FILE --out DIR [options]\n"
-        "Writes a libcov map (and a mission log) as GIS files in WGS 84 / UTM (see docs/gis.md).\n"
-        "\n"
-        "  --map FILE      map file (covmap checkpoint, covmission map.covmap)\n"
-        "  --out DIR       output folder (created)\n"
-        "  --config FILE   libcov.toml: [origin] and the [map] workspace (workspace,\n"
-        "                  workspace_latlon or workspace_file, holes) and objective\n"
-        "                  (w_thresh, p2); default: the whole grid, w_thresh 0.9, p2 0.95\n"
-        "  --log FILE      LCM log (covmission's mission.lcmlog): planned legs, NAV and\n"
-        "                  TRUTH paths, GPS fixes\n"
-        "  --cog           coverage.tif as a cloud-optimized GeoTIFF (tiled, overviews\n"
-        "                  holding the minimum E[W] / P and the maximum fail mask)\n"
-        "  --lat DEG --lon DEG  local origin when the map file has none\n"
-        "  --no-geotiff    vectors only          --no-vectors   GeoTIFF only\n"
-        "  -h, --help      this help             --version      print the version\n"
-        "\n"
-        "Writes DIR/coverage.tif (band 1 E[W] lower bound, 2 P(W >= w_thresh), 3 criterion\n"
-        "(16) 1 = fail 0 = pass; float32, nodata NaN outside the workspace; EPSG 326zz/327zz,\n"
-        "rotated geotransform exact at the grid corners), workspace.{geojson,kml},\n"
-        "gaps.{geojson,kml} (failing cells merged: area_m2, mean_ew, cells) and with --log\n"
-        "planned_legs, estimated_path, true_path, gps_fixes (.geojson, .kml), plan.csv and\n"
-        "plan.geojson (columns leg_index, waypoint_index, track_id, lat_deg, lon_deg, x_m,\n"
-        "y_m, speed_mps, reason). Exit status 2: bad arguments; 1: a file could not be\n"
-        "read or written.\n");
-}
-
 struct Options {
     std::string map, out, config, log;
     bool cog = false, geotiff = true, vectors = true;
@@ -79,177 +42,130 @@ struct Options {
     double lon = std::numeric_limits<double>::quiet_NaN();
 };
 
-double parse_deg(const char *opt, const char *s) {
-    char *end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end || errno || !std::isfinite(v))
-        throw UsageError(std::string(opt) + ": '" + s + "' is not a number of degrees");
+cov::cli::Program program() {
+    return {"covgis",
+            COV_VERSION,
+            "usage: covgis --map FILE --out DIR [options]",
+            "Writes a libcov map (and a mission log) as GIS files in WGS 84 / UTM (see "
+            "docs/gis.md).",
+            "Writes DIR/coverage.tif (band 1 E[W] lower bound, 2 P(W >= w_thresh), 3 criterion\n"
+            "(16) 1 = fail 0 = pass; float32, nodata NaN outside the workspace; EPSG 326zz/327zz,\n"
+            "rotated geotransform exact at the grid corners), workspace.{geojson,kml},\n"
+            "gaps.{geojson,kml} (failing cells merged: area_m2, mean_ew, cells) and with --log\n"
+            "planned_legs, estimated_path, true_path, gps_fixes (.geojson, .kml), plan.csv and\n"
+            "plan.geojson (columns leg_index, waypoint_index, track_id, lat_deg, lon_deg, x_m,\n"
+            "y_m, speed_mps, reason). Exit status 2: bad arguments; 1: a file could not be\n"
+            "read or written.",
+            2,
+            0,
+            true,
+            false};
+}
+
+std::vector<cov::cli::Option> option_table(Options *o) {
+    namespace cli = cov::cli;
+    return {
+        {"map", 0, "FILE", "map file (covmap checkpoint, covmission map.covmap)",
+         cli::text(&o->map)},
+        {"out", 0, "DIR", "output folder (created)", cli::text(&o->out)},
+        {"config", 0, "FILE",
+         "libcov.toml: [origin] and the [map] workspace (workspace,\n"
+         "workspace_latlon or workspace_file, holes) and objective\n"
+         "(w_thresh, p2); default: the whole grid, w_thresh 0.9, p2 0.95",
+         cli::text(&o->config)},
+        {"log", 0, "FILE",
+         "LCM log (covmission's mission.lcmlog): planned legs, NAV and\n"
+         "TRUTH paths, GPS fixes",
+         cli::text(&o->log)},
+        {"cog", 0, "",
+         "coverage.tif as a cloud-optimized GeoTIFF (tiled, overviews\n"
+         "holding the minimum E[W] / P and the maximum fail mask)",
+         cli::flag(&o->cog)},
+        {"lat", 0, "DEG", "local origin latitude when the map file has none",
+         cli::number(&o->lat, -90.0, 90.0, "degrees")},
+        {"lon", 0, "DEG", "local origin longitude when the map file has none",
+         cli::number(&o->lon, -180.0, 180.0, "degrees")},
+        {"no-geotiff", 0, "", "vectors only", cli::flag(&o->geotiff, false)},
+        {"no-vectors", 0, "", "GeoTIFF only", cli::flag(&o->vectors, false)},
+    };
+}
+
+// The options, then the ones that must come together; -1: run, else the exit status.
+int parse_options(int argc, char **argv, Options *o) {
+    const cov::cli::Parsed args = cov::cli::parse(program(), option_table(o), argc, argv);
+    if (args.exit)
+        return args.code;
+    if (o->map.empty() || o->out.empty())
+        throw UsageError("--map and --out are required (see --help)");
+    if (std::isnan(o->lat) != std::isnan(o->lon))
+        throw UsageError("give --lat and --lon together");
+    return -1;
+}
+
+// --config: the objective, the workspace rings and the origin check against the map's.
+void apply_config(const std::string &config, cov::gis::ExportInput *in) {
+    const toml::table root = cov::parse_toml_file(config);
+    const size_t slash = config.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : config.substr(0, slash);
+    const cov::MapDaemonConfig md = cov::load_map_config(root, dir);
+    in->obj = md.core.objective;
+    const double clat = md.core.origin_lat_deg, clon = md.core.origin_lon_deg;
+    if (std::isnan(in->origin.lat_deg)) {
+        in->origin.lat_deg = clat;
+        in->origin.lon_deg = clon;
+    } else if (std::fabs(clat - in->origin.lat_deg) > 1e-9 ||
+               std::fabs(clon - in->origin.lon_deg) > 1e-9) {
+        char b[256];
+        std::snprintf(b, sizeof b,
+                      "--config '%s': [origin] %.9f, %.9f differs from the map's origin "
+                      "%.9f, %.9f: the workspace would be misplaced",
+                      config.c_str(), clat, clon, in->origin.lat_deg, in->origin.lon_deg);
+        throw UsageError(b);
+    }
+    if (!md.core.workspace_xy_m.empty()) {
+        in->outer = cov::gis::ring_from_flat(md.core.workspace_xy_m);
+        for (const auto &h : md.core.holes_xy_m)
+            in->holes.push_back(cov::gis::ring_from_flat(h));
+    }
+}
+
+std::vector<double> flat_xy(const std::vector<cov::gis::XY> &ring) {
+    std::vector<double> v;
+    for (const auto &p : ring) {
+        v.push_back(p.x_m);
+        v.push_back(p.y_m);
+    }
     return v;
 }
 
-Options parse(int argc, char **argv, bool *done) {
-    enum { O_MAP = 256, O_OUT, O_CONFIG, O_LOG, O_COG, O_LAT, O_LON, O_NOTIF, O_NOVEC, O_VER };
-    const option opts[] = {{"map", required_argument, nullptr, O_MAP},
-                           {"out", required_argument, nullptr, O_OUT},
-                           {"config", required_argument, nullptr, O_CONFIG},
-                           {"log", required_argument, nullptr, O_LOG},
-                           {"cog", no_argument, nullptr, O_COG},
-                           {"lat", required_argument, nullptr, O_LAT},
-                           {"lon", required_argument, nullptr, O_LON},
-                           {"no-geotiff", no_argument, nullptr, O_NOTIF},
-                           {"no-vectors", no_argument, nullptr, O_NOVEC},
-                           {"help", no_argument, nullptr, 'h'},
-                           {"version", no_argument, nullptr, O_VER},
-                           {nullptr, 0, nullptr, 0}};
-    Options o;
-    int c;
-    while ((c = getopt_long(argc, argv, "h", opts, nullptr)) != -1) {
-        switch (c) {
-        case O_MAP:
-            o.map = optarg;
-            break;
-        case O_OUT:
-            o.out = optarg;
-            break;
-        case O_CONFIG:
-            o.config = optarg;
-            break;
-        case O_LOG:
-            o.log = optarg;
-            break;
-        case O_COG:
-            o.cog = true;
-            break;
-        case O_LAT:
-            o.lat = parse_deg("--lat", optarg);
-            break;
-        case O_LON:
-            o.lon = parse_deg("--lon", optarg);
-            break;
-        case O_NOTIF:
-            o.geotiff = false;
-            break;
-        case O_NOVEC:
-            o.vectors = false;
-            break;
-        case 'h':
-            usage(stdout);
-            *done = true;
-            return o;
-        case O_VER:
-            std::printf("covgis %s\n", COV_VERSION);
-            *done = true;
-            return o;
-        default:
-            throw UsageError("unknown option (see --help)");
-        }
+// The workspace of in (outer ring and holes) rasterised on grid; null when there is none.
+cov::RegionPtr make_region(const cov::gis::ExportInput &in, const cov_grid_t *grid,
+                           const std::string &config) {
+    if (in.outer.empty())
+        return nullptr;
+    cov_workspace_t *w = nullptr;
+    const std::vector<double> v = flat_xy(in.outer);
+    if (cov_workspace_create(v.data(), in.outer.size(), &w) != COV_OK)
+        throw UsageError("--config '" + config + "': [map] workspace is not a valid polygon");
+    const cov::WorkspacePtr ws(w);
+    for (const auto &h : in.holes) {
+        const std::vector<double> hv = flat_xy(h);
+        if (cov_workspace_add_hole(w, hv.data(), h.size()) != COV_OK)
+            throw UsageError("--config '" + config + "': [map] holes: a hole is not valid");
     }
-    if (optind < argc)
-        throw UsageError(std::string("unexpected argument '") + argv[optind] + "'");
-    if (o.map.empty() || o.out.empty())
-        throw UsageError("--map and --out are required (see --help)");
-    if (std::isnan(o.lat) != std::isnan(o.lon))
-        throw UsageError("give --lat and --lon together");
-    return o;
+    cov_region_t *r = nullptr;
+    const cov_status_t st = cov_region_create(cov_grid_config(grid), ws.get(), &r);
+    if (st != COV_OK)
+        throw std::runtime_error(std::string("workspace rasterisation failed: ") +
+                                 cov_status_str(st));
+    cov::RegionPtr region(r);
+    if (cov_region_cells(r) == 0)
+        throw UsageError("--config '" + config + "': the workspace covers no cell of the map");
+    return region;
 }
 
-int run(int argc, char **argv) {
-    bool done = false;
-    const Options o = parse(argc, argv, &done);
-    if (done)
-        return 0;
-    cov_grid_t *graw = nullptr;
-    cov_mapfile_meta_t meta{};
-    char err[256] = "";
-    if (cov_mapfile_load(o.map.c_str(), &graw, &meta, err, sizeof err) != COV_OK)
-        throw std::runtime_error("--map '" + o.map + "': " + err);
-    std::unique_ptr<cov_grid_t, GridDel> grid(graw);
-
-    cov::gis::ExportInput in;
-    in.grid = grid.get();
-    in.origin.lat_deg = meta.origin_lat_deg;
-    in.origin.lon_deg = meta.origin_lon_deg;
-    std::unique_ptr<cov_workspace_t, WsDel> ws;
-    if (!o.config.empty()) {
-        const toml::table root = cov::parse_toml_file(o.config);
-        const size_t slash = o.config.rfind('/');
-        const std::string dir = slash == std::string::npos ? "." : o.config.substr(0, slash);
-        const cov::MapDaemonConfig md = cov::load_map_config(root, dir);
-        in.obj = md.core.objective;
-        const double clat = md.core.origin_lat_deg, clon = md.core.origin_lon_deg;
-        if (std::isnan(in.origin.lat_deg)) {
-            in.origin.lat_deg = clat;
-            in.origin.lon_deg = clon;
-        } else if (std::fabs(clat - in.origin.lat_deg) > 1e-9 ||
-                   std::fabs(clon - in.origin.lon_deg) > 1e-9) {
-            char b[256];
-            std::snprintf(b, sizeof b,
-                          "--config '%s': [origin] %.9f, %.9f differs from the map's origin "
-                          "%.9f, %.9f: the workspace would be misplaced",
-                          o.config.c_str(), clat, clon, in.origin.lat_deg, in.origin.lon_deg);
-            throw UsageError(b);
-        }
-        if (!md.core.workspace_xy_m.empty()) {
-            in.outer = cov::gis::ring_from_flat(md.core.workspace_xy_m);
-            for (const auto &h : md.core.holes_xy_m)
-                in.holes.push_back(cov::gis::ring_from_flat(h));
-        }
-    }
-    if (!std::isnan(o.lat)) {
-        if (!std::isnan(meta.origin_lat_deg))
-            throw UsageError("--lat/--lon: the map file already has its origin");
-        in.origin.lat_deg = o.lat;
-        in.origin.lon_deg = o.lon;
-    }
-    if (std::isnan(in.origin.lat_deg))
-        throw UsageError("--map '" + o.map +
-                         "' has no origin lat/lon: give --config or --lat/--lon");
-    if (!in.outer.empty()) {
-        std::vector<double> v;
-        for (const auto &p : in.outer) {
-            v.push_back(p.x_m);
-            v.push_back(p.y_m);
-        }
-        cov_workspace_t *w = nullptr;
-        if (cov_workspace_create(v.data(), in.outer.size(), &w) != COV_OK)
-            throw UsageError("--config '" + o.config + "': [map] workspace is not a valid polygon");
-        ws.reset(w);
-        for (const auto &h : in.holes) {
-            std::vector<double> hv;
-            for (const auto &p : h) {
-                hv.push_back(p.x_m);
-                hv.push_back(p.y_m);
-            }
-            if (cov_workspace_add_hole(w, hv.data(), h.size()) != COV_OK)
-                throw UsageError("--config '" + o.config + "': [map] holes: a hole is not valid");
-        }
-    }
-    std::unique_ptr<cov_region_t, RegDel> region;
-    if (ws) {
-        cov_region_t *r = nullptr;
-        if (cov_region_create(cov_grid_config(grid.get()), ws.get(), &r) != COV_OK)
-            throw std::runtime_error("workspace rasterisation failed");
-        region.reset(r);
-        if (cov_region_cells(r) == 0)
-            throw UsageError("--config '" + o.config +
-                             "': the workspace covers no cell of the map");
-    }
-    in.region = region.get();
-
-    cov::gis::Tracks tracks;
-    cov::gis::LogTracksCounters lc;
-    if (!o.log.empty()) {
-        tracks = cov::gis::read_log_tracks(o.log, &lc);
-        in.tracks = &tracks;
-    }
-    if (mkdir(o.out.c_str(), 0777) != 0 && errno != EEXIST)
-        throw std::runtime_error("--out '" + o.out + "': " + std::strerror(errno));
-    cov::gis::ExportOptions opt;
-    opt.geotiff = o.geotiff;
-    opt.vectors = o.vectors;
-    opt.tiff.cog = o.cog;
-    const cov::gis::ExportReport rep = cov::gis::export_all(o.out, in, opt);
+void print_report(const Options &o, const cov::gis::ExportReport &rep,
+                  const cov::gis::Tracks &tracks, const cov::gis::LogTracksCounters &lc) {
     std::printf("covgis: EPSG:%d; %zu workspace cells, %zu fail criterion (16) in %zu gap "
                 "polygons; geotransform max error %.3g m\n",
                 rep.epsg, rep.workspace_cells, rep.failing_cells, rep.gaps,
@@ -263,6 +179,49 @@ int run(int argc, char **argv) {
     for (const auto &f : rep.files)
         std::printf(" %s", f.c_str());
     std::printf("\n");
+}
+
+int run(int argc, char **argv) {
+    Options o;
+    if (const int rc = parse_options(argc, argv, &o); rc >= 0)
+        return rc;
+    cov_grid_t *graw = nullptr;
+    cov_mapfile_meta_t meta{};
+    char err[256] = "";
+    if (const cov_status_t st = cov_mapfile_load(o.map.c_str(), &graw, &meta, err, sizeof err);
+        st != COV_OK)
+        throw std::runtime_error("--map '" + o.map + "': " + (err[0] ? err : cov_status_str(st)));
+    const cov::GridPtr grid(graw);
+    cov::gis::ExportInput in;
+    in.grid = grid.get();
+    in.origin.lat_deg = meta.origin_lat_deg;
+    in.origin.lon_deg = meta.origin_lon_deg;
+    if (!o.config.empty())
+        apply_config(o.config, &in);
+    if (!std::isnan(o.lat)) {
+        if (!std::isnan(meta.origin_lat_deg))
+            throw UsageError("--lat/--lon: the map file already has its origin");
+        in.origin.lat_deg = o.lat;
+        in.origin.lon_deg = o.lon;
+    }
+    if (std::isnan(in.origin.lat_deg))
+        throw UsageError("--map '" + o.map +
+                         "' has no origin lat/lon: give --config or --lat/--lon");
+    const cov::RegionPtr region = make_region(in, grid.get(), o.config);
+    in.region = region.get();
+    cov::gis::Tracks tracks;
+    cov::gis::LogTracksCounters lc;
+    if (!o.log.empty()) {
+        tracks = cov::gis::read_log_tracks(o.log, &lc);
+        in.tracks = &tracks;
+    }
+    if (mkdir(o.out.c_str(), 0777) != 0 && errno != EEXIST)
+        throw std::runtime_error("--out '" + o.out + "': " + std::strerror(errno));
+    cov::gis::ExportOptions opt;
+    opt.geotiff = o.geotiff;
+    opt.vectors = o.vectors;
+    opt.tiff.cog = o.cog;
+    print_report(o, cov::gis::export_all(o.out, in, opt), tracks, lc);
     return 0;
 }
 
