@@ -97,7 +97,7 @@ TEST(Cli, BadValuesExitTwoWithAMessageNamingTheValue) {
         {"--map x --out o --w-thresh 0.3", "0.3"},
         {"--map x --out o --w-thresh abc", "'abc'"},
         {"--map x --out o --p2 1.5", "1.5"},
-        {"--map x --out o --scale 0", "--scale: 0"},
+        {"--map x --out o --scale 0", "--scale '0'"},
         {"--map x --out o --scale 3x", "'3x'"},
         {"--map x --out o --workspace '1,2;3,4'", "2 vertices"},
         {"--map x --out o --workspace '1,2;3,q;5,6'", "'3,q'"},

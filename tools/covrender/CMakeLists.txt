@@ -30,6 +30,7 @@ target_link_libraries(cov_render_log PUBLIC cov_render cov::lcmtypes_cpp lcm::lc
 add_library(cov::render_log ALIAS cov_render_log)
 
 add_executable(covrender main.cpp)
-target_link_libraries(covrender PRIVATE cov_render cov_render_log cov::io cov_gis_workspace)
+target_link_libraries(covrender PRIVATE cov_render cov_render_log cov::io cov_gis_workspace
+                      cov_daemon_common)
 target_compile_definitions(covrender PRIVATE COV_VERSION="${PROJECT_VERSION}")
 install(TARGETS covrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "libcov/handles.hpp"
 #include "render.hpp"
 
 extern "C" {
@@ -48,10 +49,7 @@ extern "C" {
 
 namespace cov::render {
 
-struct GridDeleter {
-    void operator()(cov_grid_t *g) const { cov_grid_destroy(g); }
-};
-using GridPtr = std::unique_ptr<cov_grid_t, GridDeleter>;
+using cov::GridPtr;
 
 struct LogChannels {
     std::string tile = "COVERAGE_TILE";
