@@ -1,6 +1,5 @@
 // covreplay - replay an LCM log through the navigation, map and planner cores
 // (deterministically, on the log's own time) and compare with what it recorded.
-#include <getopt.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,9 +9,12 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "cov/common/cli.hpp"
 #include "cov/common/daemon.hpp"
 #include "cov/common/toml_table.hpp"
 #include "lcmlog.hpp"
@@ -30,54 +32,6 @@
 namespace {
 
 using namespace cov::replay;
-
-void usage(FILE *f) {
-    std::fprintf(
-        f,
-        "usage: covreplay [options] LOG\n"
-        "       covreplay --info LOG\n"
-        "Replays an LCM log (lcm-logger or covmission) through the navigation, coverage-map\n"
-        "and planner cores on the log's own time, exactly as covmission wires them, and\n"
-        "writes what they derive. The same log always gives the same bytes.\n"
-        "\n"
-        "  -o, --out DIR          output folder (default out/replay): replay.lcmlog (the\n"
-        "                         derived channels), map.covmap (the final live map),\n"
-        "                         summary.json\n"
-        "  -c, --config FILE      libcov.toml the log was made with (default: the\n"
-        "                         repository's daemons/etc/libcov.toml if present, else\n"
-        "                         built-in defaults)\n"
-        "      --check            compare the replayed derived channels (NAV, NAV_TRAJECTORY,\n"
-        "                         COVERAGE_TILE, COVERAGE_STATUS, MISSION, TRACK) with those\n"
-        "                         the log recorded, field by field; report the first\n"
-        "                         difference and exit 1 on any (channels absent from the\n"
-        "                         log are not compared)\n"
-        "      --info             list the log's channels, counts, rates, time span and\n"
-        "                         types (by fingerprint), and any damage; replays nothing\n"
-        "      --open-loop        TRACK is an input (copied to the output); no planner\n"
-        "      --planner P        adaptive | lawnmower | overlap   (default: the log's\n"
-        "      --stop-rule R      expectation | confident           MISSION, else [plan])\n"
-        "      --seabed X         seabed curve of the planner (default: the log's SONAR,\n"
-        "                         else [map] default_curve)\n"
-        "      --channel ROLE=NAME  read/write role ROLE on channel NAME (repeatable); roles:\n"
-        "                         %s\n"
-        "      --golden FILE      also write the deterministic numbers (key value lines:\n"
-        "                         the regression goldens of test/data)\n"
-        "      --no-log           do not write replay.lcmlog\n"
-        "      --nav-report       also write nav_report.json (every GPS fix: innovation,\n"
-        "                         predicted covariance, NIS, accepted / gated / reset /\n"
-        "                         refused, the inflation factor; totals: mean NIS and the\n"
-        "                         share of surfacings inside the 95 %% band) and\n"
-        "                         nav_report.png (NIS per surfacing, track with fixes)\n"
-        "  -q, --quiet            no progress bar, no per-problem messages\n"
-        "  -h, --help             this help      --version   print the version\n"
-        "\n"
-        "Damage is reported (offset, channel) and skipped: garbage between events (scanned\n"
-        "past to the next event), a truncated last event, messages that do not decode or\n"
-        "whose fingerprint is not the channel's type; unknown channels are counted.\n"
-        "Exit: 0 done (and identical with --check), 1 --check found a difference or an\n"
-        "output could not be written, 2 bad usage, unreadable log or no input channels.\n",
-        Channels::roles());
-}
 
 bool mkdirs(const std::string &p) {
     std::string cur;
@@ -129,6 +83,112 @@ struct Options {
     bool nav_report = false;
     bool config_given = false;
 };
+
+cov::cli::Program program() {
+    return {"covreplay",
+            COV_VERSION,
+            "usage: covreplay [options] LOG\n"
+            "       covreplay --info LOG",
+            "Replays an LCM log (lcm-logger or covmission) through the navigation, coverage-map\n"
+            "and planner cores on the log's own time, exactly as covmission wires them, and\n"
+            "writes what they derive. The same log always gives the same bytes.",
+            "Damage is reported (offset, channel) and skipped: garbage between events (scanned\n"
+            "past to the next event), a truncated last event, messages that do not decode or\n"
+            "whose fingerprint is not the channel's type; unknown channels are counted.\n"
+            "Exit: 0 done (and identical with --check), 1 --check found a difference or an\n"
+            "output could not be written, 2 bad usage, unreadable log or no input channels.",
+            2,
+            static_cast<size_t>(-1),
+            true,
+            false};
+}
+
+cov::cli::Setter planner(std::string *out) {
+    return [out](const char *a) {
+        cov::PlannerKind k;
+        if (!cov::parse_planner(a, &k))
+            return std::string("is not adaptive, lawnmower or overlap");
+        *out = a;
+        return std::string();
+    };
+}
+
+cov::cli::Setter stop_rule(std::string *out) {
+    return [out](const char *a) {
+        cov::StopRule r;
+        if (!cov::parse_stop_rule(a, &r))
+            return std::string("is not expectation or confident");
+        *out = a;
+        return std::string();
+    };
+}
+
+cov::cli::Setter channel(Channels *ch) {
+    return [ch](const char *arg) {
+        const std::string a = arg;
+        const size_t eq = a.find('=');
+        if (eq == std::string::npos || !ch->set(a.substr(0, eq), a.substr(eq + 1)))
+            return std::string("is not ROLE=NAME with ROLE one of ") + Channels::roles() +
+                   " and NAME 1.." + std::to_string(kMaxChannelLen) + " characters";
+        return std::string();
+    };
+}
+
+std::vector<cov::cli::Option> option_table(Options *o) {
+    namespace cli = cov::cli;
+    auto config = [o](const char *a) {
+        o->config = a;
+        o->config_given = true;
+        return std::string();
+    };
+    return {
+        {"out", 'o', "DIR",
+         "output folder (default out/replay): replay.lcmlog (the\n"
+         "derived channels), map.covmap (the final live map),\nsummary.json",
+         cli::text(&o->out)},
+        {"config", 'c', "FILE",
+         "libcov.toml the log was made with (default: the\n"
+         "repository's daemons/etc/libcov.toml if present, else\nbuilt-in defaults)",
+         config},
+        {"check", 0, "",
+         "compare the replayed derived channels (NAV, NAV_TRAJECTORY,\n"
+         "COVERAGE_TILE, COVERAGE_STATUS, MISSION, TRACK) with those\n"
+         "the log recorded, field by field; report the first\n"
+         "difference and exit 1 on any (channels absent from the\nlog are not compared)",
+         cli::flag(&o->check)},
+        {"info", 0, "",
+         "list the log's channels, counts, rates, time span and\n"
+         "types (by fingerprint), and any damage; replays nothing",
+         cli::flag(&o->info)},
+        {"open-loop", 0, "", "TRACK is an input (copied to the output); no planner",
+         cli::flag(&o->open_loop)},
+        {"planner", 0, "P",
+         "adaptive | lawnmower | overlap (default: the log's\nMISSION, else [plan])",
+         planner(&o->ov.planner)},
+        {"stop-rule", 0, "R", "expectation | confident (default: the log's MISSION,\nelse [plan])",
+         stop_rule(&o->ov.stop_rule)},
+        {"seabed", 0, "X",
+         "seabed curve of the planner (default: the log's SONAR,\nelse [map] default_curve)",
+         cli::text(&o->ov.seabed)},
+        {"channel", 0, "ROLE=NAME",
+         "read/write role ROLE on channel NAME (repeatable); roles:\n" +
+             std::string(Channels::roles()),
+         channel(&o->ch)},
+        {"golden", 0, "FILE",
+         "also write the deterministic numbers (key value lines:\n"
+         "the regression goldens of test/data)",
+         cli::text(&o->golden)},
+        {"no-log", 0, "", "do not write replay.lcmlog", cli::flag(&o->write_log, false)},
+        {"nav-report", 0, "",
+         "also write nav_report.json (every GPS fix: innovation,\n"
+         "predicted covariance, NIS, accepted / gated / reset /\n"
+         "refused, the inflation factor; totals: mean NIS and the\n"
+         "share of surfacings inside the 95 % band) and\n"
+         "nav_report.png (NIS per surfacing, track with fixes)",
+         cli::flag(&o->nav_report)},
+        {"quiet", 'q', "", "no progress bar, no per-problem messages", cli::flag(&o->quiet)},
+    };
+}
 
 void print_problems(const std::vector<LogProblem> &ps, uint64_t count) {
     for (const auto &p : ps)
@@ -244,227 +304,91 @@ int run_info(const std::string &path, const Channels &ch) {
     return 0;
 }
 
-} // namespace
-
-int main(int argc, char **argv) {
-    cov::keep_freed_heap(); // else brk/munmap of freed tiles is half the replay time
-    Options o;
-    enum {
-        O_CHECK = 256,
-        O_INFO,
-        O_OPEN,
-        O_PLANNER,
-        O_STOP,
-        O_SEABED,
-        O_CHANNEL,
-        O_GOLDEN,
-        O_NOLOG,
-        O_NAVREPORT,
-        O_VERSION
-    };
-    static const option opts[] = {{"out", required_argument, nullptr, 'o'},
-                                  {"config", required_argument, nullptr, 'c'},
-                                  {"check", no_argument, nullptr, O_CHECK},
-                                  {"info", no_argument, nullptr, O_INFO},
-                                  {"open-loop", no_argument, nullptr, O_OPEN},
-                                  {"planner", required_argument, nullptr, O_PLANNER},
-                                  {"stop-rule", required_argument, nullptr, O_STOP},
-                                  {"seabed", required_argument, nullptr, O_SEABED},
-                                  {"channel", required_argument, nullptr, O_CHANNEL},
-                                  {"golden", required_argument, nullptr, O_GOLDEN},
-                                  {"no-log", no_argument, nullptr, O_NOLOG},
-                                  {"nav-report", no_argument, nullptr, O_NAVREPORT},
-                                  {"quiet", no_argument, nullptr, 'q'},
-                                  {"help", no_argument, nullptr, 'h'},
-                                  {"version", no_argument, nullptr, O_VERSION},
-                                  {nullptr, 0, nullptr, 0}};
-    int c;
-    while ((c = getopt_long(argc, argv, "o:c:qh", opts, nullptr)) != -1) {
-        switch (c) {
-        case 'o':
-            o.out = optarg;
-            break;
-        case 'c':
-            o.config = optarg;
-            o.config_given = true;
-            break;
-        case O_CHECK:
-            o.check = true;
-            break;
-        case O_INFO:
-            o.info = true;
-            break;
-        case O_OPEN:
-            o.open_loop = true;
-            break;
-        case O_PLANNER: {
-            cov::PlannerKind k;
-            if (!cov::parse_planner(optarg, &k)) {
-                std::fprintf(stderr,
-                             "covreplay: --planner '%s' is not adaptive, lawnmower or overlap\n",
-                             optarg);
-                return 2;
-            }
-            o.ov.planner = optarg;
-            break;
-        }
-        case O_STOP: {
-            cov::StopRule r;
-            if (!cov::parse_stop_rule(optarg, &r)) {
-                std::fprintf(stderr,
-                             "covreplay: --stop-rule '%s' is not expectation or confident\n",
-                             optarg);
-                return 2;
-            }
-            o.ov.stop_rule = optarg;
-            break;
-        }
-        case O_SEABED:
-            o.ov.seabed = optarg;
-            break;
-        case O_CHANNEL: {
-            const std::string a = optarg;
-            const size_t eq = a.find('=');
-            if (eq == std::string::npos || !o.ch.set(a.substr(0, eq), a.substr(eq + 1))) {
-                std::fprintf(stderr,
-                             "covreplay: --channel '%s' is not ROLE=NAME with ROLE one of %s and "
-                             "NAME 1..%u characters\n",
-                             optarg, Channels::roles(), kMaxChannelLen);
-                return 2;
-            }
-            break;
-        }
-        case O_GOLDEN:
-            o.golden = optarg;
-            break;
-        case O_NOLOG:
-            o.write_log = false;
-            break;
-        case O_NAVREPORT:
-            o.nav_report = true;
-            break;
-        case 'q':
-            o.quiet = true;
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        case O_VERSION:
-            std::printf("covreplay %s\n", COV_VERSION);
-            return 0;
-        default:
-            usage(stderr);
-            return 2;
-        }
-    }
-    if (optind >= argc) {
+// The options and the one LOG; -1: run, else the exit status.
+int parse_options(int argc, char **argv, Options *o) {
+    const cov::cli::Parsed args = cov::cli::parse(program(), option_table(o), argc, argv);
+    if (args.exit)
+        return args.code;
+    if (args.positional.empty()) {
         std::fprintf(stderr, "covreplay: no LOG given (covreplay --help)\n");
         return 2;
     }
-    if (optind + 1 < argc) {
+    if (args.positional.size() > 1) {
         std::fprintf(stderr, "covreplay: unexpected argument '%s' (one LOG only)\n",
-                     argv[optind + 1]);
+                     args.positional[1].c_str());
         return 2;
     }
-    o.log = argv[optind];
-    if (o.info)
-        return run_info(o.log, o.ch);
+    o->log = args.positional[0];
+    return -1;
+}
 
+// --config given, or the repository's; 0, or 2 when the given one is unreadable.
+int resolve_config(Options *o) {
 #ifdef COV_SOURCE_CONFIG
-    if (!o.config_given && access(COV_SOURCE_CONFIG, R_OK) == 0)
-        o.config = COV_SOURCE_CONFIG;
+    if (!o->config_given && access(COV_SOURCE_CONFIG, R_OK) == 0)
+        o->config = COV_SOURCE_CONFIG;
 #endif
-    if (o.config_given && access(o.config.c_str(), R_OK) != 0) {
-        std::fprintf(stderr, "covreplay: --config '%s': %s\n", o.config.c_str(),
+    if (o->config_given && access(o->config.c_str(), R_OK) != 0) {
+        std::fprintf(stderr, "covreplay: --config '%s': %s\n", o->config.c_str(),
                      std::strerror(errno));
         return 2;
     }
+    return 0;
+}
 
-    LogReader log;
+// Opens and scans the log; false (reported) when unreadable or without an input channel.
+bool open_log(const Options &o, LogReader *log, LogScan *scan) {
     std::string err;
-    if (!log.open(o.log, &err)) {
+    if (!log->open(o.log, &err)) {
         std::fprintf(stderr, "covreplay: %s\n", err.c_str());
-        return 2;
+        return false;
     }
-    const LogScan scan = scan_log(log, o.ch);
-    if (scan.input_events == 0) {
-        std::string seen;
-        for (const auto &kv : scan.counts)
-            seen += (seen.empty() ? "" : ", ") + kv.first;
-        std::fprintf(stderr,
-                     "covreplay: %s: none of the input channels (%s, %s, %s, %s, %s) is in the log "
-                     "(%" PRId64 " events%s%s): nothing to replay\n",
-                     o.log.c_str(), o.ch.dvl.c_str(), o.ch.heading.c_str(), o.ch.gps.c_str(),
-                     o.ch.vehicle.c_str(), o.ch.sonar.c_str(), scan.events,
-                     seen.empty() ? "" : " on ", seen.c_str());
-        return 2;
-    }
+    *scan = scan_log(*log, o.ch);
+    if (scan->input_events > 0)
+        return true;
+    std::string seen;
+    for (const auto &kv : scan->counts)
+        seen += (seen.empty() ? "" : ", ") + kv.first;
+    std::fprintf(stderr,
+                 "covreplay: %s: none of the input channels (%s, %s, %s, %s, %s) is in the log "
+                 "(%" PRId64 " events%s%s): nothing to replay\n",
+                 o.log.c_str(), o.ch.dvl.c_str(), o.ch.heading.c_str(), o.ch.gps.c_str(),
+                 o.ch.vehicle.c_str(), o.ch.sonar.c_str(), scan->events, seen.empty() ? "" : " on ",
+                 seen.c_str());
+    return false;
+}
 
-    LoadedConfig lc;
-    try {
-        load_replay_config(o.config, o.ov, scan, &lc);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "covreplay: %s%s\n", o.config.empty() ? "" : (o.config + ": ").c_str(),
-                     e.what());
-        return 2;
-    }
-    lc.cfg.ch = o.ch;
-    lc.cfg.open_loop = o.open_loop;
-    std::unique_ptr<Replayer> rp = Replayer::create(lc.cfg, &err);
-    if (!rp) {
-        std::fprintf(stderr, "covreplay: configuration: %s\n", err.c_str());
-        return 2;
-    }
-    if (!mkdirs(o.out)) {
-        std::fprintf(stderr, "covreplay: cannot create --out '%s': %s\n", o.out.c_str(),
-                     std::strerror(errno));
-        return 2;
-    }
-    LogWriter w;
-    if (o.write_log && !w.open(o.out + "/replay.lcmlog", &err)) {
-        std::fprintf(stderr, "covreplay: %s\n", err.c_str());
-        return 1;
-    }
+// The progress bar on a terminal, else none.
+Progress progress_bar(bool bar) {
+    if (!bar)
+        return nullptr;
+    auto last_pct = std::make_shared<int>(-1);
+    return [last_pct](uint64_t off, uint64_t size) {
+        const int pct = size ? static_cast<int>(100 * off / size) : 100;
+        if (pct == *last_pct)
+            return;
+        *last_pct = pct;
+        const int n = pct * 40 / 100;
+        std::fprintf(stderr, "\rcovreplay [%.*s%*s] %3d%%", n,
+                     "########################################", 40 - n, "", pct);
+        std::fflush(stderr);
+    };
+}
 
-    const bool bar = !o.quiet && isatty(STDERR_FILENO);
-    int last_pct = -1;
-    Progress progress;
-    if (bar)
-        progress = [&](uint64_t off, uint64_t size) {
-            const int pct = size ? static_cast<int>(100 * off / size) : 100;
-            if (pct == last_pct)
-                return;
-            last_pct = pct;
-            const int n = pct * 40 / 100;
-            std::fprintf(stderr, "\rcovreplay [%.*s%*s] %3d%%", n,
-                         "########################################", 40 - n, "", pct);
-            std::fflush(stderr);
-        };
-    ReplayResult res;
-    res.input = o.log;
-    if (!rp->run(log, scan, o.write_log ? &w : nullptr, &res, &err, progress)) {
-        std::fprintf(stderr, "covreplay: %s: %s\n", o.log.c_str(), err.c_str());
-        return 2;
-    }
-    if (bar)
-        std::fprintf(stderr, "\n");
-
+// map.covmap, summary.json, the nav report and the golden; false if one failed (reported).
+bool write_outputs(const Options &o, const Replayer &rp, const ReplayResult &res,
+                   const LoadedConfig &lc) {
     bool ok = true;
-    if (o.write_log && !w.close(&err)) {
+    std::string err;
+    if (!save_map(o.out + "/map.covmap", rp.map(), lc.cfg.origin, &err)) {
         std::fprintf(stderr, "covreplay: %s\n", err.c_str());
         ok = false;
     }
-    if (!save_map(o.out + "/map.covmap", rp->map(), lc.cfg.origin, &err)) {
-        std::fprintf(stderr, "covreplay: %s\n", err.c_str());
+    std::ofstream js(o.out + "/summary.json");
+    js << summary_json(res);
+    if (!js) {
+        std::fprintf(stderr, "covreplay: cannot write %s/summary.json\n", o.out.c_str());
         ok = false;
-    }
-    {
-        std::ofstream js(o.out + "/summary.json");
-        js << summary_json(res);
-        if (!js) {
-            std::fprintf(stderr, "covreplay: cannot write %s/summary.json\n", o.out.c_str());
-            ok = false;
-        }
     }
     if (o.nav_report && !write_nav_report(o.out, res))
         ok = false;
@@ -476,16 +400,20 @@ int main(int argc, char **argv) {
             ok = false;
         }
     }
-    if (!o.quiet) {
-        print_problems(res.problems, static_cast<uint64_t>(log.problem_count()));
-        for (const auto &d : res.decode_failures)
-            std::fprintf(stderr, "covreplay: offset %" PRIu64 ": %s: %s (skipped)\n", d.offset,
-                         d.channel.c_str(), d.why.c_str());
-        if (res.decode_failure_count > static_cast<int64_t>(res.decode_failures.size()))
-            std::fprintf(stderr, "covreplay: ... and %" PRId64 " more decode failures\n",
-                         res.decode_failure_count -
-                             static_cast<int64_t>(res.decode_failures.size()));
-    }
+    return ok;
+}
+
+void print_damage(const ReplayResult &res, const LogReader &log) {
+    print_problems(res.problems, static_cast<uint64_t>(log.problem_count()));
+    for (const auto &d : res.decode_failures)
+        std::fprintf(stderr, "covreplay: offset %" PRIu64 ": %s: %s (skipped)\n", d.offset,
+                     d.channel.c_str(), d.why.c_str());
+    if (res.decode_failure_count > static_cast<int64_t>(res.decode_failures.size()))
+        std::fprintf(stderr, "covreplay: ... and %" PRId64 " more decode failures\n",
+                     res.decode_failure_count - static_cast<int64_t>(res.decode_failures.size()));
+}
+
+void print_result(const Options &o, const ReplayResult &res) {
     int64_t unknown_channels = 0;
     for (const auto &kv : res.channels)
         unknown_channels += kv.second.role == "unknown";
@@ -498,27 +426,104 @@ int main(int argc, char **argv) {
                 res.decode_failure_count, res.log_span_s, res.wall_time_s, res.realtime_factor,
                 res.decisions, res.tracks, res.criteria.mean, res.criteria.frac16, res.map_crc,
                 o.out.c_str());
-    if (o.check) {
-        std::string compared;
-        for (const auto &kv : res.checks) {
-            if (!kv.second.present)
-                continue;
-            compared += (compared.empty() ? "" : ", ") + kv.first + " " +
-                        std::to_string(kv.second.identical) + "/" +
-                        std::to_string(kv.second.logged);
-        }
-        if (compared.empty())
-            compared = "nothing (no derived channel in the log)";
-        if (res.identical) {
-            std::printf("covreplay: --check: identical (%s)\n", compared.c_str());
-        } else {
-            const FirstDifference &f = res.first_difference;
-            std::printf("covreplay: --check: DIFFERENT: first difference on %s message #%" PRId64
-                        " at utime %" PRId64 " (log offset %" PRIu64 "): %s\n",
-                        f.channel.c_str(), f.index, f.utime, f.offset, f.field.c_str());
-            std::printf("covreplay: --check: identical messages: %s\n", compared.c_str());
-            return 1;
-        }
+}
+
+// --check: the comparison per channel; false on a difference.
+bool report_check(const ReplayResult &res) {
+    std::string compared;
+    for (const auto &kv : res.checks) {
+        if (!kv.second.present)
+            continue;
+        compared += (compared.empty() ? "" : ", ") + kv.first + " " +
+                    std::to_string(kv.second.identical) + "/" + std::to_string(kv.second.logged);
     }
+    if (compared.empty())
+        compared = "nothing (no derived channel in the log)";
+    if (res.identical) {
+        std::printf("covreplay: --check: identical (%s)\n", compared.c_str());
+        return true;
+    }
+    const FirstDifference &f = res.first_difference;
+    std::printf("covreplay: --check: DIFFERENT: first difference on %s message #%" PRId64
+                " at utime %" PRId64 " (log offset %" PRIu64 "): %s\n",
+                f.channel.c_str(), f.index, f.utime, f.offset, f.field.c_str());
+    std::printf("covreplay: --check: identical messages: %s\n", compared.c_str());
+    return false;
+}
+
+// The replayer of the log's config; null (reported) on a bad one.
+std::unique_ptr<Replayer> make_replayer(const Options &o, const LogScan &scan, LoadedConfig *lc) {
+    try {
+        load_replay_config(o.config, o.ov, scan, lc);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "covreplay: %s%s\n", o.config.empty() ? "" : (o.config + ": ").c_str(),
+                     e.what());
+        return nullptr;
+    }
+    lc->cfg.ch = o.ch;
+    lc->cfg.open_loop = o.open_loop;
+    std::string err;
+    std::unique_ptr<Replayer> rp = Replayer::create(lc->cfg, &err);
+    if (!rp)
+        std::fprintf(stderr, "covreplay: configuration: %s\n", err.c_str());
+    return rp;
+}
+
+// The replay into DIR/replay.lcmlog and the outputs; the exit status.
+int replay(const Options &o, LogReader &log, const LogScan &scan, Replayer *rp,
+           const LoadedConfig &lc) {
+    LogWriter w;
+    std::string err;
+    if (o.write_log && !w.open(o.out + "/replay.lcmlog", &err)) {
+        std::fprintf(stderr, "covreplay: %s\n", err.c_str());
+        return 1;
+    }
+    const bool bar = !o.quiet && isatty(STDERR_FILENO);
+    ReplayResult res;
+    res.input = o.log;
+    if (!rp->run(log, scan, o.write_log ? &w : nullptr, &res, &err, progress_bar(bar))) {
+        std::fprintf(stderr, "covreplay: %s: %s\n", o.log.c_str(), err.c_str());
+        return 2;
+    }
+    if (bar)
+        std::fprintf(stderr, "\n");
+    bool ok = true;
+    if (o.write_log && !w.close(&err)) {
+        std::fprintf(stderr, "covreplay: %s\n", err.c_str());
+        ok = false;
+    }
+    ok = write_outputs(o, *rp, res, lc) && ok;
+    if (!o.quiet)
+        print_damage(res, log);
+    print_result(o, res);
+    if (o.check && !report_check(res))
+        return 1;
     return ok ? 0 : 1;
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    cov::keep_freed_heap(); // else brk/munmap of freed tiles is half the replay time
+    Options o;
+    if (const int rc = parse_options(argc, argv, &o); rc >= 0)
+        return rc;
+    if (o.info)
+        return run_info(o.log, o.ch);
+    if (const int rc = resolve_config(&o))
+        return rc;
+    LogReader log;
+    LogScan scan;
+    if (!open_log(o, &log, &scan))
+        return 2;
+    LoadedConfig lc;
+    std::unique_ptr<Replayer> rp = make_replayer(o, scan, &lc);
+    if (!rp)
+        return 2;
+    if (!mkdirs(o.out)) {
+        std::fprintf(stderr, "covreplay: cannot create --out '%s': %s\n", o.out.c_str(),
+                     std::strerror(errno));
+        return 2;
+    }
+    return replay(o, log, scan, rp.get(), lc);
 }
