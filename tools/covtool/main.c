@@ -131,7 +131,7 @@ static int cmd_curve(const opts_t *o) {
     printf("lateral_range_m,confidence\n");
     for (size_t i = 0; i < cov_curve_size(c); i++) {
         double r, p;
-        cov_curve_point(c, i, &r, &p);
+        cov_curve_point(c, i, &r, &p); /* i < size: cannot fail */
         printf("%.6g,%.6g\n", r, p);
     }
     cov_curve_destroy(c);
@@ -198,6 +198,55 @@ static int cmd_look(const opts_t *o) {
     return 0;
 }
 
+/* The pose samples of one straight north-going leg at x = W/2 + offset, from
+ * y = 0 to H at speed_mps, position std growing linearly along it. NULL when
+ * out of memory. The caller frees. */
+static cov_pose_sample_t *leg_samples(const opts_t *o, double W, double H, double speed_mps,
+                                      size_t *n_out) {
+    const size_t n = (size_t)(H / speed_mps * o->rate_hz) + 1;
+    cov_pose_sample_t *s = calloc(n, sizeof *s);
+    if (!s)
+        return NULL;
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i / o->rate_hz;
+        double sd = o->sigma0_m + o->sigma_rate_mps * t;
+        s[i].utime = (int64_t)llround(t * 1e6);
+        s[i].x_m = W / 2 + o->offset_m;
+        s[i].y_m = speed_mps * t;
+        s[i].heading_rad = 0.0;
+        s[i].cov_xx_m2 = sd * sd;
+        s[i].cov_yy_m2 = sd * sd;
+        s[i].cov_xy_m2 = 0.0;
+    }
+    *n_out = n;
+    return s;
+}
+
+typedef struct {
+    double W, H, cell;
+    int bins;
+    cov_objective_t obj;
+    cov_pass_stats_t ps;
+    cov_criteria_t cf, cr;
+} pass_result_t;
+
+static void print_pass(const opts_t *o, const pass_result_t *r, const cov_grid_t *g) {
+    printf("{\n  \"curve\": \"%s\",\n  \"bins\": %d,\n  \"workspace_m\": [%.0f, %.0f],\n"
+           "  \"cell_m\": %.2f,\n  \"leg\": {\"x_m\": %.3f, \"length_m\": %.0f, \"rate_hz\": %g, "
+           "\"sigma0_m\": %g, \"sigma_rate_mps\": %g},\n",
+           o->curve, r->bins, r->W, r->H, r->cell, r->W / 2 + o->offset_m, r->H, o->rate_hz,
+           o->sigma0_m, o->sigma_rate_mps);
+    printf("  \"objective\": {\"w_thresh\": %g, \"p2\": %g, \"p1\": %g, \"w_avg\": %g},\n",
+           r->obj.w_thresh, r->obj.p2, r->obj.p1, r->obj.w_avg);
+    printf("  \"cells\": %zu,\n  \"cells_looked\": %zu,\n  \"tiles\": %zu,\n"
+           "  \"memory_bytes\": %zu,\n",
+           r->cf.cells, r->ps.cells_looked, cov_grid_tiles_allocated(g), cov_grid_memory_bytes(g));
+    printf("  \"criterion16\": {\"fraction\": %.6f, \"met\": %s, \"fraction_double\": %.6f},\n",
+           r->cf.frac16, r->cf.met16 ? "true" : "false", r->cr.frac16);
+    printf("  \"criterion17\": {\"mean\": %.6f, \"met\": %s, \"mean_double\": %.6f}\n}\n",
+           r->cf.mean, r->cf.met17 ? "true" : "false", r->cr.mean);
+}
+
 /* One straight north-going leg through a 200 m (east) x 300 m (north) box,
  * position std growing linearly along it, isotropic covariance. */
 static int cmd_pass(const opts_t *o) {
@@ -206,12 +255,19 @@ static int cmd_pass(const opts_t *o) {
         return EXIT_USAGE;
     cov_levels_t lv;
     if (make_levels(o, c, &lv) != 0) {
+        fprintf(stderr, "covtool: cannot build levels for --bins %d\n", o->bins);
         cov_curve_destroy(c);
         return 1;
     }
-    const double W = 200.0, H = 300.0, cell = 0.5, speed = 1.5;
-    cov_grid_config_t gc = {0.0, 0.0, cell, (int32_t)(W / cell), (int32_t)(H / cell), lv};
-    const double box[8] = {0, 0, W, 0, W, H, 0, H};
+    pass_result_t r;
+    memset(&r, 0, sizeof r);
+    r.W = 200.0;
+    r.H = 300.0;
+    r.cell = 0.5;
+    r.bins = lv.k;
+    const double speed_mps = 1.5;
+    cov_grid_config_t gc = {0.0, 0.0, r.cell, (int32_t)(r.W / r.cell), (int32_t)(r.H / r.cell), lv};
+    const double box[8] = {0, 0, r.W, 0, r.W, r.H, 0, r.H};
     cov_grid_t *g = NULL;
     cov_refgrid_t *ref = NULL;
     cov_lookmodel_t *lm = NULL;
@@ -224,23 +280,14 @@ static int cmd_pass(const opts_t *o) {
         fprintf(stderr, "covtool pass: cannot create the map\n");
         goto out;
     }
-    size_t n = (size_t)(H / speed * o->rate_hz) + 1;
-    cov_pose_sample_t *s = calloc(n, sizeof *s);
-    if (!s)
+    size_t n = 0;
+    cov_pose_sample_t *s = leg_samples(o, r.W, r.H, speed_mps, &n);
+    if (!s) {
+        fprintf(stderr, "covtool pass: out of memory for the leg's pose samples\n");
         goto out;
-    for (size_t i = 0; i < n; i++) {
-        double t = (double)i / o->rate_hz;
-        double sd = o->sigma0_m + o->sigma_rate_mps * t;
-        s[i].utime = (int64_t)llround(t * 1e6);
-        s[i].x_m = W / 2 + o->offset_m;
-        s[i].y_m = speed * t;
-        s[i].heading_rad = 0.0;
-        s[i].cov_xx_m2 = sd * sd;
-        s[i].cov_yy_m2 = sd * sd;
-        s[i].cov_xy_m2 = 0.0;
     }
-    cov_pass_stats_t ps, rs;
-    cov_status_t st = cov_pass_apply(g, lm, s, n, &ps);
+    cov_pass_stats_t rs;
+    cov_status_t st = cov_pass_apply(g, lm, s, n, &r.ps);
     if (st == COV_OK)
         st = cov_refgrid_pass_apply(ref, lm, s, n, &rs);
     free(s);
@@ -250,27 +297,13 @@ static int cmd_pass(const opts_t *o) {
     }
     const double wt = o->n_report > 0 ? o->report[0] : 0.9;
     const double wa = o->n_report > 1 ? o->report[1] : 0.985;
-    cov_objective_t obj = {wt, 0.95, 0.95, wa};
-    cov_criteria_t cf, cr;
-    if (cov_criteria_eval(g, reg, &obj, &cf) != COV_OK ||
-        cov_refgrid_criteria(ref, reg, &obj, &cr) != COV_OK) {
+    r.obj = (cov_objective_t){wt, 0.95, 0.95, wa};
+    if (cov_criteria_eval(g, reg, &r.obj, &r.cf) != COV_OK ||
+        cov_refgrid_criteria(ref, reg, &r.obj, &r.cr) != COV_OK) {
         fprintf(stderr, "covtool pass: bad objective\n");
         goto out;
     }
-    printf("{\n  \"curve\": \"%s\",\n  \"bins\": %d,\n  \"workspace_m\": [%.0f, %.0f],\n"
-           "  \"cell_m\": %.2f,\n  \"leg\": {\"x_m\": %.3f, \"length_m\": %.0f, \"rate_hz\": %g, "
-           "\"sigma0_m\": %g, \"sigma_rate_mps\": %g},\n",
-           o->curve, lv.k, W, H, cell, W / 2 + o->offset_m, H, o->rate_hz, o->sigma0_m,
-           o->sigma_rate_mps);
-    printf("  \"objective\": {\"w_thresh\": %g, \"p2\": %g, \"p1\": %g, \"w_avg\": %g},\n",
-           obj.w_thresh, obj.p2, obj.p1, obj.w_avg);
-    printf("  \"cells\": %zu,\n  \"cells_looked\": %zu,\n  \"tiles\": %zu,\n"
-           "  \"memory_bytes\": %zu,\n",
-           cf.cells, ps.cells_looked, cov_grid_tiles_allocated(g), cov_grid_memory_bytes(g));
-    printf("  \"criterion16\": {\"fraction\": %.6f, \"met\": %s, \"fraction_double\": %.6f},\n",
-           cf.frac16, cf.met16 ? "true" : "false", cr.frac16);
-    printf("  \"criterion17\": {\"mean\": %.6f, \"met\": %s, \"mean_double\": %.6f}\n}\n", cf.mean,
-           cf.met17 ? "true" : "false", cr.mean);
+    print_pass(o, &r, g);
     rc = 0;
 out:
     cov_region_destroy(reg);
@@ -282,30 +315,164 @@ out:
     return rc;
 }
 
+/* ---- options: one table row per option, each with its setter */
+
+/* Sets one option from its argument; 0, or EXIT_USAGE with the message printed. */
+typedef int (*opt_setter_t)(opts_t *o, const char *arg);
+
+static int set_curve(opts_t *o, const char *a) {
+    o->curve = a;
+    return 0;
+}
+
+static int set_bins(opts_t *o, const char *a) {
+    double v;
+    if (parse_double(a, &v) != 0 || v != floor(v) || v < COV_K_MIN || v > COV_K_MAX) {
+        fprintf(stderr, "covtool: --bins '%s' must be an integer in %d..%d\n", a, COV_K_MIN,
+                COV_K_MAX);
+        return EXIT_USAGE;
+    }
+    o->bins = (int)v;
+    return 0;
+}
+
+static int set_look(opts_t *o, const char *a) {
+    const char *colon = strchr(a, ':');
+    char mu_s[64];
+    double mu, sg;
+    if (colon && (size_t)(colon - a) < sizeof mu_s) {
+        memcpy(mu_s, a, (size_t)(colon - a));
+        mu_s[colon - a] = '\0';
+        if (parse_double(mu_s, &mu) == 0 && parse_double(colon + 1, &sg) == 0 && sg >= 0.0) {
+            if (o->n_looks >= MAX_LOOKS) {
+                fprintf(stderr, "covtool: at most %d --look options\n", MAX_LOOKS);
+                return EXIT_USAGE;
+            }
+            o->mu[o->n_looks] = mu;
+            o->sigma[o->n_looks] = sg;
+            o->n_looks++;
+            return 0;
+        }
+    }
+    fprintf(stderr, "covtool: --look '%s' must be MU:SIGMA in metres (finite, SIGMA >= 0)\n", a);
+    return EXIT_USAGE;
+}
+
+static int set_levels(opts_t *o, const char *a) {
+    int n = 0;
+    double w[MAX_REPORT_LEVELS];
+    if (parse_list(a, w, MAX_REPORT_LEVELS, &n) != 0) {
+        fprintf(stderr,
+                "covtool: --levels '%s' must be a comma-separated list of at most %d numbers\n", a,
+                MAX_REPORT_LEVELS);
+        return EXIT_USAGE;
+    }
+    for (int i = 0; i < n; i++)
+        if (!(w[i] > 0.5) || w[i] > 1.0) {
+            fprintf(stderr, "covtool: --levels value %g is outside (0.5, 1]\n", w[i]);
+            return EXIT_USAGE;
+        }
+    memcpy(o->report, w, (size_t)n * sizeof w[0]);
+    o->n_report = n;
+    return 0;
+}
+
+/* A number for --name in [lo, hi] (lo excluded when lo_open), named with its unit. */
+static int set_number(const char *name, const char *a, double lo, double hi, int lo_open,
+                      double *out) {
+    double v;
+    if (parse_double(a, &v) != 0 || (lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
+        fprintf(stderr, "covtool: bad value '%s' for --%s\n", a, name);
+        return EXIT_USAGE;
+    }
+    *out = v;
+    return 0;
+}
+
+static int set_sigma0(opts_t *o, const char *a) {
+    return set_number("sigma0 (m, >= 0)", a, 0.0, INFINITY, 0, &o->sigma0_m);
+}
+static int set_sigma_rate(opts_t *o, const char *a) {
+    return set_number("sigma-rate (m/s, >= 0)", a, 0.0, INFINITY, 0, &o->sigma_rate_mps);
+}
+static int set_offset(opts_t *o, const char *a) {
+    return set_number("offset (m)", a, -INFINITY, INFINITY, 0, &o->offset_m);
+}
+static int set_rate(opts_t *o, const char *a) {
+    return set_number("rate (Hz, in (0, 1000])", a, 0.0, 1000.0, 1, &o->rate_hz);
+}
+
+typedef struct {
+    const char *name;
+    opt_setter_t set;
+} opt_row_t;
+
+static const opt_row_t k_options[] = {
+    {"curve", set_curve},   {"bins", set_bins},     {"look", set_look},
+    {"levels", set_levels}, {"sigma0", set_sigma0}, {"sigma-rate", set_sigma_rate},
+    {"offset", set_offset}, {"rate", set_rate},
+};
+#define N_OPTIONS (sizeof k_options / sizeof k_options[0])
+enum { OPT_FIRST = 256, OPT_VERSION = OPT_FIRST + (int)N_OPTIONS };
+
+/* Parses argv[2..] against k_options; -1: run the command, else the exit status. */
+static int parse_options(int argc, char **argv, opts_t *o) {
+    struct option longopts[N_OPTIONS + 3];
+    for (size_t i = 0; i < N_OPTIONS; i++)
+        longopts[i] =
+            (struct option){k_options[i].name, required_argument, NULL, OPT_FIRST + (int)i};
+    longopts[N_OPTIONS] = (struct option){"help", no_argument, NULL, 'h'};
+    longopts[N_OPTIONS + 1] = (struct option){"version", no_argument, NULL, OPT_VERSION};
+    longopts[N_OPTIONS + 2] = (struct option){NULL, 0, NULL, 0};
+    optind = 2;
+    int ch;
+    while ((ch = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
+        if (ch == 'h') {
+            usage(stdout);
+            return 0;
+        }
+        if (ch == OPT_VERSION) {
+            printf("covtool %s\n", COV_VERSION_STRING);
+            return 0;
+        }
+        if (ch < OPT_FIRST || ch >= OPT_VERSION) {
+            usage(stderr);
+            return EXIT_USAGE;
+        }
+        const int rc = k_options[ch - OPT_FIRST].set(o, optarg);
+        if (rc != 0)
+            return rc;
+    }
+    if (optind < argc) {
+        fprintf(stderr, "covtool: unexpected argument '%s'\n", argv[optind]);
+        return EXIT_USAGE;
+    }
+    return -1;
+}
+
+/* ---- commands */
+
+typedef struct {
+    const char *name;
+    int (*run)(const opts_t *o);
+} command_t;
+
+static const command_t k_commands[] = {
+    {"look", cmd_look}, {"curve", cmd_curve}, {"pass", cmd_pass}};
+
+static void default_options(opts_t *o) {
+    memset(o, 0, sizeof *o);
+    o->curve = "cobble-10m";
+    o->bins = COV_K_DEFAULT;
+    o->report[0] = 0.9;
+    o->report[1] = 0.985;
+    o->n_report = 2;
+    o->sigma0_m = 1.0;
+    o->sigma_rate_mps = 0.1;
+    o->rate_hz = 10.0;
+}
+
 int main(int argc, char **argv) {
-    opts_t o;
-    memset(&o, 0, sizeof o);
-    o.curve = "cobble-10m";
-    o.bins = COV_K_DEFAULT;
-    o.report[0] = 0.9;
-    o.report[1] = 0.985;
-    o.n_report = 2;
-    o.sigma0_m = 1.0;
-    o.sigma_rate_mps = 0.1;
-    o.rate_hz = 10.0;
-    enum { OPT_VERSION = 256, OPT_SIGMA0, OPT_RATE_SIGMA, OPT_OFFSET, OPT_RATE };
-    static const struct option longopts[] = {
-        {"curve", required_argument, NULL, 'c'},
-        {"bins", required_argument, NULL, 'k'},
-        {"look", required_argument, NULL, 'l'},
-        {"levels", required_argument, NULL, 'w'},
-        {"sigma0", required_argument, NULL, OPT_SIGMA0},
-        {"sigma-rate", required_argument, NULL, OPT_RATE_SIGMA},
-        {"offset", required_argument, NULL, OPT_OFFSET},
-        {"rate", required_argument, NULL, OPT_RATE},
-        {"help", no_argument, NULL, 'h'},
-        {"version", no_argument, NULL, OPT_VERSION},
-        {NULL, 0, NULL, 0}};
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;
@@ -318,109 +485,14 @@ int main(int argc, char **argv) {
         printf("covtool %s\n", COV_VERSION_STRING);
         return 0;
     }
-    const char *cmd = argv[1];
-    if (strcmp(cmd, "look") != 0 && strcmp(cmd, "curve") != 0 && strcmp(cmd, "pass") != 0) {
-        fprintf(stderr, "covtool: unknown command '%s' (want look, curve or pass)\n", cmd);
-        return EXIT_USAGE;
+    for (size_t i = 0; i < sizeof k_commands / sizeof k_commands[0]; i++) {
+        if (strcmp(argv[1], k_commands[i].name) != 0)
+            continue;
+        opts_t o;
+        default_options(&o);
+        const int rc = parse_options(argc, argv, &o);
+        return rc >= 0 ? rc : k_commands[i].run(&o);
     }
-    optind = 2;
-    int ch;
-    while ((ch = getopt_long(argc, argv, "h", longopts, NULL)) != -1) {
-        double v;
-        switch (ch) {
-        case 'c':
-            o.curve = optarg;
-            break;
-        case 'k':
-            if (parse_double(optarg, &v) != 0 || v != floor(v) || v < COV_K_MIN || v > COV_K_MAX) {
-                fprintf(stderr, "covtool: --bins '%s' must be an integer in %d..%d\n", optarg,
-                        COV_K_MIN, COV_K_MAX);
-                return EXIT_USAGE;
-            }
-            o.bins = (int)v;
-            break;
-        case 'l': {
-            const char *colon = strchr(optarg, ':');
-            char mu_s[64];
-            double mu, sg;
-            if (!colon || (size_t)(colon - optarg) >= sizeof mu_s)
-                goto bad_look;
-            memcpy(mu_s, optarg, (size_t)(colon - optarg));
-            mu_s[colon - optarg] = '\0';
-            if (parse_double(mu_s, &mu) != 0 || parse_double(colon + 1, &sg) != 0 || sg < 0.0)
-                goto bad_look;
-            if (o.n_looks >= MAX_LOOKS) {
-                fprintf(stderr, "covtool: at most %d --look options\n", MAX_LOOKS);
-                return EXIT_USAGE;
-            }
-            o.mu[o.n_looks] = mu;
-            o.sigma[o.n_looks] = sg;
-            o.n_looks++;
-            break;
-        bad_look:
-            fprintf(stderr,
-                    "covtool: --look '%s' must be MU:SIGMA in metres (finite, SIGMA >= 0)\n",
-                    optarg);
-            return EXIT_USAGE;
-        }
-        case 'w': {
-            int n = 0;
-            if (parse_list(optarg, o.report, MAX_REPORT_LEVELS, &n) != 0) {
-                fprintf(stderr,
-                        "covtool: --levels '%s' must be a comma-separated list of at "
-                        "most %d numbers\n",
-                        optarg, MAX_REPORT_LEVELS);
-                return EXIT_USAGE;
-            }
-            for (int i = 0; i < n; i++)
-                if (!(o.report[i] > 0.5) || o.report[i] > 1.0) {
-                    fprintf(stderr, "covtool: --levels value %g is outside (0.5, 1]\n",
-                            o.report[i]);
-                    return EXIT_USAGE;
-                }
-            o.n_report = n;
-            break;
-        }
-        case OPT_SIGMA0:
-        case OPT_RATE_SIGMA:
-        case OPT_OFFSET:
-        case OPT_RATE:
-            if (parse_double(optarg, &v) != 0 || (ch != OPT_OFFSET && v < 0.0) ||
-                (ch == OPT_RATE && !(v > 0.0 && v <= 1000.0))) {
-                fprintf(stderr, "covtool: bad value '%s' for --%s\n", optarg,
-                        ch == OPT_SIGMA0       ? "sigma0 (m, >= 0)"
-                        : ch == OPT_RATE_SIGMA ? "sigma-rate (m/s, >= 0)"
-                        : ch == OPT_OFFSET     ? "offset (m)"
-                                               : "rate (Hz, in (0, 1000])");
-                return EXIT_USAGE;
-            }
-            if (ch == OPT_SIGMA0)
-                o.sigma0_m = v;
-            else if (ch == OPT_RATE_SIGMA)
-                o.sigma_rate_mps = v;
-            else if (ch == OPT_OFFSET)
-                o.offset_m = v;
-            else
-                o.rate_hz = v;
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        case OPT_VERSION:
-            printf("covtool %s\n", COV_VERSION_STRING);
-            return 0;
-        default:
-            usage(stderr);
-            return EXIT_USAGE;
-        }
-    }
-    if (optind < argc) {
-        fprintf(stderr, "covtool: unexpected argument '%s'\n", argv[optind]);
-        return EXIT_USAGE;
-    }
-    if (strcmp(cmd, "look") == 0)
-        return cmd_look(&o);
-    if (strcmp(cmd, "curve") == 0)
-        return cmd_curve(&o);
-    return cmd_pass(&o);
+    fprintf(stderr, "covtool: unknown command '%s' (want look, curve or pass)\n", argv[1]);
+    return EXIT_USAGE;
 }
