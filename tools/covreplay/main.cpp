@@ -197,44 +197,112 @@ void print_problems(const std::vector<LogProblem> &ps, uint64_t count) {
         std::fprintf(stderr, "covreplay: ... and %" PRIu64 " more problems\n", count - ps.size());
 }
 
-int run_info(const std::string &path, const Channels &ch) {
-    (void)ch;
+// --info: one channel's events, sizes, fingerprints and message-time steps.
+struct ChannelInfo {
+    int64_t n = 0, bytes = 0, first = 0, last = 0, other_fp = 0;
+    int64_t fp = 0;
+    int64_t prev_utime = 0;
+    std::map<int64_t, int64_t> steps; // message-time increment (us) -> count
+
+    void add(const LogEvent &ev) {
+        const int64_t f = fingerprint(ev.data, ev.size);
+        if (n == 0) {
+            first = ev.timestamp;
+            fp = f;
+        } else if (f != fp) {
+            other_fp++;
+        }
+        // message time (our types carry utime first): its increments show a
+        // fixed-rate channel's lost messages (a recorder that fell behind)
+        if (type_name_of(f) && ev.size >= 16) {
+            const int64_t u = message_utime(ev.data, ev.size, 0);
+            if (prev_utime > 0 && u > prev_utime)
+                steps[u - prev_utime]++;
+            if (u > 0)
+                prev_utime = u;
+        }
+        n++;
+        bytes += ev.size;
+        last = ev.timestamp;
+    }
+
+    // The fixed-rate types (covsim's HEADING, DVL and TRUTH at every step
+    // of simulated time, surfaced or not; covnav's NAV at every DVL), when
+    // one message-time step covers >= 99 % of the increments: an increment
+    // of k steps means k - 1 messages the log does not hold, or a pause of
+    // the publisher. (GPS, SONAR, VEHICLE pause or come with events.)
+    // False when the channel is not such a channel.
+    bool missing(int64_t *step_us, int64_t *lost) const {
+        const char *t = type_name_of(fp);
+        const std::string tn = t ? t : "";
+        if (tn != "cov.heading_t" && tn != "cov.dvl_t" && tn != "cov.truth_t" && tn != "cov.nav_t")
+            return false;
+        int64_t incs = 0, common = 0, common_n = 0;
+        for (const auto &st : steps) {
+            incs += st.second;
+            if (st.second > common_n) {
+                common = st.first;
+                common_n = st.second;
+            }
+        }
+        if (incs < 100 || common_n * 100 < incs * 99)
+            return false;
+        *lost = 0;
+        for (const auto &st : steps) {
+            const int64_t k = (st.first + common / 2) / common; // increment in steps
+            if (k >= 2)
+                *lost += (k - 1) * st.second;
+        }
+        *step_us = common;
+        return true;
+    }
+};
+
+// One row of the --info table; the messages it misses (0 if not fixed-rate).
+int64_t print_channel_row(const std::string &name, const ChannelInfo &i) {
+    const double s = static_cast<double>(i.last - i.first) * 1e-6;
+    char rate[32] = "-";
+    if (i.n > 1 && s > 0)
+        std::snprintf(rate, sizeof rate, "%.3f", static_cast<double>(i.n - 1) / s);
+    const char *t = type_name_of(i.fp);
+    std::string type = t ? t : "?";
+    if (i.other_fp)
+        type += " (" + std::to_string(i.other_fp) + " with another fingerprint)";
+    char step[32] = "-", miss[32] = "-";
+    int64_t step_us = 0, lost = 0;
+    if (i.missing(&step_us, &lost)) {
+        std::snprintf(step, sizeof step, "%.3f", static_cast<double>(step_us) * 1e-6);
+        std::snprintf(miss, sizeof miss, "%" PRId64, lost);
+    }
+    std::printf("%-24s %10" PRId64 " %10s %12" PRId64 " %10s %8s  %s\n", name.c_str(), i.n, rate,
+                i.bytes, step, miss, type.c_str());
+    return lost;
+}
+
+void print_log_damage(const LogReader &r) {
+    if (r.problem_count() == 0) {
+        std::printf("damage: none\n");
+        return;
+    }
+    std::printf("damage: %" PRIu64 " garbage regions (%" PRIu64 " bytes skipped)%s\n",
+                r.garbage_regions(), r.garbage_bytes(),
+                r.truncated() ? ", truncated last event" : "");
+    for (const auto &p : r.problems())
+        std::printf("  offset %" PRIu64 ": %s\n", p.offset, p.what.c_str());
+}
+
+int run_info(const std::string &path) {
     LogReader r;
     std::string err;
     if (!r.open(path, &err)) {
         std::fprintf(stderr, "covreplay: %s\n", err.c_str());
         return 2;
     }
-    struct Info {
-        int64_t n = 0, bytes = 0, first = 0, last = 0, other_fp = 0;
-        int64_t fp = 0;
-        int64_t prev_utime = 0;
-        std::map<int64_t, int64_t> steps; // message-time increment (us) -> count
-    };
-    std::map<std::string, Info> m;
+    std::map<std::string, ChannelInfo> m;
     LogEvent ev;
     int64_t events = 0, t0 = 0, t1 = 0;
     while (r.next(&ev)) {
-        Info &i = m[std::string(ev.channel)];
-        const int64_t fp = fingerprint(ev.data, ev.size);
-        if (i.n == 0) {
-            i.first = ev.timestamp;
-            i.fp = fp;
-        } else if (fp != i.fp) {
-            i.other_fp++;
-        }
-        // message time (our types carry utime first): its increments show a
-        // fixed-rate channel's lost messages (a recorder that fell behind)
-        if (type_name_of(fp) && ev.size >= 16) {
-            const int64_t u = message_utime(ev.data, ev.size, 0);
-            if (i.prev_utime > 0 && u > i.prev_utime)
-                i.steps[u - i.prev_utime]++;
-            if (u > 0)
-                i.prev_utime = u;
-        }
-        i.n++;
-        i.bytes += ev.size;
-        i.last = ev.timestamp;
+        m[std::string(ev.channel)].add(ev);
         if (events == 0 || ev.timestamp < t0)
             t0 = ev.timestamp;
         if (events == 0 || ev.timestamp > t1)
@@ -248,59 +316,12 @@ int run_info(const std::string &path, const Channels &ch) {
     std::printf("%-24s %10s %10s %12s %10s %8s  %s\n", "channel", "events", "rate_Hz", "bytes",
                 "step_s", "missing", "type");
     int64_t missing_total = 0;
-    for (const auto &kv : m) {
-        const Info &i = kv.second;
-        const double s = static_cast<double>(i.last - i.first) * 1e-6;
-        char rate[32] = "-";
-        if (i.n > 1 && s > 0)
-            std::snprintf(rate, sizeof rate, "%.3f", static_cast<double>(i.n - 1) / s);
-        const char *t = type_name_of(i.fp);
-        std::string type = t ? t : "?";
-        if (i.other_fp)
-            type += " (" + std::to_string(i.other_fp) + " with another fingerprint)";
-        // The fixed-rate types (covsim's HEADING, DVL and TRUTH at every step
-        // of simulated time, surfaced or not; covnav's NAV at every DVL), when
-        // one message-time step covers >= 99 % of the increments: an increment
-        // of k steps means k - 1 messages the log does not hold, or a pause of
-        // the publisher. (GPS, SONAR, VEHICLE pause or come with events.)
-        const std::string tn = t ? t : "";
-        const bool fixed_rate =
-            tn == "cov.heading_t" || tn == "cov.dvl_t" || tn == "cov.truth_t" || tn == "cov.nav_t";
-        char step[32] = "-", miss[32] = "-";
-        int64_t incs = 0, common = 0, common_n = 0;
-        for (const auto &st : i.steps) {
-            incs += st.second;
-            if (st.second > common_n) {
-                common = st.first;
-                common_n = st.second;
-            }
-        }
-        if (fixed_rate && incs >= 100 && common_n * 100 >= incs * 99) {
-            int64_t lost = 0;
-            for (const auto &st : i.steps) {
-                const int64_t k = (st.first + common / 2) / common; // increment in steps
-                if (k >= 2)
-                    lost += (k - 1) * st.second;
-            }
-            std::snprintf(step, sizeof step, "%.3f", static_cast<double>(common) * 1e-6);
-            std::snprintf(miss, sizeof miss, "%" PRId64, lost);
-            missing_total += lost;
-        }
-        std::printf("%-24s %10" PRId64 " %10s %12" PRId64 " %10s %8s  %s\n", kv.first.c_str(), i.n,
-                    rate, i.bytes, step, miss, type.c_str());
-    }
+    for (const auto &kv : m)
+        missing_total += print_channel_row(kv.first, kv.second);
     std::printf("fixed-rate channels: %" PRId64 " messages missing by message time%s\n",
                 missing_total,
                 missing_total ? " (the recorder lost them, or a publisher paused)" : "");
-    if (r.problem_count() == 0) {
-        std::printf("damage: none\n");
-    } else {
-        std::printf("damage: %" PRIu64 " garbage regions (%" PRIu64 " bytes skipped)%s\n",
-                    r.garbage_regions(), r.garbage_bytes(),
-                    r.truncated() ? ", truncated last event" : "");
-        for (const auto &p : r.problems())
-            std::printf("  offset %" PRIu64 ": %s\n", p.offset, p.what.c_str());
-    }
+    print_log_damage(r);
     return 0;
 }
 
@@ -509,7 +530,7 @@ int main(int argc, char **argv) {
     if (const int rc = parse_options(argc, argv, &o); rc >= 0)
         return rc;
     if (o.info)
-        return run_info(o.log, o.ch);
+        return run_info(o.log);
     if (const int rc = resolve_config(&o))
         return rc;
     LogReader log;
