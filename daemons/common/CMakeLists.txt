@@ -18,7 +18,7 @@ endif()
 add_library(cov_common_core STATIC src/geo.cpp)
 target_include_directories(cov_common_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(cov_common_core PUBLIC cov::geographiclib)
+target_link_libraries(cov_common_core PUBLIC cov::geographiclib cov::core)
 target_compile_features(cov_common_core PUBLIC cxx_std_17)
 add_library(cov::common_core ALIAS cov_common_core)
 

@@ -1,7 +1,7 @@
 # covplan: the track planner (core library + config + LCM daemon).
-add_library(cov_plan STATIC plan_core.cpp)
+add_library(cov_plan STATIC plan_core.cpp mission_sequencer.cpp)
 target_include_directories(cov_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cov_plan PUBLIC cov::core)
+target_link_libraries(cov_plan PUBLIC cov::core cov::common_core)
 add_library(cov::plan ALIAS cov_plan)
 
 add_library(cov_plan_config STATIC plan_config.cpp)

@@ -173,6 +173,7 @@ int main(int argc, char **argv) {
     }
 
     cov::PlanConfig pc;
+    cov::SequencerConfig sc;
     try {
         if (config_path.empty() && access(COV_DEFAULT_CONFIG, R_OK) == 0)
             config_path = COV_DEFAULT_CONFIG;
@@ -192,6 +193,7 @@ int main(int argc, char **argv) {
             ws = {x0, y0, x1, y0, x1, y1, x0, y1};
         }
         pc = cov::load_plan_config(root, ws, md.core.objective);
+        sc = cov::load_sequencer_config(root);
         // as covmission: plan with the seabed curve the map uses
         auto f = md.curve_files.find(md.core.default_curve);
         pc.curve = f != md.curve_files.end() ? f->second : md.core.default_curve;
@@ -226,6 +228,7 @@ int main(int argc, char **argv) {
         cov::PlanShellOptions opt;
         opt.speed_mps = speed;
         opt.log_decisions = !quiet;
+        opt.sequencer = sc;
         cov::LcmBridge bridge(
             &lcm, {{ch.tile, ch.status, ch.nav, ch.vehicle, ch.trajectory}, {ch.track}});
         cov::PlanShell shell(bridge.inner(), std::move(core), ch, opt);

@@ -4,6 +4,24 @@
 #include "cov/common/toml_table.hpp"
 
 namespace cov {
+namespace {
+
+// The one reader of the key: load_plan_config() reads it too, so that its
+// finish() accepts the table.
+SequencerConfig read_sequencer(TomlTable &t) {
+    SequencerConfig c;
+    double timeout_s = static_cast<double>(c.no_window_timeout_us) / kUsPerS;
+    t.number("no_window_timeout_s", &timeout_s, 1, 86400);
+    c.no_window_timeout_us = static_cast<int64_t>(timeout_s * kUsPerS + 0.5);
+    return c;
+}
+
+} // namespace
+
+SequencerConfig load_sequencer_config(const toml::table &root) {
+    TomlTable t(root, "plan");
+    return read_sequencer(t);
+}
 
 PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &workspace_xy_m,
                             const cov_objective_t &objective) {
@@ -32,6 +50,7 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     c.max_tracks = static_cast<int>(mt);
     c.eval_row_step = static_cast<int>(rs);
     t.number("overlap_drift_m", &c.overlap_drift_m, 0, 1000);
+    (void)read_sequencer(t);
     t.finish();
     return c;
 }

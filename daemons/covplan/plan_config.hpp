@@ -4,6 +4,7 @@
 
 #include <toml++/toml.h>
 
+#include "mission_sequencer.hpp"
 #include "plan_core.hpp"
 
 namespace cov {
@@ -12,6 +13,10 @@ namespace cov {
 /// unknown keys or out-of-range values throw cov::ConfigError naming the key.
 PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &workspace_xy_m,
                             const cov_objective_t &objective);
+
+/// The decision timing of [plan] (no_window_timeout_s, s), which covplan,
+/// covmission and covreplay share. Throws cov::ConfigError naming the key.
+SequencerConfig load_sequencer_config(const toml::table &root);
 
 } // namespace cov
 

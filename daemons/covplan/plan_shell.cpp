@@ -22,19 +22,9 @@ RateLimitedLog g_log;
 
 PlanShell::PlanShell(lcm::LCM *lcm, std::unique_ptr<PlanCore> core, PlanChannels ch,
                      PlanShellOptions opt)
-    : lcm_(lcm), core_(std::move(core)), ch_(std::move(ch)), opt_(opt) {
-    mission_.utime = 0;
-    mission_.planner = planner_name(core_->config().planner);
-    mission_.stop_rule = stop_rule_name(core_->config().stop_rule);
-    mission_.state = mission_t::STATE_WAITING;
-    mission_.tracks_done = 0;
-    mission_.track_id = -1;
-    mission_.offset_m = mission_.benefit_bits = mission_.predicted_area_mean = 0;
-    mission_.mean_confidence = mission_.frac16 = mission_.confident_mean = 0;
-    mission_.confidence = core_->config().confidence;
-    mission_.met16 = mission_.met17 = mission_.done = false;
-    mission_.decision_ms = 0;
-    mission_.reason = "waiting for the map";
+    : lcm_(lcm), core_(std::move(core)), ch_(std::move(ch)), opt_(opt),
+      seq_(opt.sequencer, core_->config()) {
+    mission_ = to_lcm(seq_.waiting_report());
     track_ = track_t();
     subs_.push_back(lcm_->subscribe(ch_.tile, &PlanShell::on_tile, this));
     subs_.push_back(lcm_->subscribe(ch_.status, &PlanShell::on_status, this));
@@ -59,6 +49,11 @@ void PlanShell::bad_message(const std::string &ch, const char *type) {
 void PlanShell::reject(const std::string &ch, const char *why) {
     counters_.rejected++;
     g_log.log("%s rejected: %s", ch.c_str(), why);
+}
+
+void PlanShell::refused(const std::string &ch, const Input &in) {
+    if (!in)
+        reject(ch, in.reason);
 }
 
 // ---- map -------------------------------------------------------------------
@@ -114,7 +109,7 @@ void PlanShell::on_status(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         return bad_message(ch, "cov.coverage_status_t");
     counters_.statuses++;
     status_utime_ = std::max(status_utime_, s.utime);
-    status_window_ = s.last_window_id;
+    seq_.on_status(from_lcm(s));
     // the status's tile table says which tiles (and versions) make the map:
     // the mirror is exact, or knows exactly which tiles to ask for
     const bool agrees = mirror_.check_status(s);
@@ -148,12 +143,14 @@ void PlanShell::on_nav(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         return reject(ch, "time went backwards");
     counters_.nav++;
     nav_utime_ = m.utime;
-    if (m.status == nav_t::STATUS_UNINITIALISED)
-        return;
-    nav_x_ = m.x_m;
-    nav_y_ = m.y_m;
-    have_nav_ = true;
-    if (initial_pending_)
+    if (m.status != nav_t::STATUS_UNINITIALISED) {
+        nav_x_ = m.x_m;
+        nav_y_ = m.y_m;
+        have_nav_ = true;
+    }
+    if (have_nav_ || initial_wait_over_)
+        seq_.on_start(nav_utime_); // the start decision is stamped with the latest NAV
+    if (m.status != nav_t::STATUS_UNINITIALISED && seq_.awaiting_map())
         try_decide();
 }
 
@@ -161,29 +158,19 @@ void PlanShell::on_vehicle(const lcm::ReceiveBuffer *rb, const std::string &ch) 
     vehicle_t m;
     if (!decode_lcm(rb->data, rb->data_size, &m))
         return bad_message(ch, "cov.vehicle_t");
-    if (m.utime < vehicle_utime_)
-        return reject(ch, "time went backwards");
+    const bool was_after_track = seq_.after_track();
+    const Input in = seq_.on_vehicle(from_lcm(m));
+    if (!in)
+        return refused(ch, in);
     counters_.vehicle++;
     vehicle_utime_ = m.utime;
     vehicle_track_ = m.track_id;
-    if (done_)
-        return;
-    if (m.event == vehicle_t::EVENT_TRACK_FINISHED && have_track_ &&
-        m.track_id == track_.track_id) {
-        after_track_ = true;
-        armed_ = false;
-        finished_utime_ = m.utime;
+    if (seq_.after_track()) {
         mission_.state = mission_t::STATE_WAITING;
-        return;
-    }
-    if (after_track_ && m.utime - finished_utime_ > opt_.no_window_timeout_us) {
-        // every fix refused: decide on the map as it is, like covmission
-        after_track_ = false;
-        armed_ = true;
-        armed_window_ = -1;
-        armed_utime_ = m.utime;
+    } else if (was_after_track && !seq_.done()) {
         g_log.log("no smoothed window %.0f s after track %lld: deciding on the map as it is",
-                  opt_.no_window_timeout_us * 1e-6, static_cast<long long>(track_.track_id));
+                  opt_.sequencer.no_window_timeout_us * 1e-6,
+                  static_cast<long long>(seq_.track_id()));
         try_decide();
     }
 }
@@ -192,107 +179,58 @@ void PlanShell::on_trajectory(const lcm::ReceiveBuffer *rb, const std::string &c
     nav_trajectory_t m;
     if (!decode_lcm(rb->data, rb->data_size, &m))
         return bad_message(ch, "cov.nav_trajectory_t");
-    if (m.window_end_utime < m.window_start_utime || m.window_id < 0)
-        return reject(ch, "window ends before it starts or has a negative id");
-    if (m.utime < traj_utime_)
-        return reject(ch, "time went backwards");
+    const Input in = seq_.on_trajectory(from_lcm(m));
+    if (!in)
+        return refused(ch, in);
     counters_.trajectories++;
-    traj_utime_ = m.utime;
-    last_traj_.clear();
-    for (const auto &p : m.samples)
-        last_traj_.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
-                              0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
-    if (after_track_ && !done_ && finished_utime_ > 0 && m.window_end_utime >= finished_utime_) {
-        after_track_ = false;
-        armed_ = true;
-        armed_window_ = m.window_id;
-        armed_utime_ = m.utime;
-        armed_traj_ = last_traj_;
-        try_decide(); // covmap may already have folded it
-    }
+    try_decide(); // covmap may already have folded it
 }
 
 // ---- decisions -------------------------------------------------------------
 
 void PlanShell::try_decide() {
-    if (done_ || !status_ok_ || !mirror_.grid() || mirror_.needs_resync())
-        return;
-    if (initial_pending_) {
-        if (!have_nav_ && !initial_wait_over_)
-            return;
-        initial_pending_ = false;
-        decide(std::max(status_utime_, nav_utime_));
-        return;
-    }
-    if (!armed_)
-        return;
-    if (armed_window_ >= 0 && status_window_ < armed_window_)
-        return; // not folded yet
-    armed_ = false;
-    decide(armed_utime_);
+    if (!status_ok_ || !mirror_.grid() || mirror_.needs_resync())
+        return; // on_status() asks for the tiles
+    const SeqStep step = seq_.next({true, 0});
+    if (step.action == SeqAction::kDecide)
+        decide(step);
 }
 
-void PlanShell::decide(int64_t utime) {
+void PlanShell::decide(const SeqStep &step) {
     const auto t0 = std::chrono::steady_clock::now();
     // as covmission: the drift model learns from the window of the track just flown
-    if (finished_utime_ > 0)
-        core_->observe_trajectory(armed_window_ >= 0 ? armed_traj_ : last_traj_);
+    if (step.observe_window)
+        core_->observe_trajectory(seq_.window());
     PlanDecision d = core_->decide(mirror_.grid(), nav_x_, nav_y_);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     counters_.decisions++;
-    mission_t &mm = mission_;
-    mm.utime = utime;
-    mm.tracks_done = static_cast<int32_t>(next_track_id_ + (d.done ? 0 : 1));
-    mm.track_id = d.done ? -1 : next_track_id_;
-    mm.offset_m = d.offset_m;
-    mm.benefit_bits = d.benefit_bits;
-    mm.predicted_area_mean = d.predicted_area_mean;
-    mm.mean_confidence = d.criteria.mean;
-    mm.frac16 = d.criteria.frac16;
-    mm.confident_mean = d.confident_mean;
-    mm.confidence = core_->config().confidence;
-    mm.met16 = d.criteria.met16;
-    mm.met17 = d.criteria.met17;
-    mm.done = d.done;
-    mm.decision_ms = ms;
-    mm.reason = d.reason;
-    mm.state = d.done ? mission_t::STATE_DONE : mission_t::STATE_TRACKING;
-    lcm_->publish(ch_.mission, &mm);
-    track_t t;
-    t.utime = utime;
+    const SeqDecision out = seq_.decided(d, step.utime);
+    mission_ = to_lcm(out.mission);
+    mission_.decision_ms = ms;
+    lcm_->publish(ch_.mission, &mission_);
+    track_t t = to_lcm(out.track);
     t.speed_mps = opt_.speed_mps;
-    t.reason = d.reason;
-    if (d.done) {
-        done_ = true;
-        have_track_ = false;
-        t.track_id = -1; // cancel anything pending
-        t.start_x_m = t.start_y_m = t.end_x_m = t.end_y_m = 0.0;
-    } else {
-        t.track_id = next_track_id_++;
-        t.start_x_m = d.start_x_m;
-        t.start_y_m = d.start_y_m;
-        t.end_x_m = d.end_x_m;
-        t.end_y_m = d.end_y_m;
-        have_track_ = true;
+    have_track_ = !d.done;
+    if (have_track_)
         track_ = t;
-    }
     lcm_->publish(ch_.track, &t);
     if (opt_.log_decisions)
         std::fprintf(stderr,
                      "covplan: %s track %lld d=%.1f m mean=%.4f confident=%.4f (%.1f ms): %s\n",
                      d.done ? "done after" : "->",
-                     static_cast<long long>(d.done ? next_track_id_ : t.track_id), d.offset_m,
-                     d.criteria.mean, d.confident_mean, ms, d.reason.c_str());
+                     static_cast<long long>(d.done ? seq_.tracks_commanded() : t.track_id),
+                     d.offset_m, d.criteria.mean, d.confident_mean, ms, d.reason.c_str());
     decisions_.push_back(std::move(d));
 }
 
 void PlanShell::tick(int64_t now_us) {
     if (first_tick_us_ < 0)
         first_tick_us_ = now_us;
-    if (initial_pending_ && !initial_wait_over_ &&
+    if (seq_.start_pending() && !initial_wait_over_ &&
         now_us - first_tick_us_ >= opt_.initial_nav_wait_us) {
         initial_wait_over_ = true;
+        seq_.on_start(nav_utime_);
         if (!have_nav_)
             g_log.log("no NAV position %.0f s after start: the first track assumes the vehicle "
                       "at (0, 0)",
@@ -317,7 +255,7 @@ void PlanShell::tick(int64_t now_us) {
         return;
     last_heartbeat_us_ = now_us;
     // re-send the current track until the vehicle shows it started (UDP may lose it)
-    if (have_track_ && !done_ && vehicle_track_ < track_.track_id) {
+    if (have_track_ && !seq_.done() && vehicle_track_ < track_.track_id) {
         lcm_->publish(ch_.track, &track_);
         counters_.track_resends++;
     }
@@ -325,9 +263,9 @@ void PlanShell::tick(int64_t now_us) {
     hb.utime = std::max({mission_.utime, status_utime_, nav_utime_, vehicle_utime_});
     if (hb.utime <= 0)
         return; // no message time yet: a heartbeat would carry no time
-    hb.state = done_                          ? mission_t::STATE_DONE
-               : (awaiting() || after_track_) ? mission_t::STATE_WAITING
-                                              : mission_t::STATE_TRACKING;
+    hb.state = seq_.done()      ? mission_t::STATE_DONE
+               : seq_.waiting() ? mission_t::STATE_WAITING
+                                : mission_t::STATE_TRACKING;
     lcm_->publish(ch_.mission, &hb);
     counters_.heartbeats++;
 }

@@ -4,19 +4,13 @@
 // points as covmission does, and publishes TRACK and MISSION. Used by the
 // covplan daemon and by the tests over memq://.
 //
-// When it decides (the same rule as tools/covmission/mission.cpp):
-//  - once at start, as soon as the mirror holds a complete full batch and a
-//    NAV message with a position has arrived (or options.initial_nav_wait_us
-//    of tick() time has passed: the vehicle is then assumed at the origin);
-//  - after each track: the first NAV_TRAJECTORY whose window_end_utime >= the
-//    time of the VEHICLE EVENT_TRACK_FINISHED arms a decision, which is taken
-//    on the first COVERAGE_STATUS that reports that window folded
-//    (last_window_id >= its window_id) and agrees with the mirror
-//    (check_status(tile_seq_next)), i.e. on the map recomputed with the
-//    smoothed window, as covmission decides after covmap's fold; that
-//    window's smoothed samples go to PlanCore::observe_trajectory() first;
-//  - if no window comes (every fix refused), after no_window_timeout_us of
-//    VEHICLE message time since the track finished, on the map as it is.
+// When it decides: MissionSequencer's rule (mission_sequencer.hpp), the same
+// as covmission's and covreplay's. The shell reports the vehicle ready for its
+// first track (MissionSequencer::on_start) once a NAV message with a position
+// has arrived, or options.initial_nav_wait_us of tick() time has passed (the
+// vehicle is then assumed at the origin), and calls the planner whenever the
+// sequencer says kDecide on a mirror that agrees with the latest
+// COVERAGE_STATUS (check_status).
 // It never decides on a mirror that has lost tiles: a seq gap, an incomplete
 // batch, an invalid tile or a COVERAGE_STATUS whose tile_seq_next disagrees
 // with the mirror publishes a request on COVERAGE_RESYNC (a cov::mission_t with
@@ -44,6 +38,7 @@
 #include "cov/mission_t.hpp"
 #include "cov/track_t.hpp"
 #include "mirror.hpp"
+#include "mission_sequencer.hpp"
 #include "plan_core.hpp"
 
 namespace cov {
@@ -60,12 +55,12 @@ struct PlanChannels {
 };
 
 struct PlanShellOptions {
-    int64_t initial_nav_wait_us = 5000000;   ///< tick() time to wait for a NAV position at start
-    int64_t resync_retry_us = 2000000;       ///< tick() time between resync requests
-    int64_t heartbeat_us = 1000000;          ///< tick() time between MISSION heartbeats
-    int64_t no_window_timeout_us = 60000000; ///< VEHICLE time after a track with no window
-    double speed_mps = 0.0;                  ///< TRACK speed (<= 0: the vehicle's default)
-    bool log_decisions = false;              ///< one line per decision on stderr
+    int64_t initial_nav_wait_us = 5000000; ///< tick() time to wait for a NAV position at start
+    int64_t resync_retry_us = 2000000;     ///< tick() time between resync requests
+    int64_t heartbeat_us = 1000000;        ///< tick() time between MISSION heartbeats
+    double speed_mps = 0.0;                ///< TRACK speed (<= 0: the vehicle's default)
+    bool log_decisions = false;            ///< one line per decision on stderr
+    SequencerConfig sequencer;             ///< when to decide ([plan] no_window_timeout_s)
 };
 
 struct PlanShellCounters {
@@ -91,9 +86,9 @@ class PlanShell {
     /// resync retries, the initial NAV wait, TRACK re-sends, MISSION heartbeat.
     void tick(int64_t now_us);
 
-    bool done() const { return done_; }
+    bool done() const { return seq_.done(); }
     /// The decision currently waits for the map (after a track, or at start).
-    bool awaiting() const { return armed_ || initial_pending_; }
+    bool awaiting() const { return seq_.awaiting_map(); }
     const TileMirror &mirror() const { return mirror_; }
     const PlanShellCounters &counters() const { return counters_; }
     PlanCore &core() { return *core_; }
@@ -112,8 +107,9 @@ class PlanShell {
     /// Ask covmap for the tiles the mirror lacks (all of them before a tile
     /// table is known); force: even while a request is outstanding.
     void request_resync(bool force = false);
+    void refused(const std::string &ch, const Input &in);
     void try_decide();
-    void decide(int64_t utime);
+    void decide(const SeqStep &step);
     void publish_mission(int8_t state);
 
     lcm::LCM *lcm_;
@@ -125,34 +121,24 @@ class PlanShell {
     PlanShellCounters counters_;
 
     // map state
-    bool status_ok_ = false;     ///< the latest COVERAGE_STATUS agreed with the mirror
-    int64_t status_window_ = -1; ///< its last_window_id
+    bool status_ok_ = false; ///< the latest COVERAGE_STATUS agreed with the mirror
     int64_t status_utime_ = 0;
     bool resync_outstanding_ = false;
     int64_t resync_sent_us_ = -1; ///< tick time of the last request (-1: send at next tick)
     // vehicle state
     bool have_nav_ = false;
     double nav_x_ = 0, nav_y_ = 0;
-    int64_t nav_utime_ = 0, vehicle_utime_ = 0, traj_utime_ = 0;
+    int64_t nav_utime_ = 0, vehicle_utime_ = 0;
     int64_t vehicle_track_ = -1; ///< latest VEHICLE track_id
     // decision state
-    bool initial_pending_ = true; ///< the start decision is still to be taken
+    MissionSequencer seq_;
     bool initial_wait_over_ = false;
     int64_t first_tick_us_ = -1;
-    bool after_track_ = false; ///< a track finished, waiting for its window
-    int64_t finished_utime_ = 0;
-    bool armed_ = false;        ///< a window arrived: decide once covmap folded it
-    int64_t armed_window_ = -1; ///< window to wait for (-1: none, decide on the map as is)
-    int64_t armed_utime_ = 0;   ///< message time of the decision
-    bool done_ = false;
-    int64_t next_track_id_ = 0;
     bool have_track_ = false;
     track_t track_;     ///< the latest TRACK sent
     mission_t mission_; ///< the latest MISSION sent
     int64_t last_heartbeat_us_ = -1;
     std::vector<PlanDecision> decisions_;
-    std::vector<cov_pose_sample_t> last_traj_;  ///< smoothed samples of the latest window
-    std::vector<cov_pose_sample_t> armed_traj_; ///< those of the window that armed the decision
 };
 
 } // namespace cov

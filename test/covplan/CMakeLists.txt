@@ -1,4 +1,10 @@
-# covplan: the LCM shell over memq:// (the planner core's own tests are the lead's).
+# covplan: the mission sequencer (pure core), and the LCM shell over memq://
+# (the planner core's own tests are the lead's).
+add_executable(test_mission_sequencer test_mission_sequencer.cpp)
+target_link_libraries(test_mission_sequencer PRIVATE cov_plan cov_plan_config GTest::gtest_main)
+gtest_discover_tests(test_mission_sequencer DISCOVERY_MODE PRE_TEST TEST_PREFIX "covplan."
+                     DISCOVERY_TIMEOUT 60)
+
 if(NOT TARGET cov_plan_shell)
   return()
 endif()

@@ -7,6 +7,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "cov/common/lcm_convert.hpp"
 #include "map_fixture.hpp"
 #include "map_shell.hpp"
 #include "plan_shell.hpp"
@@ -63,11 +64,7 @@ void drain(lcm::LCM &lcm) {
 }
 
 std::vector<cov_pose_sample_t> samples_of(const cov::nav_trajectory_t &m) {
-    std::vector<cov_pose_sample_t> v;
-    for (const auto &p : m.samples)
-        v.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
-                     0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
-    return v;
+    return cov::from_lcm(m).samples;
 }
 
 cov::PlanConfig plan_config(cov::PlannerKind kind) {

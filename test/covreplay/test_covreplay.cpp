@@ -578,4 +578,42 @@ TEST(Cli, CovmissionLogReplaysByteIdenticallyUnderCheck) {
     EXPECT_TRUE(slurp(d + "/r/map.covmap") == slurp(d + "/m/map.covmap"))
         << "replayed map.covmap differs from covmission's";
 }
+TEST(Cli, CovmissionTimeoutDecisionsAreRederivedNotReadFromTheLog) {
+    // GIVEN a covmission log in which every GPS fix is an outlier, so no
+    // smoothed window ever follows a track: each decision after a track is
+    // taken by the no-window timeout (60 s of VEHICLE time)
+    const std::string d = scratch("timeout");
+    std::string cfg = slurp(kConfig);
+    const size_t at = cfg.find("max_mission_s = ");
+    ASSERT_NE(at, std::string::npos);
+    cfg = cfg.substr(0, at) + "max_mission_s = 500\n";
+    const std::string outliers = "gps_outlier_prob = 0.03";
+    const size_t g = cfg.find(outliers);
+    ASSERT_NE(g, std::string::npos);
+    cfg.replace(g, outliers.size(), "gps_outlier_prob = 1.0");
+    std::ofstream(d + "/c60.toml") << cfg;
+    const size_t plan = cfg.find("[plan]\n");
+    ASSERT_NE(plan, std::string::npos);
+    std::ofstream(d + "/c30.toml")
+        << cfg.substr(0, plan + 7) + "no_window_timeout_s = 30\n" + cfg.substr(plan + 7);
+    const std::string mcmd = std::string(COVMISSION_EXE) + " --config " + d + "/c60.toml --out " +
+                             d + "/m --no-images --quiet --seed 7 >" + d + "/m.out 2>&1";
+    ASSERT_EQ(std::system(mcmd.c_str()), 0) << slurp(d + "/m.out");
+    // WHEN covreplay --check replays it with the same config
+    const Cli c = run_cli(
+        "--check --config " + d + "/c60.toml -o " + d + "/r " + d + "/m/mission.lcmlog", "t60");
+    // THEN no window was smoothed, and it took the same decisions at the same
+    // times (MISSION and TRACK identical): the start and two timeouts
+    EXPECT_EQ(c.status, 0) << c.out << c.err;
+    EXPECT_NE(c.out.find("--check: identical (COVERAGE_STATUS"), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("MISSION 3/3"), std::string::npos) << c.out;
+    const std::string summary = slurp(d + "/r/summary.json");
+    EXPECT_NE(summary.find("\"windows_published\": 0"), std::string::npos) << summary;
+    // AND replayed with a 30 s timeout, it decides earlier than the log did:
+    // the difference is reported, on MISSION
+    const Cli other = run_cli(
+        "--check --config " + d + "/c30.toml -o " + d + "/r30 " + d + "/m/mission.lcmlog", "t30");
+    EXPECT_EQ(other.status, 1) << other.out << other.err;
+    EXPECT_NE(other.out.find("MISSION"), std::string::npos) << other.out;
+}
 #endif

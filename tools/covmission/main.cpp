@@ -234,6 +234,7 @@ cov::MissionConfig load_config(const Options &o) {
         mc.map.default_curve = o.seabed;
     mc.plan = cov::load_plan_config(root, mc.map.workspace_xy_m, mc.map.objective);
     mc.plan.curve = mc.map.default_curve;
+    mc.sequencer = cov::load_sequencer_config(root);
     if (!o.stop_rule.empty() && !cov::parse_stop_rule(o.stop_rule, &mc.plan.stop_rule))
         throw cov::ConfigError("--stop-rule '" + o.stop_rule + "' is not expectation or confident");
     {

@@ -46,18 +46,14 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     std::vector<uint8_t> buf;
 
     bool sonar_on = false;
-    bool awaiting = true; // waiting for a decision
-    int64_t finished_utime = 0;
-    bool done = false;
-    int64_t next_track_id = 0;
+    MissionSequencer seq; // when to decide: the rule covplan and covreplay follow
     MissionResult res;
     std::vector<double> decision_ms;
     bool have_truth = false;
     double last_tx = 0, last_ty = 0;
     int64_t last_path_utime = 0, last_nav_path_utime = 0;
     bool on_track = false;
-    std::vector<cov_pose_sample_t> last_traj; // smoothed samples of the latest window
-    nav::NavReport report;                    // every fix, and the windows' NEES
+    nav::NavReport report; // every fix, and the windows' NEES
     struct TruthPos {
         int64_t utime;
         double x_m, y_m;
@@ -67,11 +63,12 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     // message loss: one generator per link, seeded from the mission seed, drawn
     // only when that link is lossy (a loss-free mission draws nothing)
     std::mt19937_64 nav_rng, link_rng;
-    bool pending_decision = false; // a decision waits for an exact mirror
+    bool deferred = false; // a due decision waits for an exact mirror (counted once)
     bool running = false;
 
     Impl(Mission &mm, const MissionConfig &c)
-        : m(mm), cfg(c), nav_rng(splitmix64(c.sim.seed ^ 0x4e41562d4c4f5353ull)),
+        : m(mm), cfg(c), seq(c.sequencer, c.plan),
+          nav_rng(splitmix64(c.sim.seed ^ 0x4e41562d4c4f5353ull)),
           link_rng(splitmix64(c.sim.seed ^ 0x54494c452d4c4e4bull)) {}
 
     static bool lose(std::mt19937_64 &rng, double fraction) {
@@ -147,15 +144,38 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         return mirror.exact();
     }
 
+    // Each publication's status (not the repair answers') is what the
+    // sequencer sees; a due decision is taken on the mirror once it is exact.
     void flush_est() {
         MapCore::Output out = est->take_output();
         deliver(out);
         if (!out.has_status)
             return;
+        seq.on_status(from_lcm(out.status));
         if (!repair(out.status.utime, kRepairRounds))
             res.loss.inexact_after_status++;
-        if (pending_decision && running && !done && mirror.exact())
-            decide(out.status.utime);
+        if (running && mirror.exact())
+            step(false);
+    }
+
+    // Ask the sequencer; may_repair: on kRequestTiles, repair before deciding
+    // (else the decision waits for the next status that makes the mirror exact).
+    void step(bool may_repair) {
+        SeqStep st = seq.next({mirror.exact(), mirror.missing_tiles()});
+        if (st.action == SeqAction::kRequestTiles) {
+            if (!may_repair)
+                return;
+            if (!repair(st.utime, kDecisionRepairRounds)) {
+                res.loss.decisions_deferred += !deferred;
+                deferred = true;
+                return;
+            }
+            st = seq.next({mirror.exact(), mirror.missing_tiles()});
+        }
+        if (st.action == SeqAction::kDecide) {
+            deferred = false;
+            decide(st);
+        }
     }
 
     void set_sonar(bool on, int64_t utime) {
@@ -209,9 +229,9 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         drain(*act);
         if (on_track && !was_on)
             set_sonar(true, s.utime);
-        if (s.event == VehicleEvent::kTrackFinished) {
-            awaiting = true;
-            finished_utime = s.utime;
+        if (running) {
+            seq.on_vehicle(s); // the simulator's VEHICLE: never refused
+            step(true);        // the no-window timeout
         }
     }
     void on_truth(const TruthSample &s) override {
@@ -326,26 +346,13 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         window_nees(t);
         nav_trajectory_t msg = nav::to_trajectory_msg(t);
         write("NAV_TRAJECTORY", msg, msg.utime);
-        last_traj.clear();
-        for (const auto &p : msg.samples)
-            last_traj.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
-                                 0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
+        seq.on_trajectory(from_lcm(msg)); // before the fold: its status makes the decision due
         est->on_trajectory(msg);
         flush_est();
-        if (awaiting && !done && finished_utime > 0 && t.window_end_utime >= finished_utime)
-            decide(msg.utime);
+        step(true);
     }
 
-    void decide(int64_t utime) {
-        // never on an inexact mirror: repair first; if that does not converge,
-        // the decision waits for the next status that makes the mirror exact
-        if (!mirror.exact() && !repair(utime, kDecisionRepairRounds)) {
-            if (!pending_decision)
-                res.loss.decisions_deferred++;
-            pending_decision = true;
-            return;
-        }
-        pending_decision = false;
+    void decide(const SeqStep &st) {
         res.loss.decisions++;
         res.loss.decisions_on_exact_mirror += mirror.exact();
         res.loss.decisions_mirror_equal_map += cov_grid_equal(mirror.grid(), est->live()) == 1;
@@ -353,58 +360,31 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         const double vx = nav->initialised() ? e.x[0] : cfg.sim.start_x_m;
         const double vy = nav->initialised() ? e.x[1] : cfg.sim.start_y_m;
         const auto t0 = std::chrono::steady_clock::now();
-        if (finished_utime > 0)
-            plan->observe_trajectory(last_traj);
+        if (st.observe_window)
+            plan->observe_trajectory(seq.window());
         PlanDecision d = plan->decide(mirror.grid() ? mirror.grid() : est->live(), vx, vy);
-        const double ms =
+        decision_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
-        decision_ms.push_back(ms);
-        if (m.keep_snapshots_ && finished_utime > 0) {
+                .count());
+        if (m.keep_snapshots_ && st.observe_window) {
             cov_grid_t *g = nullptr;
             if (cov_grid_clone(est->live(), &g) == COV_OK)
-                m.snapshots_.push_back({g, m.true_path_.size(), res.tracks});
+                m.snapshots_.push_back({GridPtr(g), m.true_path_.size(), res.tracks});
         }
-        mission_t mm;
-        mm.utime = utime;
-        mm.planner = planner_name(cfg.plan.planner);
-        mm.stop_rule = stop_rule_name(cfg.plan.stop_rule);
-        mm.tracks_done = res.tracks + (d.done ? 0 : 1);
-        mm.track_id = d.done ? -1 : next_track_id;
-        mm.offset_m = d.offset_m;
-        mm.benefit_bits = d.benefit_bits;
-        mm.predicted_area_mean = d.predicted_area_mean;
-        mm.mean_confidence = d.criteria.mean;
-        mm.frac16 = d.criteria.frac16;
-        mm.confident_mean = d.confident_mean;
-        mm.confidence = cfg.plan.confidence;
-        mm.met16 = d.criteria.met16;
-        mm.met17 = d.criteria.met17;
-        mm.done = d.done;
-        mm.decision_ms = 0.0; // wall-clock: kept out of the deterministic log
-        mm.reason = d.reason;
-        mm.state = d.done ? mission_t::STATE_DONE : mission_t::STATE_TRACKING;
-        write("MISSION", mm, utime);
-        awaiting = false;
+        // decision_ms stays 0: wall-clock is kept out of the deterministic log
+        const SeqDecision out = seq.decided(d, st.utime);
+        write("MISSION", to_lcm(out.mission), st.utime);
         if (d.done) {
-            done = true;
             res.complete = d.objective_met || cfg.plan.planner != PlannerKind::kAdaptive;
             res.end_reason = d.reason;
             return;
         }
-        TrackCommand tc;
-        tc.utime = utime;
-        tc.track_id = next_track_id++;
-        tc.start_x_m = d.start_x_m;
-        tc.start_y_m = d.start_y_m;
-        tc.end_x_m = d.end_x_m;
-        tc.end_y_m = d.end_y_m;
-        tc.reason = d.reason;
+        const TrackCommand &tc = out.track;
         sim->command_track(tc);
-        write("TRACK", to_lcm(tc), utime);
+        write("TRACK", to_lcm(tc), st.utime);
         res.tracks++;
         res.track_list.push_back(
-            {tc.track_id, tc.start_x_m, tc.start_y_m, tc.end_x_m, tc.end_y_m, tc.reason, utime,
+            {tc.track_id, tc.start_x_m, tc.start_y_m, tc.end_x_m, tc.end_y_m, tc.reason, st.utime,
              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()});
     }
 };
@@ -414,9 +394,6 @@ Mission::Mission(const MissionConfig &cfg) : impl_(new Impl(*this, cfg)), cfg_(c
 Mission::~Mission() {
     if (impl_ && impl_->log)
         lcm_eventlog_destroy(impl_->log);
-    cov_grid_destroy(desired_);
-    for (auto &s : snapshots_)
-        cov_grid_destroy(s.grid);
 }
 
 const cov_grid_t *Mission::estimated() const {
@@ -436,10 +413,11 @@ const cov_region_t *Mission::region() const {
     return impl_->est ? impl_->est->region() : nullptr;
 }
 
-MissionResult Mission::run() {
+void Mission::create_cores() {
     Impl &I = *impl_;
-    const auto wall0 = std::chrono::steady_clock::now();
-    I.wall0 = wall0;
+    if (!(cfg_.drop_nav >= 0 && cfg_.drop_nav < 1) ||
+        !(cfg_.drop_tiles >= 0 && cfg_.drop_tiles < 1))
+        throw std::runtime_error("drop fractions must be in [0, 1)");
     I.sim.reset(new sim::Sim(cfg_.sim));
     I.nav.reset(new nav::NavCore(cfg_.nav, cfg_.origin));
     std::string err;
@@ -463,37 +441,27 @@ MissionResult Mission::run() {
     I.res.planner = planner_name(cfg_.plan.planner);
     I.res.stop_rule = stop_rule_name(cfg_.plan.stop_rule);
     I.res.seed = cfg_.sim.seed;
-    if (!(cfg_.drop_nav >= 0 && cfg_.drop_nav < 1) ||
-        !(cfg_.drop_tiles >= 0 && cfg_.drop_tiles < 1))
-        throw std::runtime_error("drop fractions must be in [0, 1)");
     I.res.loss.drop_nav = cfg_.drop_nav;
     I.res.loss.drop_tiles = cfg_.drop_tiles;
-    I.running = true;
+}
 
-    const int64_t t_start = I.sim->utime();
+int64_t Mission::fly(int64_t t_start) {
+    Impl &I = *impl_;
+    I.running = true;
     I.est->on_vehicle(
         to_lcm(VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced, -1, 0.0, 0.0}));
     I.est->publish_now(); // a full first publication: the planner's mirror starts exact
     I.flush_est();
-    I.decide(t_start);
+    I.seq.on_start(t_start);
+    I.step(true);
     const int64_t step = 100000; // 0.1 s of simulated time per loop
     const int64_t t_max = t_start + static_cast<int64_t>(cfg_.max_mission_s * 1e6);
     int64_t t = t_start;
-    int64_t idle_since = -1;
     while (true) {
         t += step;
         I.sim->step_to(t, I);
-        if (I.sim->idle()) {
-            if (idle_since < 0)
-                idle_since = t;
-        } else {
-            idle_since = -1;
-        }
-        if (I.done && I.sim->idle())
+        if (I.seq.done() && I.sim->idle())
             break;
-        // no smoothed window after a track (all fixes refused): decide after 60 s idle
-        if (!I.done && I.awaiting && idle_since >= 0 && t - idle_since > 60000000)
-            I.decide(t);
         if (t >= t_max) {
             I.res.end_reason = "max mission time reached";
             I.res.complete = false;
@@ -504,44 +472,93 @@ MissionResult Mission::run() {
     I.est->publish_now();
     I.flush_est();
     I.repair(I.est->last_utime(), kDecisionRepairRounds);
-    I.res.loss.final_exact =
-        I.mirror.exact() && cov_grid_equal(I.mirror.grid(), I.est->live()) == 1;
-    I.res.mission_time_s = static_cast<double>(t - t_start) * 1e-6;
-    I.res.nav = I.report.totals();
+    return t;
+}
 
-    // desired map: the planned tracks followed exactly
-    cov_grid_create(cov_grid_config(I.est->live()), &desired_);
-    {
-        cov_curve_t *c = nullptr;
-        cov_curve_preset(cfg_.map.default_curve.c_str(), &c);
-        cov_lookmodel_t *lm = nullptr;
-        if (c)
-            cov_lookmodel_create(c, &cov_grid_config(desired_)->levels, &lm);
-        for (const auto &tr : I.res.track_list) {
-            const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
-            const int n = std::max(2, static_cast<int>(len / 2.0) + 1);
-            const double hdg = std::atan2(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
-            std::vector<cov_pose_sample_t> s(static_cast<size_t>(n));
-            for (int i = 0; i < n; i++) {
-                const double f = static_cast<double>(i) / (n - 1);
-                s[static_cast<size_t>(i)] = {tr.utime + i,
-                                             tr.start_x_m + f * (tr.end_x_m - tr.start_x_m),
-                                             tr.start_y_m + f * (tr.end_y_m - tr.start_y_m),
-                                             hdg,
-                                             0,
-                                             0,
-                                             0};
-            }
-            if (lm)
-                cov_pass_apply(desired_, lm, s.data(), s.size(), nullptr);
+void Mission::build_desired() {
+    const cov_grid_t *est = impl_->est->live();
+    cov_grid_t *g = nullptr;
+    cov_status_t st = cov_grid_create(cov_grid_config(est), &g);
+    if (st != COV_OK)
+        throw std::runtime_error(std::string("desired map: cov_grid_create: ") +
+                                 cov_status_str(st));
+    desired_.reset(g);
+    cov_curve_t *c = nullptr;
+    st = cov_curve_preset(cfg_.map.default_curve.c_str(), &c);
+    if (st != COV_OK)
+        throw std::runtime_error("desired map: seabed curve '" + cfg_.map.default_curve +
+                                 "': " + cov_status_str(st));
+    const CurvePtr curve(c);
+    cov_lookmodel_t *lm = nullptr;
+    st = cov_lookmodel_create(curve.get(), &cov_grid_config(g)->levels, &lm);
+    if (st != COV_OK)
+        throw std::runtime_error(std::string("desired map: cov_lookmodel_create: ") +
+                                 cov_status_str(st));
+    const LookModelPtr look(lm);
+    for (const auto &tr : impl_->res.track_list) {
+        const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
+        const int n = std::max(2, static_cast<int>(len / 2.0) + 1);
+        const double hdg = std::atan2(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
+        std::vector<cov_pose_sample_t> s(static_cast<size_t>(n));
+        for (int i = 0; i < n; i++) {
+            const double f = static_cast<double>(i) / (n - 1);
+            s[static_cast<size_t>(i)] = {tr.utime + i,
+                                         tr.start_x_m + f * (tr.end_x_m - tr.start_x_m),
+                                         tr.start_y_m + f * (tr.end_y_m - tr.start_y_m),
+                                         hdg,
+                                         0,
+                                         0,
+                                         0};
         }
-        cov_lookmodel_destroy(lm);
-        cov_curve_destroy(c);
+        st = cov_pass_apply(g, look.get(), s.data(), s.size(), nullptr);
+        if (st != COV_OK)
+            throw std::runtime_error("desired map: track " + std::to_string(tr.id) + ": " +
+                                     cov_status_str(st));
     }
+}
+
+void Mission::evaluate_honesty() {
+    // per cell: does the estimate claim P(W >= w_thresh) >= p2 where the
+    // actual map (looks from the true path) does not?
+    Impl &I = *impl_;
+    const cov_region_t *reg = I.est->region();
+    const cov_objective_t &obj = cfg_.map.objective;
+    const cov_grid_config_t *ge = cov_grid_config(I.est->live());
+    const cov_grid_config_t *ga = cov_grid_config(I.act->live());
+    std::vector<cov_q16_t> ones_e(static_cast<size_t>(ge->levels.k), COV_Q16_ONE),
+        ones_a(static_cast<size_t>(ga->levels.k), COV_Q16_ONE);
+    double n = 0, claimed = 0, over = 0, excess = 0;
+    for (int32_t iy = 0; iy < ge->height_cells; iy++)
+        for (int32_t ix = 0; ix < ge->width_cells; ix++) {
+            if (!cov_region_contains_cell(reg, ix, iy))
+                continue;
+            const cov_q16_t *ce = cov_grid_cell(I.est->live(), ix, iy);
+            const cov_q16_t *ca = cov_grid_cell(I.act->live(), ix, iy);
+            const double pe = cov_hist_p_ge(&ge->levels, ce ? ce : ones_e.data(), obj.w_thresh);
+            const double pa = cov_hist_p_ge(&ga->levels, ca ? ca : ones_a.data(), obj.w_thresh);
+            n++;
+            if (pe >= obj.p2) {
+                claimed++;
+                if (pa < obj.p2)
+                    over++;
+            }
+            if (pe > pa)
+                excess += pe - pa;
+        }
+    if (n > 0) {
+        I.res.claimed16_frac = claimed / n;
+        I.res.overclaim16_frac = over / n;
+        I.res.p16_excess_mean = excess / n;
+    }
+    I.res.overclaim16_of_claimed = claimed > 0 ? over / claimed : 0;
+}
+
+void Mission::evaluate() {
+    Impl &I = *impl_;
     const cov_region_t *reg = I.est->region();
     const cov_objective_t &obj = cfg_.map.objective;
     cov_criteria_t c;
-    cov_criteria_eval(desired_, reg, &obj, &c);
+    cov_criteria_eval(desired_.get(), reg, &obj, &c);
     I.res.cov_desired = c.mean;
     cov_criteria_eval(I.bel->live(), reg, &obj, &c);
     I.res.cov_believed = c.mean;
@@ -553,51 +570,33 @@ MissionResult Mission::run() {
     I.res.c16_actual = c.frac16;
     cov_criteria_confident_mean(I.est->live(), reg, 1.0 - cfg_.plan.confidence,
                                 &I.res.confident_estimated);
-    {
-        // per cell: does the estimate claim P(W >= w_thresh) >= p2 where the
-        // actual map (looks from the true path) does not?
-        const cov_grid_config_t *ge = cov_grid_config(I.est->live());
-        const cov_grid_config_t *ga = cov_grid_config(I.act->live());
-        std::vector<cov_q16_t> ones_e(static_cast<size_t>(ge->levels.k), COV_Q16_ONE),
-            ones_a(static_cast<size_t>(ga->levels.k), COV_Q16_ONE);
-        double n = 0, claimed = 0, over = 0, excess = 0;
-        for (int32_t iy = 0; iy < ge->height_cells; iy++)
-            for (int32_t ix = 0; ix < ge->width_cells; ix++) {
-                if (!cov_region_contains_cell(reg, ix, iy))
-                    continue;
-                const cov_q16_t *ce = cov_grid_cell(I.est->live(), ix, iy);
-                const cov_q16_t *ca = cov_grid_cell(I.act->live(), ix, iy);
-                const double pe = cov_hist_p_ge(&ge->levels, ce ? ce : ones_e.data(), obj.w_thresh);
-                const double pa = cov_hist_p_ge(&ga->levels, ca ? ca : ones_a.data(), obj.w_thresh);
-                n++;
-                if (pe >= obj.p2) {
-                    claimed++;
-                    if (pa < obj.p2)
-                        over++;
-                }
-                if (pe > pa)
-                    excess += pe - pa;
-            }
-        if (n > 0) {
-            I.res.claimed16_frac = claimed / n;
-            I.res.overclaim16_frac = over / n;
-            I.res.p16_excess_mean = excess / n;
-        }
-        I.res.overclaim16_of_claimed = claimed > 0 ? over / claimed : 0;
-    }
-    {
-        MissionLoss &L = I.res.loss;
-        L.gaps_detected = I.mirror.gaps();
-        L.tiles_missing_detected = I.mirror.tiles_missing_detected();
-        L.tiles_repaired = I.mirror.tiles_repaired();
-        L.tiles_cleared = I.mirror.tiles_cleared();
-    }
+    evaluate_honesty();
+    MissionLoss &L = I.res.loss;
+    L.gaps_detected = I.mirror.gaps();
+    L.tiles_missing_detected = I.mirror.tiles_missing_detected();
+    L.tiles_repaired = I.mirror.tiles_repaired();
+    L.tiles_cleared = I.mirror.tiles_cleared();
     double sum = 0;
     for (double ms : I.decision_ms) {
         sum += ms;
         I.res.planner_ms_max = std::max(I.res.planner_ms_max, ms);
     }
     I.res.planner_ms_mean = I.decision_ms.empty() ? 0 : sum / I.decision_ms.size();
+}
+
+MissionResult Mission::run() {
+    Impl &I = *impl_;
+    const auto wall0 = std::chrono::steady_clock::now();
+    I.wall0 = wall0;
+    create_cores();
+    const int64_t t_start = I.sim->utime();
+    const int64_t t_end = fly(t_start);
+    I.res.loss.final_exact =
+        I.mirror.exact() && cov_grid_equal(I.mirror.grid(), I.est->live()) == 1;
+    I.res.mission_time_s = static_cast<double>(t_end - t_start) * 1e-6;
+    I.res.nav = I.report.totals();
+    build_desired();
+    evaluate();
     if (I.log) {
         lcm_eventlog_destroy(I.log);
         I.log = nullptr;

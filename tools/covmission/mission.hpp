@@ -31,7 +31,9 @@
 #include "covnav/nav_core.hpp"
 #include "covnav/nav_report.hpp"
 #include "covsim/sim_core.hpp"
+#include "libcov/handles.hpp"
 #include "map_core.hpp"
+#include "mission_sequencer.hpp"
 #include "plan_core.hpp"
 
 namespace cov {
@@ -42,6 +44,7 @@ struct MissionConfig {
     GeoOrigin origin;
     MapConfig map;
     PlanConfig plan;
+    SequencerConfig sequencer;         ///< when the planner decides ([plan] no_window_timeout_s)
     double max_mission_s = 6 * 3600.0; ///< safety stop (simulated time)
     std::string log_path;              ///< LCM log of every channel ("" = none)
     double drop_nav = 0.0;   ///< fraction of NAV lost between nav and the estimated map, [0, 1)
@@ -112,7 +115,7 @@ class Mission {
     const cov_grid_t *estimated() const;
     const cov_grid_t *believed() const;
     const cov_grid_t *actual() const;
-    const cov_grid_t *desired() const { return desired_; }
+    const cov_grid_t *desired() const { return desired_.get(); }
     const cov_region_t *region() const;
     /// Every GPS fix and every smoothed window's NEES (after run()).
     const nav::NavReport &nav_report() const;
@@ -122,7 +125,7 @@ class Mission {
     /// Snapshot of the estimated map after each folded track (Fig. 9), with the
     /// true path length at that moment.
     struct Snapshot {
-        cov_grid_t *grid;
+        GridPtr grid;
         size_t true_path_len;
         int track;
     };
@@ -133,9 +136,14 @@ class Mission {
 
   private:
     struct Impl;
+    void create_cores();          ///< the cores, the log, the result's header
+    int64_t fly(int64_t t_start); ///< the closed loop; returns the end time, us
+    void build_desired();         ///< the DESIRED map from the commanded tracks
+    void evaluate();              ///< criteria and per-cell honesty of the maps
+    void evaluate_honesty();
     std::unique_ptr<Impl> impl_;
     MissionConfig cfg_;
-    cov_grid_t *desired_ = nullptr;
+    GridPtr desired_;
     std::vector<std::pair<double, double>> true_path_, nav_path_;
     std::vector<Snapshot> snapshots_;
     std::vector<MissionTrack> tracks_;

@@ -182,12 +182,7 @@ struct Replayer::Impl : public nav::NavSink {
     int64_t last_path_utime = 0;
     std::vector<uint8_t> buf;
 
-    // covmission's decision state (Mission::Impl)
-    bool awaiting = true;
-    int64_t finished_utime = 0;
-    bool done = false;
-    int64_t next_track_id = 0;
-    std::vector<cov_pose_sample_t> last_traj;
+    std::unique_ptr<MissionSequencer> seq; // when to decide: covmission's and covplan's rule
 
     // --check: logged and replayed messages per derived channel, compared in order
     struct Rec {
@@ -290,10 +285,29 @@ struct Replayer::Impl : public nav::NavSink {
             emit(cfg.ch.tile, t, t.utime);
             mirror.apply(t);
         }
-        if (o.has_status) {
-            emit(cfg.ch.status, o.status, o.status.utime);
-            mirror.check_status(o.status.tile_seq_next);
+        if (!o.has_status)
+            return;
+        emit(cfg.ch.status, o.status, o.status.utime);
+        mirror.check_status(o.status.tile_seq_next);
+        seq->on_status(from_lcm(o.status));
+        if (!mirror.needs_resync())
+            step(false);
+    }
+
+    // As covmission's Mission::Impl::step; the repair is a full publication
+    // (the replay's link loses nothing).
+    void step(bool may_repair) {
+        if (cfg.open_loop)
+            return;
+        SeqStep st = seq->next({!mirror.needs_resync(), mirror.missing_tiles()});
+        if (st.action == SeqAction::kRequestTiles && may_repair) {
+            est->request_resync();
+            est->publish_now();
+            flush_est(); // decides if that made the mirror exact
+            st = seq->next({!mirror.needs_resync(), mirror.missing_tiles()});
         }
+        if (st.action == SeqAction::kDecide)
+            decide(st);
     }
 
     void on_fix(const GpsSample &g, const nav::GpsResult &r) override {
@@ -314,77 +328,199 @@ struct Replayer::Impl : public nav::NavSink {
     void on_trajectory(const nav::Trajectory &t) override {
         nav_trajectory_t msg = nav::to_trajectory_msg(t);
         emit(cfg.ch.trajectory, msg, msg.utime);
-        last_traj.clear();
-        for (const auto &p : msg.samples)
-            last_traj.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
-                                 0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
+        seq->on_trajectory(from_lcm(msg)); // before the fold: its status makes the decision due
         est->on_trajectory(msg);
         flush_est();
-        if (!cfg.open_loop && awaiting && !done && finished_utime > 0 &&
-            t.window_end_utime >= finished_utime)
-            decide(msg.utime);
+        step(true);
     }
 
     void on_vehicle(const vehicle_t &v) {
         nav->add_vehicle(from_lcm(v));
         est->on_vehicle(v);
         flush_est();
-        if (v.event == vehicle_t::EVENT_TRACK_FINISHED) {
-            awaiting = true;
-            finished_utime = v.utime;
-        }
+        seq->on_vehicle(from_lcm(v)); // a refused one (time went backwards) arms nothing
+        step(true);                   // the no-window timeout
     }
 
-    void decide(int64_t utime) {
-        if (mirror.needs_resync()) {
-            est->request_resync();
-            est->publish_now();
-            flush_est();
-        }
+    void decide(const SeqStep &st) {
         const nav::NavEstimate e = nav->estimate();
         const double vx = nav->initialised() ? e.x[0] : cfg.start_x_m;
         const double vy = nav->initialised() ? e.x[1] : cfg.start_y_m;
-        if (finished_utime > 0)
-            plan->observe_trajectory(last_traj);
+        if (st.observe_window)
+            plan->observe_trajectory(seq->window());
         PlanDecision d = plan->decide(mirror.grid() ? mirror.grid() : est->live(), vx, vy);
         res->decisions++;
-        mission_t mm;
-        mm.utime = utime;
-        mm.planner = planner_name(cfg.plan.planner);
-        mm.stop_rule = stop_rule_name(cfg.plan.stop_rule);
-        mm.tracks_done = res->tracks + (d.done ? 0 : 1);
-        mm.track_id = d.done ? -1 : next_track_id;
-        mm.offset_m = d.offset_m;
-        mm.benefit_bits = d.benefit_bits;
-        mm.predicted_area_mean = d.predicted_area_mean;
-        mm.mean_confidence = d.criteria.mean;
-        mm.frac16 = d.criteria.frac16;
-        mm.confident_mean = d.confident_mean;
-        mm.confidence = cfg.plan.confidence;
-        mm.met16 = d.criteria.met16;
-        mm.met17 = d.criteria.met17;
-        mm.done = d.done;
-        mm.decision_ms = 0.0;
-        mm.reason = d.reason;
-        mm.state = d.done ? mission_t::STATE_DONE : mission_t::STATE_TRACKING;
-        emit(cfg.ch.mission, mm, utime);
-        awaiting = false;
+        const SeqDecision sd = seq->decided(d, st.utime); // decision_ms 0, as covmission
+        emit(cfg.ch.mission, to_lcm(sd.mission), st.utime);
         if (d.done) {
-            done = true;
             res->mission_done = true;
             res->end_reason = d.reason;
             return;
         }
-        TrackCommand tc;
-        tc.utime = utime;
-        tc.track_id = next_track_id++;
-        tc.start_x_m = d.start_x_m;
-        tc.start_y_m = d.start_y_m;
-        tc.end_x_m = d.end_x_m;
-        tc.end_y_m = d.end_y_m;
-        tc.reason = d.reason;
-        emit(cfg.ch.track, to_lcm(tc), utime);
+        emit(cfg.ch.track, to_lcm(sd.track), st.utime);
         res->tracks++;
+    }
+
+    // ---- the replay, event by event
+
+    /// The derived channels (compared with the log's own), their check queues
+    /// and the result's header.
+    std::vector<std::string> setup_checks(const LogScan &scan) {
+        const Channels &C = cfg.ch;
+        res->open_loop = cfg.open_loop;
+        res->planner = planner_name(cfg.plan.planner);
+        res->stop_rule = stop_rule_name(cfg.plan.stop_rule);
+        res->seabed = cfg.map.default_curve;
+        std::vector<std::string> derived = {C.nav, C.trajectory, C.tile, C.status};
+        if (!cfg.open_loop) {
+            derived.push_back(C.mission);
+            derived.push_back(C.track);
+        }
+        for (const auto &d : derived) {
+            ChannelCheck &cc = res->checks[d];
+            auto it = scan.counts.find(d);
+            cc.present = it != scan.counts.end() && it->second > 0;
+            Queue &q = queues[d];
+            q.stats = &cc;
+            q.name = d;
+        }
+        return derived;
+    }
+
+    /// covmission's start: a surfaced vehicle, a full first publication, the
+    /// first decision. Returns the start utime.
+    int64_t start(const LogScan &scan) {
+        const int64_t t_start = scan.have_start ? scan.start_utime : 1;
+        res->start_utime = t_start;
+        est->on_vehicle(to_lcm(
+            VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced, -1, 0.0, 0.0}));
+        est->publish_now();
+        flush_est();
+        seq->on_start(t_start);
+        step(true);
+        return t_start;
+    }
+
+    template <class M, class F>
+    static bool take(const LogEvent &ev, std::string *why, int64_t *utime, F &&use) {
+        M m;
+        if (!decode_exact(ev, &m, why))
+            return false;
+        use(m);
+        *utime = m.utime;
+        return true;
+    }
+
+    /// One input message to its core; false (and *why) if it does not decode.
+    bool feed_input(const LogEvent &ev, Role role, int64_t *utime, std::string *why) {
+        switch (role) {
+        case Role::kDvl:
+            return take<dvl_t>(ev, why, utime,
+                               [&](const dvl_t &m) { nav->add_dvl(from_lcm(m), this); });
+        case Role::kHeading:
+            return take<heading_t>(ev, why, utime,
+                                   [&](const heading_t &m) { nav->add_heading(from_lcm(m)); });
+        case Role::kGps:
+            return take<gps_t>(ev, why, utime,
+                               [&](const gps_t &m) { nav->add_gps(from_lcm(m), this); });
+        case Role::kDepth:
+            return take<depth_t>(ev, why, utime,
+                                 [&](const depth_t &m) { nav->add_depth(from_lcm(m)); });
+        case Role::kVehicle:
+            return take<vehicle_t>(ev, why, utime, [&](const vehicle_t &m) { on_vehicle(m); });
+        case Role::kSonar:
+            return take<sonar_t>(ev, why, utime, [&](const sonar_t &m) {
+                est->on_sonar(m);
+                flush_est();
+            });
+        case Role::kTrack: // open loop: the log's tracks
+            return take<track_t>(ev, why, utime, [&](const track_t &m) {
+                emit(cfg.ch.track, m, m.utime);
+                res->tracks++;
+            });
+        default:
+            return false;
+        }
+    }
+
+    template <class M> static bool decodes(const LogEvent &ev, std::string *why) {
+        M m;
+        return decode_exact(ev, &m, why);
+    }
+
+    /// A logged derived message: does it decode (it is compared, not read)?
+    static bool check_derived(const LogEvent &ev, Role role, std::string *why) {
+        switch (role) {
+        case Role::kNav:
+            return decodes<nav_t>(ev, why);
+        case Role::kTrajectory:
+            return decodes<nav_trajectory_t>(ev, why);
+        case Role::kTile:
+            return decodes<coverage_tile_t>(ev, why);
+        case Role::kStatus:
+            return decodes<coverage_status_t>(ev, why);
+        case Role::kTrack:
+            return decodes<track_t>(ev, why);
+        case Role::kMission:
+            return decodes<mission_t>(ev, why);
+        default:
+            return false;
+        }
+    }
+
+    void event(const LogEvent &ev, const std::vector<std::string> &derived,
+               int64_t *last_input_utime) {
+        const std::string ch(ev.channel);
+        ChannelStats &cs = res->channels[ch];
+        if (cs.events == 0) {
+            cs.first_timestamp = ev.timestamp;
+            const char *t = type_name_of(fingerprint(ev.data, ev.size));
+            cs.type = t ? t : "";
+        }
+        cs.events++;
+        cs.bytes += ev.size;
+        cs.last_timestamp = ev.timestamp;
+        const Role role = role_of(cfg.ch, ch);
+        std::string why;
+        if (is_input(role) || (role == Role::kTrack && cfg.open_loop)) {
+            cs.role = "input";
+            int64_t utime = 0;
+            if (!feed_input(ev, role, &utime, &why))
+                return decode_failed(ev, cs, why);
+            res->input_events++;
+            *last_input_utime = std::max(*last_input_utime, utime);
+        } else if (std::find(derived.begin(), derived.end(), ch) != derived.end()) {
+            cs.role = "derived";
+            res->derived_logged_events++;
+            const bool ok = check_derived(ev, role, &why);
+            if (!ok)
+                decode_failed(ev, cs, why);
+            logged(queues[ch], ev, ok);
+        } else if (type_name_of(fingerprint(ev.data, ev.size))) {
+            cs.role = "ignored";
+            res->ignored_events++;
+        } else {
+            cs.role = "unknown";
+            res->unknown_events++;
+        }
+    }
+
+    /// The result's totals after the last event.
+    void finish(const LogReader &log, int64_t t_start, int64_t last_input_utime) {
+        res->problems = log.problems();
+        res->garbage_regions = static_cast<int64_t>(log.garbage_regions());
+        res->garbage_bytes = static_cast<int64_t>(log.garbage_bytes());
+        res->truncated = log.truncated();
+        res->end_utime = last_input_utime;
+        res->log_span_s = dt_s(t_start, last_input_utime);
+        res->criteria = est->criteria();
+        cov_criteria_confident_mean(est->live(), est->region(), 1.0 - cfg.plan.confidence,
+                                    &res->confident_mean);
+        cov_mapfile_checksum(est->live(), &res->map_crc);
+        res->map_counters = est->counters();
+        res->nav_counters = nav->counters();
+        if (res->end_reason.empty())
+            res->end_reason = seq->done() ? "done" : "end of log";
     }
 
     void decode_failed(const LogEvent &ev, ChannelStats &cs, const std::string &why) {
@@ -414,6 +550,12 @@ std::unique_ptr<Replayer> Replayer::create(const ReplayConfig &cfg, std::string 
     I.plan = PlanCore::create(cfg.plan, err);
     if (!I.plan)
         return nullptr;
+    try {
+        I.seq.reset(new MissionSequencer(cfg.sequencer, cfg.plan));
+    } catch (const std::exception &e) {
+        *err = e.what();
+        return nullptr;
+    }
     return r;
 }
 
@@ -438,181 +580,16 @@ bool Replayer::run(LogReader &log, const LogScan &scan, LogWriter *out, ReplayRe
     I.out = out;
     I.res = res;
     res->input_bytes = log.size();
-    res->open_loop = I.cfg.open_loop;
-    res->planner = planner_name(I.cfg.plan.planner);
-    res->stop_rule = stop_rule_name(I.cfg.plan.stop_rule);
-    res->seabed = I.cfg.map.default_curve;
-
-    std::vector<std::string> derived = {C.nav, C.trajectory, C.tile, C.status};
-    if (!I.cfg.open_loop) {
-        derived.push_back(C.mission);
-        derived.push_back(C.track);
-    }
-    for (const auto &d : derived) {
-        ChannelCheck &cc = res->checks[d];
-        auto it = scan.counts.find(d);
-        cc.present = it != scan.counts.end() && it->second > 0;
-        Impl::Queue &q = I.queues[d];
-        q.stats = &cc;
-        q.name = d;
-    }
-
-    // covmission's start: a surfaced vehicle, a full first publication, the first decision
-    const int64_t t_start = scan.have_start ? scan.start_utime : 1;
-    res->start_utime = t_start;
-    {
-        vehicle_t v = to_lcm(
-            VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced, -1, 0.0, 0.0});
-        I.est->on_vehicle(v);
-        I.est->publish_now();
-        I.flush_est();
-        if (!I.cfg.open_loop)
-            I.decide(t_start);
-    }
-
+    const std::vector<std::string> derived = I.setup_checks(scan);
+    const int64_t t_start = I.start(scan);
     int64_t last_input_utime = t_start;
     log.rewind();
     LogEvent ev;
-    std::string why;
     while (log.next(&ev)) {
         res->events++;
         if (progress && (res->events & 0xfff) == 0)
             progress(ev.offset, log.size());
-        const std::string ch(ev.channel);
-        ChannelStats &cs = res->channels[ch];
-        if (cs.events == 0) {
-            cs.first_timestamp = ev.timestamp;
-            const char *t = type_name_of(fingerprint(ev.data, ev.size));
-            cs.type = t ? t : "";
-        }
-        cs.events++;
-        cs.bytes += ev.size;
-        cs.last_timestamp = ev.timestamp;
-        const Role role = role_of(C, ch);
-        const bool derived_role = std::find(derived.begin(), derived.end(), ch) != derived.end();
-        if (is_input(role) || (role == Role::kTrack && I.cfg.open_loop)) {
-            cs.role = "input";
-            bool ok = false;
-            int64_t utime = 0;
-            switch (role) {
-            case Role::kDvl: {
-                dvl_t m;
-                if ((ok = decode_exact(ev, &m, &why)))
-                    I.nav->add_dvl(from_lcm(m), &I);
-                utime = m.utime;
-                break;
-            }
-            case Role::kHeading: {
-                heading_t m;
-                if ((ok = decode_exact(ev, &m, &why)))
-                    I.nav->add_heading(from_lcm(m));
-                utime = m.utime;
-                break;
-            }
-            case Role::kGps: {
-                gps_t m;
-                if ((ok = decode_exact(ev, &m, &why)))
-                    I.nav->add_gps(from_lcm(m), &I);
-                utime = m.utime;
-                break;
-            }
-            case Role::kDepth: {
-                depth_t m;
-                if ((ok = decode_exact(ev, &m, &why)))
-                    I.nav->add_depth(from_lcm(m));
-                utime = m.utime;
-                break;
-            }
-            case Role::kVehicle: {
-                vehicle_t m;
-                if ((ok = decode_exact(ev, &m, &why)))
-                    I.on_vehicle(m);
-                utime = m.utime;
-                break;
-            }
-            case Role::kSonar: {
-                sonar_t m;
-                if ((ok = decode_exact(ev, &m, &why))) {
-                    I.est->on_sonar(m);
-                    I.flush_est();
-                }
-                utime = m.utime;
-                break;
-            }
-            case Role::kTrack: {
-                track_t m;
-                if ((ok = decode_exact(ev, &m, &why))) {
-                    I.emit(C.track, m, m.utime);
-                    res->tracks++;
-                }
-                utime = m.utime;
-                break;
-            }
-            default:
-                break;
-            }
-            if (ok) {
-                res->input_events++;
-                if (utime > last_input_utime)
-                    last_input_utime = utime;
-            } else {
-                I.decode_failed(ev, cs, why);
-            }
-        } else if (derived_role) {
-            cs.role = "derived";
-            res->derived_logged_events++;
-            bool ok = false;
-            switch (role) {
-            case Role::kNav: {
-                nav_t m;
-                ok = decode_exact(ev, &m, &why);
-                break;
-            }
-            case Role::kTrajectory: {
-                nav_trajectory_t m;
-                ok = decode_exact(ev, &m, &why);
-                break;
-            }
-            case Role::kTile: {
-                coverage_tile_t m;
-                ok = decode_exact(ev, &m, &why);
-                break;
-            }
-            case Role::kStatus: {
-                coverage_status_t m;
-                ok = decode_exact(ev, &m, &why);
-                break;
-            }
-            case Role::kTrack: {
-                track_t m;
-                ok = decode_exact(ev, &m, &why);
-                break;
-            }
-            case Role::kMission: {
-                mission_t m;
-                ok = decode_exact(ev, &m, &why);
-                // covmission's idle decision (no smoothed window after a track):
-                // made when the recorded planner made it
-                if (ok && I.awaiting && !I.done && I.finished_utime > 0)
-                    I.decide(m.utime);
-                break;
-            }
-            default:
-                break;
-            }
-            if (!ok)
-                I.decode_failed(ev, cs, why);
-            I.logged(I.queues[ch], ev, ok);
-        } else {
-            const char *t = type_name_of(fingerprint(ev.data, ev.size));
-            if (t) {
-                cs.role = "ignored";
-                res->ignored_events++;
-            } else {
-                cs.role = "unknown";
-                res->unknown_events++;
-            }
-        }
+        I.event(ev, derived, &last_input_utime);
     }
     // covmission's end: one more publication
     I.est->publish_now();
@@ -620,21 +597,7 @@ bool Replayer::run(LogReader &log, const LogScan &scan, LogWriter *out, ReplayRe
     I.finish_checks();
     if (progress)
         progress(log.size(), log.size());
-
-    res->problems = log.problems();
-    res->garbage_regions = static_cast<int64_t>(log.garbage_regions());
-    res->garbage_bytes = static_cast<int64_t>(log.garbage_bytes());
-    res->truncated = log.truncated();
-    res->end_utime = last_input_utime;
-    res->log_span_s = dt_s(t_start, last_input_utime);
-    res->criteria = I.est->criteria();
-    cov_criteria_confident_mean(I.est->live(), I.est->region(), 1.0 - I.cfg.plan.confidence,
-                                &res->confident_mean);
-    cov_mapfile_checksum(I.est->live(), &res->map_crc);
-    res->map_counters = I.est->counters();
-    res->nav_counters = I.nav->counters();
-    if (res->end_reason.empty())
-        res->end_reason = I.done ? "done" : "end of log";
+    I.finish(log, t_start, last_input_utime);
     res->wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     res->realtime_factor = res->wall_time_s > 0 ? res->log_span_s / res->wall_time_s : 0;

@@ -21,10 +21,9 @@
 // As in covmission: at the start (the utime of the log's first message of one
 // of our types) the map core gets a VEHICLE "surfaced" and publishes a full
 // map, and the planner makes its first decision; at the end the map publishes
-// once more. covmission decides after 60 s idle when no smoothed window
-// follows a track: that time is not in the log, so replay takes it from the
-// logged MISSION (a recorded decision while the replayed planner still
-// waits is made at that MISSION's utime).
+// once more. When to decide is MissionSequencer's rule (covplan's and
+// covmission's), re-derived from the replayed messages: the logged MISSION is
+// only compared with the replayed one (--check), never read back.
 //
 // Core state depends only on the messages, never on the wall clock, so the
 // outputs are byte-identical run after run.
@@ -42,6 +41,7 @@
 #include "covnav/nav_report.hpp"
 #include "lcmlog.hpp"
 #include "map_core.hpp"
+#include "mission_sequencer.hpp"
 #include "plan_core.hpp"
 
 namespace cov::replay {
@@ -66,6 +66,7 @@ struct ReplayConfig {
     MapConfig map;
     CurveSet curves; ///< extra curves ([map.curves]); not owned
     PlanConfig plan;
+    SequencerConfig sequencer; ///< when the planner decides ([plan] no_window_timeout_s)
     double start_x_m = 0,
            start_y_m = 0;   ///< vehicle position for a decision before nav is initialised
     bool open_loop = false; ///< TRACK is an input; no planner

@@ -43,6 +43,7 @@ void load_replay_config(const std::string &path, const ConfigOverrides &ov, cons
         rc.map.default_curve = seabed;
     rc.plan = load_plan_config(root, rc.map.workspace_xy_m, rc.map.objective);
     rc.plan.curve = rc.map.default_curve;
+    rc.sequencer = load_sequencer_config(root);
     const std::string planner = !ov.planner.empty() ? ov.planner : scan.planner;
     if (!planner.empty() && !parse_planner(planner, &rc.plan.planner))
         throw ConfigError((ov.planner.empty() ? "the log's MISSION planner '" : "--planner '") +

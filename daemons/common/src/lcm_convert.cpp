@@ -232,4 +232,55 @@ bool lcm_arrays_fit(const coverage_resync_t *, const void *data, uint32_t size) 
     return !be32_at(data, size, kNTiles, &n) || fits(size, kNTiles, n, 4);
 }
 
+mission_t to_lcm(const MissionSample &s) {
+    mission_t m;
+    m.utime = s.utime;
+    m.planner = s.planner;
+    m.stop_rule = s.stop_rule;
+    m.state = static_cast<int8_t>(s.state);
+    m.tracks_done = s.tracks_done;
+    m.track_id = s.track_id;
+    m.offset_m = s.offset_m;
+    m.benefit_bits = s.benefit_bits;
+    m.predicted_area_mean = s.predicted_area_mean;
+    m.mean_confidence = s.mean_confidence;
+    m.frac16 = s.frac16;
+    m.confident_mean = s.confident_mean;
+    m.confidence = s.confidence;
+    m.met16 = s.met16;
+    m.met17 = s.met17;
+    m.done = s.done;
+    m.decision_ms = s.decision_ms;
+    m.reason = s.reason;
+    return m;
+}
+
+cov_pose_sample_t to_pose_sample(const nav_sample_t &p) {
+    return {p.utime,       p.x_m,        p.y_m,
+            p.heading_rad, p.pos_cov[0], 0.5 * (p.pos_cov[1] + p.pos_cov[2]),
+            p.pos_cov[3]};
+}
+
+cov_pose_sample_t to_pose_sample(const nav_t &m) {
+    return {m.utime,       m.x_m,        m.y_m,
+            m.heading_rad, m.pos_cov[0], 0.5 * (m.pos_cov[1] + m.pos_cov[2]),
+            m.pos_cov[3]};
+}
+
+TrajectoryWindow from_lcm(const nav_trajectory_t &m) {
+    TrajectoryWindow w;
+    w.utime = m.utime;
+    w.window_id = m.window_id;
+    w.window_start_utime = m.window_start_utime;
+    w.window_end_utime = m.window_end_utime;
+    w.samples.reserve(m.samples.size());
+    for (const auto &p : m.samples)
+        w.samples.push_back(to_pose_sample(p));
+    return w;
+}
+
+CoverageStatusSample from_lcm(const coverage_status_t &m) {
+    return {m.utime, m.last_window_id};
+}
+
 } // namespace cov

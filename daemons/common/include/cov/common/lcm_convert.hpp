@@ -7,6 +7,8 @@
 #include <cov/dvl_t.hpp>
 #include <cov/gps_t.hpp>
 #include <cov/heading_t.hpp>
+#include <cov/mission_t.hpp>
+#include <cov/nav_sample_t.hpp>
 #include <cov/track_t.hpp>
 #include <cov/truth_t.hpp>
 #include <cov/vehicle_t.hpp>
@@ -35,6 +37,19 @@ HeadingSample from_lcm(const heading_t &m);
 GpsSample from_lcm(const gps_t &m);
 VehicleSample from_lcm(const vehicle_t &m);
 TrackCommand from_lcm(const track_t &m);
+mission_t to_lcm(const MissionSample &s);
+
+/** One smoothed pose of NAV_TRAJECTORY as libcov's pass sample: the position
+ *  covariance's off-diagonal is the mean of pos_cov[1] and pos_cov[2] (the
+ *  message carries both halves of the symmetric matrix). Heading copied
+ *  verbatim. Cannot fail. */
+cov_pose_sample_t to_pose_sample(const nav_sample_t &p);
+/** The same for the filtered pose of a NAV message. Cannot fail. */
+cov_pose_sample_t to_pose_sample(const nav_t &m);
+/** A NAV_TRAJECTORY as a TrajectoryWindow (every sample through to_pose_sample). */
+TrajectoryWindow from_lcm(const nav_trajectory_t &m);
+/** The fields of COVERAGE_STATUS the planner's sequencing reads. */
+CoverageStatusSample from_lcm(const coverage_status_t &m);
 
 /**
  * Array-length pre-check of an encoded message (fingerprint included): false

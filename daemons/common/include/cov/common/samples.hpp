@@ -13,6 +13,9 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "libcov/pass.h"
 
 namespace cov {
 
@@ -139,6 +142,44 @@ struct TruthSample {
     double dvl_scale = 1.0;         ///< true velocity = dvl_scale * measured
     double cross_track_m = 0.0;     ///< to the commanded line, + starboard of it, m
     int64_t track_id = -1;          ///< -1 none
+};
+
+/** One smoothed navigation window (cov::nav_trajectory_t), as the planner's
+ *  sequencing and drift model use it. */
+struct TrajectoryWindow {
+    int64_t utime = 0;                      ///< publication time, us
+    int64_t window_id = -1;                 ///< covnav's window number (-1 none)
+    int64_t window_start_utime = 0;         ///< first smoothed pose, us
+    int64_t window_end_utime = 0;           ///< last smoothed pose (the fix), us
+    std::vector<cov_pose_sample_t> samples; ///< smoothed poses, local frame, m / rad / m^2
+};
+
+/** What the planner needs of a map publication (cov::coverage_status_t). */
+struct CoverageStatusSample {
+    int64_t utime = 0;           ///< time of the map state, us
+    int64_t last_window_id = -1; ///< last smoothed window folded into the map (-1 none)
+};
+
+/** Mission state states (values equal cov::mission_t STATE_*). */
+enum class MissionState : int8_t { kWaiting = 0, kTracking = 1, kDone = 2 };
+
+/** The planner's report of a decision or of its state (cov::mission_t). */
+struct MissionSample {
+    int64_t utime = 0;              ///< time of the decision, us (message time)
+    std::string planner, stop_rule; ///< PlanConfig names
+    MissionState state = MissionState::kWaiting;
+    int32_t tracks_done = 0;          ///< tracks commanded so far
+    int64_t track_id = -1;            ///< track just commanded (-1 none)
+    double offset_m = 0.0;            ///< its east offset d, m
+    double benefit_bits = 0.0;        ///< B(d) of the chosen track, bits
+    double predicted_area_mean = 0.0; ///< (33) predicted mean behind it
+    double mean_confidence = 0.0;     ///< (17) left side of the map decided on
+    double frac16 = 0.0;              ///< (16) left side of the map decided on
+    double confident_mean = 0.0;      ///< lower bound of the mean at `confidence`
+    double confidence = 0.0;          ///< that confidence
+    bool met16 = false, met17 = false, done = false;
+    double decision_ms = 0.0; ///< wall-clock, ms (set by the shell; 0 in logs)
+    std::string reason;       ///< why this track / why done
 };
 
 } // namespace cov
