@@ -556,17 +556,30 @@ TEST(Cli, OpenLoopTakesTracksFromTheLogAndRunsNoPlanner) {
 }
 
 #ifdef COVMISSION_EXE
+namespace {
+
+/// covreplay.toml cut to `secs` of mission (max_mission_s is its last key).
+std::string mission_config(int secs) {
+    std::string cfg = slurp(kConfig);
+    const size_t at = cfg.find("max_mission_s = ");
+    EXPECT_NE(at, std::string::npos);
+    return cfg.substr(0, at) + "max_mission_s = " + std::to_string(secs) + "\n";
+}
+
+/// covmission, seed 7, with the config file `toml`, writing into dir/m.
+void run_covmission(const std::string &dir, const std::string &toml) {
+    const std::string mcmd = std::string(COVMISSION_EXE) + " --config " + toml + " --out " + dir +
+                             "/m --no-images --quiet --seed 7 >" + dir + "/m.out 2>&1";
+    ASSERT_EQ(std::system(mcmd.c_str()), 0) << slurp(dir + "/m.out");
+}
+
+} // namespace
+
 TEST(Cli, CovmissionLogReplaysByteIdenticallyUnderCheck) {
     // GIVEN a fresh covmission log with every channel (tiles included), 200 s
     const std::string d = scratch("mission");
-    std::string cfg = slurp(kConfig);
-    const size_t at = cfg.find("max_mission_s = ");
-    ASSERT_NE(at, std::string::npos);
-    cfg = cfg.substr(0, at) + "max_mission_s = 200\n";
-    std::ofstream(d + "/short.toml") << cfg;
-    const std::string mcmd = std::string(COVMISSION_EXE) + " --config " + d + "/short.toml --out " +
-                             d + "/m --no-images --quiet --seed 7 >" + d + "/m.out 2>&1";
-    ASSERT_EQ(std::system(mcmd.c_str()), 0) << slurp(d + "/m.out");
+    std::ofstream(d + "/short.toml") << mission_config(200);
+    ASSERT_NO_FATAL_FAILURE(run_covmission(d, d + "/short.toml"));
     // WHEN covreplay --check replays it
     const Cli c =
         run_cli("--check --config " + d + "/short.toml -o " + d + "/r " + d + "/m/mission.lcmlog",
@@ -578,15 +591,13 @@ TEST(Cli, CovmissionLogReplaysByteIdenticallyUnderCheck) {
     EXPECT_TRUE(slurp(d + "/r/map.covmap") == slurp(d + "/m/map.covmap"))
         << "replayed map.covmap differs from covmission's";
 }
+
 TEST(Cli, CovmissionTimeoutDecisionsAreRederivedNotReadFromTheLog) {
     // GIVEN a covmission log in which every GPS fix is an outlier, so no
     // smoothed window ever follows a track: each decision after a track is
     // taken by the no-window timeout (60 s of VEHICLE time)
     const std::string d = scratch("timeout");
-    std::string cfg = slurp(kConfig);
-    const size_t at = cfg.find("max_mission_s = ");
-    ASSERT_NE(at, std::string::npos);
-    cfg = cfg.substr(0, at) + "max_mission_s = 500\n";
+    std::string cfg = mission_config(500);
     const std::string outliers = "gps_outlier_prob = 0.03";
     const size_t g = cfg.find(outliers);
     ASSERT_NE(g, std::string::npos);
@@ -596,9 +607,7 @@ TEST(Cli, CovmissionTimeoutDecisionsAreRederivedNotReadFromTheLog) {
     ASSERT_NE(plan, std::string::npos);
     std::ofstream(d + "/c30.toml")
         << cfg.substr(0, plan + 7) + "no_window_timeout_s = 30\n" + cfg.substr(plan + 7);
-    const std::string mcmd = std::string(COVMISSION_EXE) + " --config " + d + "/c60.toml --out " +
-                             d + "/m --no-images --quiet --seed 7 >" + d + "/m.out 2>&1";
-    ASSERT_EQ(std::system(mcmd.c_str()), 0) << slurp(d + "/m.out");
+    ASSERT_NO_FATAL_FAILURE(run_covmission(d, d + "/c60.toml"));
     // WHEN covreplay --check replays it with the same config
     const Cli c = run_cli(
         "--check --config " + d + "/c60.toml -o " + d + "/r " + d + "/m/mission.lcmlog", "t60");
