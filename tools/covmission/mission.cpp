@@ -23,6 +23,13 @@ constexpr int kRepairRounds = 8;           ///< request / answer rounds after a 
 constexpr int kDecisionRepairRounds = 64;  ///< before a decision
 constexpr double kTruthKeepS = 4 * 3600.0; ///< truth kept for the windows' NEES, s
 
+/// Throw naming the call and the map when a libcov call fails.
+void check(cov_status_t st, const char *what, const char *map) {
+    if (st != COV_OK)
+        throw std::runtime_error(std::string(what) + " on the " + map +
+                                 " map: " + cov_status_str(st));
+}
+
 uint64_t splitmix64(uint64_t x) {
     x += 0x9e3779b97f4a7c15ull;
     x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -478,22 +485,15 @@ int64_t Mission::fly(int64_t t_start) {
 void Mission::build_desired() {
     const cov_grid_t *est = impl_->est->live();
     cov_grid_t *g = nullptr;
-    cov_status_t st = cov_grid_create(cov_grid_config(est), &g);
-    if (st != COV_OK)
-        throw std::runtime_error(std::string("desired map: cov_grid_create: ") +
-                                 cov_status_str(st));
+    check(cov_grid_create(cov_grid_config(est), &g), "cov_grid_create", "desired");
     desired_.reset(g);
     cov_curve_t *c = nullptr;
-    st = cov_curve_preset(cfg_.map.default_curve.c_str(), &c);
-    if (st != COV_OK)
-        throw std::runtime_error("desired map: seabed curve '" + cfg_.map.default_curve +
-                                 "': " + cov_status_str(st));
+    check(cov_curve_preset(cfg_.map.default_curve.c_str(), &c),
+          ("cov_curve_preset '" + cfg_.map.default_curve + "'").c_str(), "desired");
     const CurvePtr curve(c);
     cov_lookmodel_t *lm = nullptr;
-    st = cov_lookmodel_create(curve.get(), &cov_grid_config(g)->levels, &lm);
-    if (st != COV_OK)
-        throw std::runtime_error(std::string("desired map: cov_lookmodel_create: ") +
-                                 cov_status_str(st));
+    check(cov_lookmodel_create(curve.get(), &cov_grid_config(g)->levels, &lm),
+          "cov_lookmodel_create", "desired");
     const LookModelPtr look(lm);
     for (const auto &tr : impl_->res.track_list) {
         const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
@@ -510,10 +510,8 @@ void Mission::build_desired() {
                                          0,
                                          0};
         }
-        st = cov_pass_apply(g, look.get(), s.data(), s.size(), nullptr);
-        if (st != COV_OK)
-            throw std::runtime_error("desired map: track " + std::to_string(tr.id) + ": " +
-                                     cov_status_str(st));
+        check(cov_pass_apply(g, look.get(), s.data(), s.size(), nullptr),
+              ("cov_pass_apply of track " + std::to_string(tr.id)).c_str(), "desired");
     }
 }
 
@@ -558,18 +556,19 @@ void Mission::evaluate() {
     const cov_region_t *reg = I.est->region();
     const cov_objective_t &obj = cfg_.map.objective;
     cov_criteria_t c;
-    cov_criteria_eval(desired_.get(), reg, &obj, &c);
+    check(cov_criteria_eval(desired_.get(), reg, &obj, &c), "cov_criteria_eval", "desired");
     I.res.cov_desired = c.mean;
-    cov_criteria_eval(I.bel->live(), reg, &obj, &c);
+    check(cov_criteria_eval(I.bel->live(), reg, &obj, &c), "cov_criteria_eval", "believed");
     I.res.cov_believed = c.mean;
-    cov_criteria_eval(I.est->live(), reg, &obj, &c);
+    check(cov_criteria_eval(I.est->live(), reg, &obj, &c), "cov_criteria_eval", "estimated");
     I.res.cov_estimated = c.mean;
     I.res.c16_estimated = c.frac16;
-    cov_criteria_eval(I.act->live(), reg, &obj, &c);
+    check(cov_criteria_eval(I.act->live(), reg, &obj, &c), "cov_criteria_eval", "actual");
     I.res.cov_actual = c.mean;
     I.res.c16_actual = c.frac16;
-    cov_criteria_confident_mean(I.est->live(), reg, 1.0 - cfg_.plan.confidence,
-                                &I.res.confident_estimated);
+    check(cov_criteria_confident_mean(I.est->live(), reg, 1.0 - cfg_.plan.confidence,
+                                      &I.res.confident_estimated),
+          "cov_criteria_confident_mean", "estimated");
     evaluate_honesty();
     MissionLoss &L = I.res.loss;
     L.gaps_detected = I.mirror.gaps();
