@@ -88,8 +88,9 @@ std::vector<cov::cli::Option> option_table(Options *o) {
 }
 
 // The planner's config: the workspace, objective and curve are covmap's (plan on
-// the same ones), then [plan], then --planner and --stop-rule. Throws ConfigError.
-cov::PlanConfig load_config(Options o) {
+// the same ones), then [plan], then --planner and --stop-rule; the sequencer's
+// [plan] keys into *sc. Throws ConfigError.
+cov::PlanConfig load_config(Options o, cov::SequencerConfig *sc) {
     if (o.config_path.empty() && access(COV_DEFAULT_CONFIG, R_OK) == 0)
         o.config_path = COV_DEFAULT_CONFIG;
     toml::table root;
@@ -107,6 +108,7 @@ cov::PlanConfig load_config(Options o) {
         ws = {x0, y0, x1, y0, x1, y1, x0, y1};
     }
     cov::PlanConfig pc = cov::load_plan_config(root, ws, md.core.objective);
+    *sc = cov::load_sequencer_config(root);
     // as covmission: plan with the seabed curve the map uses
     auto f = md.curve_files.find(md.core.default_curve);
     pc.curve = f != md.curve_files.end() ? f->second : md.core.default_curve;
@@ -132,11 +134,13 @@ void print_counters(const cov::PlanShell &shell) {
 }
 
 // Shell and loop until SIGINT/SIGTERM; the exit status.
-int run(lcm::LCM *lcm, std::unique_ptr<cov::PlanCore> core, const Options &o) {
+int run(lcm::LCM *lcm, std::unique_ptr<cov::PlanCore> core, const cov::SequencerConfig &sc,
+        const Options &o) {
     const cov::PlanChannels &ch = o.ch;
     cov::PlanShellOptions opt;
     opt.speed_mps = o.speed_mps;
     opt.log_decisions = !o.quiet;
+    opt.sequencer = sc;
     cov::LcmBridge bridge(lcm,
                           {{ch.tile, ch.status, ch.nav, ch.vehicle, ch.trajectory}, {ch.track}});
     cov::PlanShell shell(bridge.inner(), std::move(core), ch, opt);
@@ -165,8 +169,9 @@ int main(int argc, char **argv) {
     if (args.exit)
         return args.code;
     cov::PlanConfig pc;
+    cov::SequencerConfig sc;
     try {
-        pc = load_config(o);
+        pc = load_config(o, &sc);
     } catch (const std::exception &e) {
         std::fprintf(stderr, "covplan: %s\n", e.what());
         return 2;
@@ -186,5 +191,5 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "covplan: cannot install signal handlers\n");
         return 1;
     }
-    return run(&lcm, std::move(core), o);
+    return run(&lcm, std::move(core), sc, o);
 }

@@ -6,6 +6,10 @@ endif()
 add_executable(test_planners test_planners.cpp test_plan_pieces.cpp)
 target_link_libraries(test_planners PRIVATE cov_plan cov_plan_config GTest::gtest_main)
 gtest_discover_tests(test_planners DISCOVERY_MODE PRE_TEST TEST_PREFIX "covplan.")
+add_executable(test_mission_sequencer test_mission_sequencer.cpp)
+target_link_libraries(test_mission_sequencer PRIVATE cov_plan cov_plan_config GTest::gtest_main)
+gtest_discover_tests(test_mission_sequencer DISCOVERY_MODE PRE_TEST TEST_PREFIX "covplan."
+                     DISCOVERY_TIMEOUT 60)
 
 if(NOT TARGET cov_plan_shell)
   return()
