@@ -4,7 +4,8 @@
 #                       frame (GeographicLib). No LCM, no I/O, no clock: cores use it.
 #   cov_daemon_common - daemon-shell helpers: signal flag, monotonic clock,
 #                       poll() loop on lcm_get_fileno, rate-limited log, strict TOML
-#                       table reader (toml++), sample <-> LCM message conversion.
+#                       table reader (toml++), the LCM event-log reader. The
+#                       sample <-> LCM message conversions are in daemons/wire.
 find_package(tomlplusplus REQUIRED)
 if(NOT TARGET cov::geographiclib)
   find_path(GEOGRAPHICLIB_INCLUDE_DIR NAMES GeographicLib/LocalCartesian.hpp REQUIRED)
@@ -22,8 +23,8 @@ target_link_libraries(cov_common_core PUBLIC cov::geographiclib)
 target_compile_features(cov_common_core PUBLIC cxx_std_17)
 add_library(cov::common_core ALIAS cov_common_core)
 
-add_library(cov_daemon_common STATIC src/daemon.cpp src/toml_table.cpp src/lcm_convert.cpp
-            src/lcmlog.cpp src/recovery.cpp)
+add_library(cov_daemon_common STATIC src/daemon.cpp src/toml_table.cpp src/lcmlog.cpp
+            src/recovery.cpp)
 target_include_directories(cov_daemon_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cov_daemon_common PUBLIC cov_common_core cov::lcmtypes_cpp lcm::lcm

@@ -1,13 +1,14 @@
 # covmap: the coverage accumulator (core library + LCM daemon).
-find_package(ZLIB REQUIRED)
-add_library(cov_tile_codec STATIC tile_codec.cpp)
-target_include_directories(cov_tile_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cov_tile_codec PUBLIC cov::core cov::lcmtypes_cpp PRIVATE ZLIB::ZLIB)
+# The [map] config loader on its own: covplan reads covmap's workspace and curve
+# with it and links nothing else of covmap.
+add_library(cov_map_config STATIC map_config.cpp)
+target_include_directories(cov_map_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cov_map_config PUBLIC cov::core cov::daemon_common cov::wire)
 
-add_library(cov_map STATIC map_core.cpp map_config.cpp mirror.cpp map_shell.cpp)
+add_library(cov_map STATIC map_core.cpp map_shell.cpp)
 target_include_directories(cov_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_map PUBLIC cov::core cov::io cov::lcmtypes_cpp cov::daemon_common
-                      cov_tile_codec)
+                      cov::wire cov_map_config)
 add_library(cov::map ALIAS cov_map)
 
 add_executable(covmap main.cpp)

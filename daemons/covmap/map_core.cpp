@@ -1,7 +1,7 @@
 // map_core.cpp - see map_core.hpp.
 #include "map_core.hpp"
 
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 
 #include "cov/common/samples.hpp"
 

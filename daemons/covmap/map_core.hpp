@@ -43,7 +43,7 @@
 #include "libcov/cov.h"
 // the codec and size limit of the messages the core publishes, for the core's
 // users that read or build them
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 
 namespace cov {
 

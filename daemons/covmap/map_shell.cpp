@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "cov/common/daemon.hpp"
-#include "cov/common/lcm_convert.hpp"
 #include "cov/coverage_resync_t.hpp"
+#include "cov/wire/lcm_convert.hpp"
 #include "libcov/mapfile.h"
 
 namespace cov {

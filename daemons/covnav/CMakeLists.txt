@@ -9,7 +9,7 @@ add_library(cov_nav_config STATIC nav_config.cpp)
 target_link_libraries(cov_nav_config PUBLIC cov_nav cov_daemon_common)
 
 add_library(cov_nav_shell STATIC nav_shell.cpp)
-target_link_libraries(cov_nav_shell PUBLIC cov_nav cov_daemon_common cov::lcmtypes_cpp)
+target_link_libraries(cov_nav_shell PUBLIC cov_nav cov_daemon_common cov::wire cov::lcmtypes_cpp)
 
 add_executable(covnav main.cpp)
 target_link_libraries(covnav PRIVATE cov_nav_shell cov_nav_config)

@@ -22,11 +22,6 @@ struct NavChannels {
     std::string nav = "NAV", trajectory = "NAV_TRAJECTORY", status = "NAV_STATUS";
 };
 
-/** NavEstimate -> nav_t (state and full covariance row-major). */
-cov::nav_t to_nav_msg(const NavEstimate &e);
-/** Trajectory -> nav_trajectory_t. */
-cov::nav_trajectory_t to_trajectory_msg(const Trajectory &t);
-
 class NavShell : public NavSink {
   public:
     /** Subscribes on `lcm` (not owned; must outlive the shell). Throws on bad params. */

@@ -8,14 +8,14 @@ add_library(cov_plan_config STATIC plan_config.cpp)
 target_link_libraries(cov_plan_config PUBLIC cov_plan cov_daemon_common)
 
 # The LCM shell (used by the daemon and by the tests over memq://) and the daemon.
-if(TARGET cov_map)
+if(TARGET cov_map_config)
   add_library(cov_plan_shell STATIC plan_shell.cpp)
   target_include_directories(cov_plan_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(cov_plan_shell PUBLIC cov_plan cov_map cov::daemon_common
+  target_link_libraries(cov_plan_shell PUBLIC cov_plan cov::wire cov::daemon_common
                         cov::lcmtypes_cpp lcm::lcm)
 
   add_executable(covplan main.cpp)
-  target_link_libraries(covplan PRIVATE cov_plan_shell cov_plan_config cov_map)
+  target_link_libraries(covplan PRIVATE cov_plan_shell cov_plan_config cov_map_config)
   target_compile_definitions(covplan PRIVATE COV_VERSION="${PROJECT_VERSION}"
     COV_DEFAULT_CONFIG="${CMAKE_INSTALL_FULL_SYSCONFDIR}/libcov/libcov.toml")
   install(TARGETS covplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

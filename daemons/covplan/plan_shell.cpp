@@ -7,13 +7,13 @@
 #include <cstdio>
 
 #include "cov/common/daemon.hpp"
-#include "cov/common/lcm_convert.hpp"
 #include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
 #include "cov/nav_t.hpp"
 #include "cov/nav_trajectory_t.hpp"
 #include "cov/vehicle_t.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 namespace cov {
 namespace {

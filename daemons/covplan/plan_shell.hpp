@@ -43,7 +43,7 @@
 
 #include "cov/mission_t.hpp"
 #include "cov/track_t.hpp"
-#include "mirror.hpp"
+#include "cov/wire/mirror.hpp"
 #include "plan_core.hpp"
 
 namespace cov {

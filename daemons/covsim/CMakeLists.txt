@@ -8,7 +8,7 @@ add_library(cov_sim_config STATIC sim_config.cpp)
 target_link_libraries(cov_sim_config PUBLIC cov_sim cov_daemon_common cov::core)
 
 add_executable(covsim main.cpp)
-target_link_libraries(covsim PRIVATE cov_sim_config cov_daemon_common cov::lcmtypes_cpp)
+target_link_libraries(covsim PRIVATE cov_sim_config cov_daemon_common cov::wire cov::lcmtypes_cpp)
 target_compile_definitions(covsim PRIVATE COV_VERSION="${PROJECT_VERSION}"
   COV_DEFAULT_CONFIG="${CMAKE_INSTALL_FULL_SYSCONFDIR}/libcov/libcov.toml")
 install(TARGETS covsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -22,8 +22,8 @@
 #include <cov/sonar_t.hpp>
 
 #include "cov/common/daemon.hpp"
-#include "cov/common/lcm_convert.hpp"
 #include "cov/common/toml_table.hpp"
+#include "cov/wire/lcm_convert.hpp"
 #include "covsim/sim_config.hpp"
 
 namespace {

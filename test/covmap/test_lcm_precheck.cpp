@@ -20,7 +20,7 @@
 #include <cov/sonar_t.hpp>
 #include <cov/track_t.hpp>
 
-#include "cov/common/lcm_convert.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 namespace {
 

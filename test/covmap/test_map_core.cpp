@@ -7,9 +7,9 @@
 #include <map>
 #include <memory>
 
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/tile_codec.hpp"
 #include "map_fixture.hpp"
-#include "mirror.hpp"
-#include "tile_codec.hpp"
 
 using namespace covtest;
 

@@ -4,9 +4,9 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "cov/wire/mirror.hpp"
 #include "map_fixture.hpp"
 #include "map_shell.hpp"
-#include "mirror.hpp"
 
 using namespace covtest;
 

@@ -8,10 +8,10 @@
 #include <random>
 #include <set>
 
-#include "cov/common/lcm_convert.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/tile_codec.hpp"
 #include "map_fixture.hpp"
-#include "mirror.hpp"
-#include "tile_codec.hpp"
 
 using namespace covtest;
 

@@ -6,7 +6,7 @@ endif()
 
 # Example data for the tests' end-to-end runs and the README images.
 add_executable(covrender_example_data make_example_data.cpp)
-target_link_libraries(covrender_example_data PRIVATE cov::core cov::io cov::lcmtypes_cpp lcm::lcm cov_tile_codec)
+target_link_libraries(covrender_example_data PRIVATE cov::core cov::io cov::lcmtypes_cpp lcm::lcm cov::wire)
 
 add_executable(test_covrender test_render.cpp test_georef.cpp test_logread.cpp test_cli.cpp)
 target_include_directories(test_covrender PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

@@ -16,7 +16,7 @@
 // Everything depends only on the config (seeded std::mt19937_64).
 #pragma once
 
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 #include <lcm/eventlog.h>
 
 #include <cov/coverage_tile_t.hpp>

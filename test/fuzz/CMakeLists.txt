@@ -33,7 +33,7 @@ set(_fz_lib_mapfile cov::io cov::core ZLIB::ZLIB)
 set(_fz_src_config fuzz_config.cpp)
 set(_fz_lib_config cov_map cov_plan_config cov_sim_config cov_nav_config cov_daemon_common)
 set(_fz_src_lcm_handlers fuzz_lcm_handlers.cpp)
-set(_fz_lib_lcm_handlers cov_map cov_nav cov_nav_shell cov_daemon_common cov::lcmtypes_cpp)
+set(_fz_lib_lcm_handlers cov_map cov_nav cov_wire cov_daemon_common cov::lcmtypes_cpp)
 set(_fz_src_lcmlog fuzz_lcmlog.cpp ${PROJECT_SOURCE_DIR}/daemons/common/src/lcmlog.cpp)
 set(_fz_lib_lcmlog "")
 set(_fz_src_pd0 fuzz_pd0.cpp)
@@ -103,7 +103,7 @@ endif()
 # Coverage instrumentation (SanitizerCoverage) for the project libraries the
 # fuzzers exercise, so libFuzzer sees their edges. target_compile_options on
 # targets of other directories is allowed; it only affects this build tree.
-set(_fz_libs libcov libcov_io cov_common_core cov_daemon_common cov_tile_codec cov_map cov_nav_shell
+set(_fz_libs libcov libcov_io cov_common_core cov_daemon_common cov_wire cov_map cov_nav_shell
              cov_nav cov_nav_config cov_plan cov_plan_config cov_sim cov_sim_config cov_import)
 foreach(lib ${_fz_libs})
   if(TARGET ${lib})

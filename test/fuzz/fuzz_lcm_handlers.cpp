@@ -30,12 +30,12 @@
 #include <cov/sonar_t.hpp>
 #include <cov/vehicle_t.hpp>
 
-#include "cov/common/lcm_convert.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/nav_convert.hpp"
 #include "covnav/nav_core.hpp"
-#include "covnav/nav_shell.hpp"
 #include "fuzz_lcm_input.hpp"
 #include "map_core.hpp"
-#include "mirror.hpp"
 
 namespace {
 

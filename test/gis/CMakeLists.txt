@@ -6,7 +6,7 @@ endif()
 add_executable(test_gis test_geotiff.cpp test_workspace_file.cpp test_gaps.cpp test_cli.cpp)
 target_include_directories(test_gis PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/test/covrender ${PROJECT_SOURCE_DIR}/tools/covrender)
-target_link_libraries(test_gis PRIVATE cov_gis cov_map cov_render cov::io cov_tile_codec lcm::lcm
+target_link_libraries(test_gis PRIVATE cov_gis cov_map cov_render cov::io cov::wire lcm::lcm
                       GTest::gtest_main)
 target_compile_definitions(test_gis PRIVATE
   COVGIS_EXE="$<TARGET_FILE:covgis>"

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/common/lcmlog.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 namespace cov::test_import {
 

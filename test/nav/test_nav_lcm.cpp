@@ -9,8 +9,9 @@
 #include <lcm/lcm-cpp.hpp>
 #include <thread>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/common/toml_table.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/nav_convert.hpp"
 #include "covnav/nav_config.hpp"
 #include "covnav/nav_shell.hpp"
 #include "nav_scenario.hpp"

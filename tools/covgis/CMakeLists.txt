@@ -1,7 +1,7 @@
 # covgis: GIS in and out with GDAL / OGR (Debian libgdal-dev).
 #
 #   cov_gis_workspace  [map] workspace_file: a polygon file -> local rings.
-#                      Linked into cov_map (daemons/covmap's config loader), so
+#                      Linked into cov_map_config (daemons/covmap's config loader), so
 #                      every program reading [map] accepts workspace_file.
 #                      Without GDAL (COV_WITH_GDAL=OFF) a stub refuses the key.
 #   cov_gis            GeoTIFF / COG rasters, GeoJSON / KML / CSV vectors, the
@@ -26,7 +26,7 @@ if(NOT COV_WITH_GDAL)
   add_library(cov_gis_workspace STATIC workspace_file_none.cpp)
   target_include_directories(cov_gis_workspace PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(cov_gis_workspace PUBLIC cov_common_core)
-  target_link_libraries(cov_map PUBLIC cov_gis_workspace)
+  target_link_libraries(cov_map_config PUBLIC cov_gis_workspace)
   message(STATUS "covgis: skipped (COV_WITH_GDAL=OFF); [map] workspace_file is refused")
   return()
 endif()
@@ -34,7 +34,7 @@ endif()
 add_library(cov_gis_workspace STATIC workspace_file.cpp gdal_util.cpp)
 target_include_directories(cov_gis_workspace PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_gis_workspace PUBLIC cov_common_core GDAL::GDAL)
-target_link_libraries(cov_map PUBLIC cov_gis_workspace)
+target_link_libraries(cov_map_config PUBLIC cov_gis_workspace)
 
 add_library(cov_gis STATIC utm_frame.cpp layers.cpp geotiff.cpp vectors.cpp logtracks.cpp
             export.cpp)

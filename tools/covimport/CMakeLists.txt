@@ -8,7 +8,7 @@ endif()
 add_library(cov_import STATIC civil_time.cpp import_types.cpp pd0.cpp nmea.cpp csv_import.cpp
             output.cpp)
 target_include_directories(cov_import PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(cov_import PUBLIC cov_daemon_common cov::lcmtypes_cpp)
+target_link_libraries(cov_import PUBLIC cov_daemon_common cov::wire cov::lcmtypes_cpp)
 add_library(cov::import ALIAS cov_import)
 
 add_executable(covimport main.cpp)

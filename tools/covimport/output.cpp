@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/common/lcmlog.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 namespace cov::import {
 

@@ -10,11 +10,11 @@
 #include <random>
 #include <stdexcept>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/coverage_resync_t.hpp"
 #include "cov/mission_t.hpp"
-#include "covnav/nav_shell.hpp"
-#include "mirror.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/nav_convert.hpp"
 
 namespace cov {
 namespace {

@@ -26,7 +26,7 @@ target_compile_features(cov_render PUBLIC cxx_std_17)
 add_library(cov::render ALIAS cov_render)
 
 add_library(cov_render_log STATIC logread.cpp)
-target_link_libraries(cov_render_log PUBLIC cov_render cov::lcmtypes_cpp lcm::lcm cov_tile_codec)
+target_link_libraries(cov_render_log PUBLIC cov_render cov::lcmtypes_cpp lcm::lcm cov::wire)
 add_library(cov::render_log ALIAS cov_render_log)
 
 add_executable(covrender main.cpp)

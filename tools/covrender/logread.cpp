@@ -1,7 +1,7 @@
 // logread.cpp — see logread.hpp.
 #include "logread.hpp"
 
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 
 #include <lcm/eventlog.h>
 

@@ -7,7 +7,7 @@ endif()
 
 add_library(cov_replay STATIC msgdiff.cpp replay.cpp replay_config.cpp)
 target_include_directories(cov_replay PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(cov_replay PUBLIC cov_map cov_plan cov_nav cov_nav_shell cov_tile_codec
+target_link_libraries(cov_replay PUBLIC cov_map cov_plan cov_nav cov::wire
                       cov::io cov::lcmtypes_cpp cov_daemon_common
                       PRIVATE cov_plan_config cov_sim_config cov_nav_config)
 add_library(cov::replay ALIAS cov_replay)

@@ -8,7 +8,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
@@ -25,8 +24,9 @@
 #include "cov/track_t.hpp"
 #include "cov/truth_t.hpp"
 #include "cov/vehicle_t.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/tile_codec.hpp"
 #include "lcmlog.hpp"
-#include "tile_codec.hpp"
 
 namespace cov::replay {
 

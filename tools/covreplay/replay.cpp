@@ -11,12 +11,12 @@
 #include <deque>
 #include <sstream>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/mission_t.hpp"
 #include "cov/nav_status_t.hpp"
-#include "covnav/nav_shell.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/nav_convert.hpp"
 #include "libcov/mapfile.h"
-#include "mirror.hpp"
 #include "msgdiff.hpp"
 
 namespace cov::replay {

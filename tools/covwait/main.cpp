@@ -15,8 +15,8 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "cov/common/daemon.hpp"
-#include "cov/common/lcm_convert.hpp"
 #include "cov/mission_t.hpp"
+#include "cov/wire/lcm_convert.hpp"
 #include "libcov/cov.h"
 #include "libcov/mapfile.h"
 

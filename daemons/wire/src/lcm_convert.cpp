@@ -1,4 +1,4 @@
-#include "cov/common/lcm_convert.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 #include <cov/coverage_resync_t.hpp>
 #include <cov/coverage_status_t.hpp>

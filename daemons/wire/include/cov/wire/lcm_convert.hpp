@@ -1,7 +1,7 @@
 // lcm_convert.hpp - samples <-> generated LCM C++ messages (package cov).
 // from_lcm() copies fields verbatim; validation is the core's job.
-#ifndef COV_COMMON_LCM_CONVERT_HPP
-#define COV_COMMON_LCM_CONVERT_HPP
+#ifndef COV_WIRE_LCM_CONVERT_HPP
+#define COV_WIRE_LCM_CONVERT_HPP
 
 #include <cov/depth_t.hpp>
 #include <cov/dvl_t.hpp>
@@ -76,4 +76,4 @@ template <typename Msg> bool decode_lcm(const void *data, uint32_t size, Msg *ou
 
 } // namespace cov
 
-#endif // COV_COMMON_LCM_CONVERT_HPP
+#endif // COV_WIRE_LCM_CONVERT_HPP

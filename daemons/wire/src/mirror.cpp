@@ -1,5 +1,5 @@
 // mirror.cpp - see mirror.hpp.
-#include "mirror.hpp"
+#include "cov/wire/mirror.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,8 @@
 // covrender) and the largest map any of them accepts. The array-length
 // pre-checks of these types are cov::lcm_arrays_fit in cov/common/lcm_convert.hpp.
 // Deterministic: the same values always give the same bytes.
-#ifndef COV_COVMAP_TILE_CODEC_HPP
-#define COV_COVMAP_TILE_CODEC_HPP
+#ifndef COV_WIRE_TILE_CODEC_HPP
+#define COV_WIRE_TILE_CODEC_HPP
 
 #include <cstdint>
 #include <string>

@@ -26,8 +26,8 @@
 // Tiles are applied even while out of sync (they are exact), so the mirror is
 // only ever missing tiles or holding older versions, never wrong ones; an
 // older version of a tile than the one held is ignored.
-#ifndef COV_COVMAP_MIRROR_HPP
-#define COV_COVMAP_MIRROR_HPP
+#ifndef COV_WIRE_MIRROR_HPP
+#define COV_WIRE_MIRROR_HPP
 
 #include <cstddef>
 #include <cstdint>
@@ -37,8 +37,8 @@
 #include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
+#include "cov/wire/tile_codec.hpp"
 #include "libcov/cov.h"
-#include "tile_codec.hpp"
 
 namespace cov {
 
@@ -146,4 +146,4 @@ class TileMirror {
 
 } // namespace cov
 
-#endif // COV_COVMAP_MIRROR_HPP
+#endif // COV_WIRE_MIRROR_HPP

@@ -1,5 +1,5 @@
 // tile_codec.cpp - see tile_codec.hpp.
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 
 #include <cmath>
 
