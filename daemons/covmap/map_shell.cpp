@@ -81,14 +81,12 @@ void MapShell::on_trajectory(const lcm::ReceiveBuffer *rb, const std::string &ch
     flush();
 }
 
-void MapShell::on_resync(const lcm::ReceiveBuffer *rb, const std::string &) {
-    // a coverage_resync_t names the tiles a subscriber lacks; anything else on
-    // the channel (an older client's mission_t) asks for the whole map
+void MapShell::on_resync(const lcm::ReceiveBuffer *rb, const std::string &ch) {
+    // a coverage_resync_t names the tiles a subscriber lacks (or asks for all)
     coverage_resync_t r;
-    if (decode_lcm(rb->data, rb->data_size, &r))
-        core_->on_resync(r);
-    else
-        core_->request_resync();
+    if (!decode_lcm(rb->data, rb->data_size, &r))
+        return bad_message(ch, "cov.coverage_resync_t");
+    core_->on_resync(r);
     core_->publish_now();
     flush();
 }

@@ -22,7 +22,7 @@ struct MapChannels {
     std::string tile = "COVERAGE_TILE";
     std::string status = "COVERAGE_STATUS";
     std::string resync = "COVERAGE_RESYNC";  ///< coverage_resync_t: republish the named tiles
-                                             ///< (anything else: the whole map)
+                                             ///< (anything else: dropped and counted)
     std::string heartbeat = "COVMAP_STATUS"; ///< 1 Hz wall-clock copy of the status (not logged
                                              ///< into the deterministic channels)
 };

@@ -99,7 +99,8 @@ void PlanShell::on_tile(const lcm::ReceiveBuffer *rb, const std::string &ch) {
             g_log.log("%s: tiles lost before seq %lld: repair at the next status", ch.c_str(),
                       static_cast<long long>(t.seq));
         else
-            g_log.log("%s: inconsistent tile dropped: repair at the next status", ch.c_str());
+            g_log.log("%s: tile refused (%s): repair at the next status", ch.c_str(),
+                      mirror_.last_error().c_str());
         if (!mirror_.table_known())
             request_resync();
     } else if (was_out && !mirror_.needs_resync() && resync_outstanding_) {

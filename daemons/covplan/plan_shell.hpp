@@ -5,23 +5,23 @@
 // covplan daemon and by the tests over memq://.
 //
 // When it decides (the same rule as tools/covmission/mission.cpp):
-//  - once at start, as soon as the mirror holds a complete full batch and a
+//  - once at start, as soon as the mirror is exact (TileMirror::exact()) and a
 //    NAV message with a position has arrived (or options.initial_nav_wait_us
 //    of tick() time has passed: the vehicle is then assumed at the origin);
 //  - after each track: the first NAV_TRAJECTORY whose window_end_utime >= the
 //    time of the VEHICLE EVENT_TRACK_FINISHED arms a decision, which is taken
 //    on the first COVERAGE_STATUS that reports that window folded
 //    (last_window_id >= its window_id) and agrees with the mirror
-//    (check_status(tile_seq_next)), i.e. on the map recomputed with the
+//    (check_status(): its tile table), i.e. on the map recomputed with the
 //    smoothed window, as covmission decides after covmap's fold; that
 //    window's smoothed samples go to PlanCore::observe_trajectory() first;
 //  - if no window comes (every fix refused), after no_window_timeout_us of
 //    VEHICLE message time since the track finished, on the map as it is.
-// It never decides on a mirror that has lost tiles: a seq gap, an incomplete
-// batch, an invalid tile or a COVERAGE_STATUS whose tile_seq_next disagrees
-// with the mirror publishes a request on COVERAGE_RESYNC (a cov::mission_t with
-// state WAITING and reason "resync", repeated every resync_retry_us of tick()
-// time while unanswered) and the decision waits for the full batch.
+// It never decides on a mirror that is not exact: a lost, refused or stale tile
+// (against the COVERAGE_STATUS tile table) publishes a request on
+// COVERAGE_RESYNC (a cov::coverage_resync_t naming the tiles, or the whole map
+// before any table; repeated every resync_retry_us of tick() time while
+// unanswered) and the decision waits for the answer.
 //
 // UDP may lose a TRACK: the current track is re-sent at every heartbeat until
 // a VEHICLE message shows it started. MISSION is re-sent at 1 Hz (heartbeat)

@@ -13,14 +13,15 @@ using namespace covtest;
 namespace {
 struct TileSink {
     cov::TileMirror mirror;
-    int64_t statuses = 0, seq_next = 0;
+    int64_t statuses = 0;
+    cov::coverage_status_t last{};
     void on_tile(const lcm::ReceiveBuffer *, const std::string &, const cov::coverage_tile_t *t) {
         mirror.apply(*t);
     }
     void on_status(const lcm::ReceiveBuffer *, const std::string &,
                    const cov::coverage_status_t *s) {
         statuses++;
-        seq_next = s->tile_seq_next;
+        last = *s;
     }
 };
 
@@ -57,6 +58,6 @@ TEST(MapShell, OverMemqEqualsTheCoreAndItsTileStreamRebuildsTheMap) {
     // AND the mirror rebuilt from COVERAGE_TILE equals it too
     ASSERT_TRUE(sink.mirror.grid());
     EXPECT_TRUE(cov_grid_equal(sink.mirror.grid(), shell.core().live()));
-    EXPECT_TRUE(sink.mirror.check_status(sink.seq_next));
+    EXPECT_TRUE(sink.mirror.check_status(sink.last));
     EXPECT_GT(sink.statuses, 50);
 }

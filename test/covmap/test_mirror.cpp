@@ -1,6 +1,6 @@
-// COVERAGE_TILE mirror: exact copy bit for bit; a lost tile is detected and a
-// resync repairs it: a full batch (the sequence check), or tile by tile from
-// the COVERAGE_STATUS version table (per-tile repair).
+// COVERAGE_TILE mirror: exact copy bit for bit; a lost, refused or stale tile
+// is found from the COVERAGE_STATUS version table and repaired tile by tile
+// (or by a full batch); a tile of another format version is refused.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -114,7 +114,7 @@ TEST(Mirror, RebuiltFromTilesEqualsTheMapBitForBit) {
         }
         if (out.has_status) {
             // THEN after every publication the mirror equals the live map exactly
-            EXPECT_TRUE(mirror.check_status(out.status.tile_seq_next));
+            EXPECT_TRUE(mirror.check_status(out.status));
             ASSERT_TRUE(mirror.grid());
             ASSERT_TRUE(cov_grid_equal(mirror.grid(), core->live()))
                 << "at publication " << out.status.publication;
@@ -127,8 +127,8 @@ TEST(Mirror, RebuiltFromTilesEqualsTheMapBitForBit) {
     EXPECT_EQ(mirror.gaps(), 0);
 }
 
-TEST(Mirror, ADroppedTileIsDetectedAndAResyncRepairsIt) {
-    // GIVEN a survey whose tile stream loses one message mid-way
+TEST(Mirror, ADroppedTileIsDetectedAndAFullResyncRepairsIt) {
+    // GIVEN a survey whose tile stream loses one message mid-way, statuses kept
     Survey sv = make_survey(22, 2);
     auto core = make_core();
     cov::TileMirror mirror;
@@ -144,14 +144,19 @@ TEST(Mirror, ADroppedTileIsDetectedAndAResyncRepairsIt) {
             }
             mirror.apply(t);
         }
-        if (out.has_status)
+        if (out.has_status) {
+            mirror.check_status(out.status);
             status_seq = out.status.tile_seq_next;
+            if (dropped)
+                break; // the first status after the loss
+        }
     }
     ASSERT_TRUE(dropped);
-    // THEN the mirror knows it is incomplete
+    // THEN at the next status the mirror knows it is incomplete
     EXPECT_TRUE(mirror.needs_resync());
+    EXPECT_FALSE(mirror.exact());
     EXPECT_GE(mirror.gaps(), 1);
-    // WHEN it asks for a resync and receives the full batch
+    // WHEN it receives a full batch and its status
     core->request_resync();
     core->publish_now();
     auto out = core->take_output();
@@ -159,34 +164,12 @@ TEST(Mirror, ADroppedTileIsDetectedAndAResyncRepairsIt) {
     EXPECT_TRUE(out.tiles.front().full);
     for (const auto &t : out.tiles)
         mirror.apply(t);
+    ASSERT_TRUE(out.has_status);
     // THEN it is exact again
+    EXPECT_TRUE(mirror.check_status(out.status));
     EXPECT_FALSE(mirror.needs_resync());
-    EXPECT_TRUE(mirror.check_status(out.status.tile_seq_next));
     EXPECT_TRUE(cov_grid_equal(mirror.grid(), core->live()));
     EXPECT_GT(out.status.tile_seq_next, status_seq);
-}
-
-TEST(Mirror, ALostLastTileIsDetectedFromTheStatus) {
-    // GIVEN a stream where the final tile of the last publication is lost
-    Survey sv = make_survey(23, 1);
-    auto core = make_core();
-    cov::TileMirror mirror;
-    std::vector<cov::coverage_tile_t> all;
-    int64_t seq_next = 0;
-    for (const auto &e : sv.events) {
-        feed(*core, e);
-        auto out = core->take_output();
-        for (auto &t : out.tiles)
-            all.push_back(t);
-        if (out.has_status)
-            seq_next = out.status.tile_seq_next;
-    }
-    ASSERT_GT(all.size(), 2u);
-    for (size_t i = 0; i + 1 < all.size(); i++)
-        mirror.apply(all[i]);
-    // THEN the per-tile checks cannot see it, but the status's tile_seq_next can
-    EXPECT_FALSE(mirror.check_status(seq_next));
-    EXPECT_TRUE(mirror.needs_resync());
 }
 
 TEST(Mirror, CorruptCompressedPayloadIsRefused) {
@@ -208,9 +191,11 @@ TEST(Mirror, CorruptCompressedPayloadIsRefused) {
     auto bad = tiles.front();
     ASSERT_EQ(bad.encoding, cov::coverage_tile_t::ENCODING_ZLIB_LE16);
     bad.data[bad.data.size() / 2] ^= 0xFF;
-    // THEN it is refused and the mirror asks for a resync
+    // THEN it is refused, counted and said why
     EXPECT_EQ(mirror.apply(bad), cov::TileMirror::Result::kInvalid);
-    EXPECT_TRUE(mirror.needs_resync());
+    EXPECT_EQ(mirror.invalid(), 1);
+    EXPECT_NE(mirror.last_error().find("zlib"), std::string::npos) << mirror.last_error();
+    EXPECT_EQ(mirror.applied(), 0);
 }
 
 TEST(Mirror, InconsistentTileIsRefused) {
@@ -223,8 +208,84 @@ TEST(Mirror, InconsistentTileIsRefused) {
     t.encoding = cov::coverage_tile_t::ENCODING_RAW_LE16;
     t.n_bytes = 2 * 1024 * 16;
     t.data.resize(2 * 1024 * 16);
+    t.format_version = cov::coverage_tile_t::FORMAT_VERSION;
     EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kInvalid);
-    EXPECT_TRUE(mirror.needs_resync());
+    EXPECT_EQ(mirror.invalid(), 1);
+    EXPECT_EQ(mirror.format_refused(), 0);
+    EXPECT_FALSE(mirror.grid()); // nothing was built from it
+}
+
+namespace {
+// Tile (tx, ty) of a and b holds the same values (a tile not allocated is all ones).
+bool same_tile(const cov_grid_t *a, const cov_grid_t *b, int32_t tx, int32_t ty) {
+    const size_t nv = static_cast<size_t>(COV_TILE_CELLS) * cov_grid_levels_k(a);
+    const std::vector<cov_q16_t> ones(nv, COV_Q16_ONE);
+    const cov_q16_t *da = cov_grid_tile(a, tx, ty), *db = cov_grid_tile(b, tx, ty);
+    return std::equal(da ? da : ones.data(), (da ? da : ones.data()) + nv, db ? db : ones.data());
+}
+} // namespace
+
+TEST(Mirror, ATileOfAnotherFormatVersionIsRefusedAndTheMirrorIsExactOrMissingNeverWrong) {
+    // GIVEN every publication of a 2-leg survey, the second half of the tiles
+    // written in payload format 2 (a newer writer)
+    Survey sv = make_survey(38, 2);
+    auto core = make_core();
+    Stream st = record(*core, sv);
+    core->publish_now(); // a final status of the map as it is now
+    st.outs.push_back(core->take_output());
+    cov::TileMirror mirror;
+    const size_t half = st.outs.size() / 2;
+    std::set<int64_t> refused; // tile indices, ty * tiles_x + tx
+    int64_t refused_msgs = 0;
+    for (size_t i = 0; i < st.outs.size(); i++) {
+        for (cov::coverage_tile_t t : st.outs[i].tiles) {
+            if (i < half) {
+                mirror.apply(t);
+                continue;
+            }
+            t.format_version = 2;
+            // THEN each is refused, counted, and the refusal names both versions
+            EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kInvalid);
+            EXPECT_EQ(mirror.last_error(), "tile (" + std::to_string(t.tx) + ", " +
+                                               std::to_string(t.ty) +
+                                               ") format 2, this build reads 1");
+            refused.insert(int64_t{t.ty} * cov_grid_tiles_x(core->live()) + t.tx);
+            refused_msgs++;
+        }
+        if (st.outs[i].has_status)
+            mirror.check_status(st.outs[i].status);
+    }
+    ASSERT_GT(refused.size(), 5u);
+    EXPECT_EQ(mirror.format_refused(), refused_msgs);
+    EXPECT_EQ(mirror.invalid(), refused_msgs);
+    // AND the mirror is not exact: the table names exactly the refused tiles missing
+    EXPECT_FALSE(mirror.exact());
+    EXPECT_EQ(mirror.missing_tiles(), static_cast<int64_t>(refused.size()));
+    cov::coverage_resync_t req;
+    ASSERT_TRUE(mirror.repair_request(core->last_utime(), &req, "test"));
+    ASSERT_FALSE(req.full);
+    EXPECT_EQ(std::set<int64_t>(req.tiles.begin(), req.tiles.end()), refused);
+    // AND every tile it does not ask for equals the map's: missing, never wrong
+    const int32_t nx = cov_grid_tiles_x(core->live()), ny = cov_grid_tiles_y(core->live());
+    int64_t compared = 0;
+    for (int32_t ty = 0; ty < ny; ty++)
+        for (int32_t tx = 0; tx < nx; tx++)
+            if (!refused.count(int64_t{ty} * nx + tx)) {
+                EXPECT_TRUE(same_tile(mirror.grid(), core->live(), tx, ty))
+                    << "tile (" << tx << ", " << ty << ") held wrong";
+                compared++;
+            }
+    EXPECT_GT(compared, 0);
+    // WHEN the map answers the request in this build's format
+    core->on_resync(req);
+    core->publish_now();
+    auto ans = core->take_output();
+    for (const auto &t : ans.tiles)
+        EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kApplied);
+    // THEN the mirror is exact and equal to the map
+    ASSERT_TRUE(ans.has_status);
+    EXPECT_TRUE(mirror.check_status(ans.status));
+    EXPECT_EQ(cov_grid_equal(mirror.grid(), core->live()), 1);
 }
 
 // ---- per-tile repair ---------------------------------------------------------
@@ -492,7 +553,7 @@ TEST(MirrorRepair, AnOlderVersionOfATileNeverReplacesANewerOne) {
     ASSERT_TRUE(old);
     cov::coverage_tile_t late = *old;
     late.seq = mirror.next_seq();
-    late.publication = mirror.last_publication() + 1;
+    late.publication = mirror.table_publication() + 1;
     late.batch_index = 0;
     late.batch_size = 1;
     mirror.apply(late);

@@ -292,7 +292,7 @@ struct Replayer::Impl : public nav::NavSink {
         }
         if (o.has_status) {
             emit(cfg.ch.status, o.status, o.status.utime);
-            mirror.check_status(o.status.tile_seq_next);
+            mirror.check_status(o.status);
         }
     }
 

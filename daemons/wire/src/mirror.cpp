@@ -4,28 +4,37 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 namespace cov {
+
+TileMirror::Result TileMirror::refuse(std::string why) {
+    invalid_++;
+    last_error_ = std::move(why);
+    return Result::kInvalid;
+}
 
 bool TileMirror::same_geometry(const coverage_tile_t &t) const {
     if (!grid_)
         return false;
     cov_grid_config_t tc{};
     return grid_config_from_tile(t, &tc, nullptr) &&
-           same_grid_geometry(*cov_grid_config(grid_), tc);
+           same_grid_geometry(*cov_grid_config(grid_.get()), tc);
 }
 
 // An empty grid of t's geometry; the per-tile state follows its tile count.
 bool TileMirror::make_grid(const coverage_tile_t &t) {
     cov_grid_config_t gc{};
-    if (!grid_config_from_tile(t, &gc, nullptr))
+    if (!grid_config_from_tile(t, &gc, &last_error_))
         return false;
     cov_grid_t *g = nullptr;
-    if (cov_grid_create(&gc, &g) != COV_OK)
+    const cov_status_t st = cov_grid_create(&gc, &g);
+    if (st != COV_OK) {
+        last_error_ = std::string("cov_grid_create for the tile's geometry: ") + cov_status_str(st);
         return false;
-    cov_grid_destroy(grid_);
-    grid_ = g;
+    }
+    grid_.reset(g);
     tiles_x_ = cov_grid_tiles_x(g);
     tiles_y_ = cov_grid_tiles_y(g);
     const size_t n = static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_);
@@ -33,10 +42,9 @@ bool TileMirror::make_grid(const coverage_tile_t &t) {
         table_known_ && table_tx_ == tiles_x_ && table_ty_ == tiles_y_ && want_.size() == n;
     held_.assign(n, 0);
     counted_.assign(n, 0);
-    in_batch_.assign(n, 0);
+    missing_.assign(n, 0);
+    missing_n_ = 0;
     if (table_fits) { // a table came first: everything it lists is missing now
-        missing_.assign(n, 0);
-        missing_n_ = 0;
         for (size_t i = 0; i < n; i++)
             if (want_[i] > 0) {
                 missing_[i] = 1;
@@ -45,8 +53,6 @@ bool TileMirror::make_grid(const coverage_tile_t &t) {
     } else {
         table_known_ = false;
         want_.assign(n, 0);
-        missing_.assign(n, 0);
-        missing_n_ = 0;
     }
     return true;
 }
@@ -56,36 +62,36 @@ void TileMirror::new_epoch(int64_t epoch) {
     epoch_ = epoch;
     if (grid_) {
         cov_grid_t *g = nullptr;
-        if (cov_grid_create(cov_grid_config(grid_), &g) == COV_OK) {
-            cov_grid_destroy(grid_);
-            grid_ = g;
-        }
+        const cov_status_t st = cov_grid_create(cov_grid_config(grid_.get()), &g);
+        if (st != COV_OK) // no empty grid: drop the old one, the next tile makes one
+            last_error_ = std::string("cov_grid_create for a new epoch: ") + cov_status_str(st);
+        grid_.reset(st == COV_OK ? g : nullptr);
     }
     std::fill(held_.begin(), held_.end(), 0);
     std::fill(counted_.begin(), counted_.end(), 0);
     std::fill(want_.begin(), want_.end(), 0);
     std::fill(missing_.begin(), missing_.end(), 0);
-    std::fill(in_batch_.begin(), in_batch_.end(), 0);
     missing_n_ = 0;
     table_known_ = false;
     table_pub_ = table_seq_next_ = -1;
     newest_pub_ = -1;
     next_seq_ = -1;
-    publication_ = -1;
-    batch_next_ = 0;
-    in_full_ = false;
-    needs_resync_ = true;
     gap_counted_to_ = -1;
 }
 
 void TileMirror::clear_tile(int32_t tx, int32_t ty) {
-    const size_t i =
-        static_cast<size_t>(ty) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(tx);
-    if (cov_grid_tile(grid_, tx, ty)) {
+    const size_t i = index(tx, ty);
+    if (cov_grid_tile(grid_.get(), tx, ty)) {
         std::vector<cov_q16_t> ones(static_cast<size_t>(COV_TILE_CELLS) *
-                                        static_cast<size_t>(cov_grid_levels_k(grid_)),
+                                        static_cast<size_t>(cov_grid_levels_k(grid_.get())),
                                     COV_Q16_ONE);
-        cov_grid_tile_set(grid_, tx, ty, ones.data());
+        const cov_status_t st = cov_grid_tile_set(grid_.get(), tx, ty, ones.data());
+        if (st != COV_OK) { // the tile keeps content no table lists: inexact until a full answer
+            last_error_ = "clearing tile (" + std::to_string(tx) + ", " + std::to_string(ty) +
+                          "): " + cov_status_str(st);
+            table_known_ = false;
+            return;
+        }
     }
     held_[i] = 0;
     const bool miss = table_known_ && want_[i] > 0;
@@ -95,150 +101,111 @@ void TileMirror::clear_tile(int32_t tx, int32_t ty) {
     }
 }
 
-TileMirror::Result TileMirror::apply(const coverage_tile_t &t) {
-    if (t.k < COV_K_MIN || t.k > COV_K_MAX || static_cast<size_t>(t.k) != t.levels.size() ||
-        t.n_values != COV_TILE_CELLS * t.k || t.batch_index < 0 || t.batch_index >= t.batch_size ||
-        t.seq < 0 || t.version < 0 || t.publication < 0) {
-        needs_resync_ = true;
-        invalid_++;
-        return Result::kInvalid;
-    }
-    if (epoch_ >= 0 && t.epoch < epoch_) { // from an older covmap process
-        stale_++;
-        return Result::kApplied;
-    }
+// A grid for t: the one held, or (none yet, or a new geometry at the start of a
+// full batch or an epoch) an empty one of t's geometry.
+bool TileMirror::grid_for(const coverage_tile_t &t) {
     const bool fresh = t.epoch != epoch_;
     if (fresh)
         new_epoch(t.epoch);
     const bool full_start = t.full && t.batch_index == 0;
-    if (!grid_ || ((full_start || fresh) && !same_geometry(t))) {
-        // any tile carries the geometry: start from an empty map of it
-        if (!make_grid(t)) {
-            needs_resync_ = true;
-            invalid_++;
-            return Result::kInvalid;
-        }
-    }
-    // sequence check
-    bool gap = next_seq_ >= 0 && t.seq != next_seq_;
-    const bool lost =
-        next_seq_ >= 0 ? t.seq > std::max(next_seq_, gap_counted_to_) : t.batch_index != 0;
-    if (t.publication != publication_) {
-        if (t.batch_index != 0)
-            gap = true; // the start of this batch was lost
-        if (publication_ >= 0 && batch_next_ != 0)
-            gap = true; // previous batch incomplete
-        publication_ = t.publication;
-        in_full_ = false;
-    } else if (t.batch_index != batch_next_) {
-        gap = true;
-    }
-    if (full_start) {
-        in_full_ = true;
-        std::fill(in_batch_.begin(), in_batch_.end(), 0);
-    }
-    next_seq_ = t.seq + 1;
-    batch_next_ = t.batch_index + 1 == t.batch_size ? 0 : t.batch_index + 1;
-    if (t.seq + 1 > gap_counted_to_)
-        gap_counted_to_ = t.seq + 1;
-    if (lost)
-        gaps_++;
-    if (!same_geometry(t) || t.tx < 0 || t.ty < 0 || t.tx >= tiles_x_ || t.ty >= tiles_y_) {
-        needs_resync_ = true;
-        in_full_ = false;
-        invalid_++;
-        return Result::kInvalid;
-    }
-    std::vector<cov_q16_t> v;
-    if (!decode_tile_values(t, &v, nullptr)) {
-        needs_resync_ = true;
-        in_full_ = false;
-        invalid_++;
-        return Result::kInvalid;
-    }
-    const size_t i =
-        static_cast<size_t>(t.ty) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(t.tx);
-    if (t.version > 0 && t.version < held_[i]) {
-        stale_++; // an older version than the one held (reordered): keep ours
-    } else {
-        if (cov_grid_tile_set(grid_, t.tx, t.ty, v.data()) != COV_OK) {
-            needs_resync_ = true;
-            in_full_ = false;
-            invalid_++;
-            return Result::kInvalid;
-        }
-        held_[i] = t.version;
-        applied_++;
-        if (table_known_) {
-            const bool miss = want_[i] > 0 && held_[i] < want_[i];
-            if (missing_[i] && !miss)
-                repaired_++;
-            if (miss != (missing_[i] != 0)) {
-                missing_[i] = miss;
-                missing_n_ += miss ? 1 : -1;
-            }
-        }
-    }
-    if (t.publication > newest_pub_)
-        newest_pub_ = t.publication;
-    if (in_full_)
-        in_batch_[i] = 1;
-    if (gap) {
-        needs_resync_ = true;
-        in_full_ = false;
-    }
-    if (t.batch_index + 1 == t.batch_size) {
-        if (in_full_ && !gap) {
-            // a complete full batch: the whole map; what it did not carry is all ones
-            size_t cursor = 0;
-            int32_t tx = 0, ty = 0;
-            std::vector<std::pair<int32_t, int32_t>> drop;
-            while (cov_grid_next_tile(grid_, &cursor, &tx, &ty))
-                if (!in_batch_[static_cast<size_t>(ty) * static_cast<size_t>(tiles_x_) +
-                               static_cast<size_t>(tx)])
-                    drop.emplace_back(tx, ty);
-            for (const auto &d : drop)
-                clear_tile(d.first, d.second);
-            needs_resync_ = false;
-        }
-        in_full_ = false;
-    }
-    return gap ? Result::kGap : Result::kApplied;
+    if (grid_ && !((full_start || fresh) && !same_geometry(t)))
+        return true;
+    return make_grid(t);
 }
 
-bool TileMirror::check_status(int64_t tile_seq_next) {
-    if (next_seq_ < 0 ? tile_seq_next > 0 : tile_seq_next != next_seq_) {
-        if (next_seq_ >= 0 && tile_seq_next > std::max(next_seq_, gap_counted_to_))
-            gaps_++;
-        if (tile_seq_next > gap_counted_to_)
-            gap_counted_to_ = tile_seq_next;
-        needs_resync_ = true;
+// Loss events from the seq numbers: a jump beyond what was received or already
+// counted, or a first tile that is not the start of its batch.
+bool TileMirror::count_loss(const coverage_tile_t &t) {
+    const bool lost =
+        next_seq_ >= 0 ? t.seq > std::max(next_seq_, gap_counted_to_) : t.batch_index != 0;
+    next_seq_ = t.seq + 1;
+    gap_counted_to_ = std::max(gap_counted_to_, t.seq + 1);
+    if (lost)
+        gaps_++;
+    return lost;
+}
+
+void TileMirror::count_lost_before(int64_t tile_seq_next) {
+    if (next_seq_ >= 0 && tile_seq_next > std::max(next_seq_, gap_counted_to_))
+        gaps_++;
+    gap_counted_to_ = std::max(gap_counted_to_, tile_seq_next);
+}
+
+bool TileMirror::store(const coverage_tile_t &t, const std::vector<cov_q16_t> &v) {
+    const size_t i = index(t.tx, t.ty);
+    if (t.version > 0 && t.version < held_[i]) {
+        stale_++; // an older version than the one held (reordered): keep ours
+        return true;
+    }
+    const cov_status_t st = cov_grid_tile_set(grid_.get(), t.tx, t.ty, v.data());
+    if (st != COV_OK) {
+        last_error_ = "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) +
+                      "): cov_grid_tile_set: " + cov_status_str(st);
         return false;
+    }
+    held_[i] = t.version;
+    applied_++;
+    if (table_known_) {
+        const bool miss = want_[i] > 0 && held_[i] < want_[i];
+        if (missing_[i] && !miss)
+            repaired_++;
+        if (miss != (missing_[i] != 0)) {
+            missing_[i] = miss;
+            missing_n_ += miss ? 1 : -1;
+        }
     }
     return true;
 }
 
-bool TileMirror::check_status(const coverage_status_t &s) {
-    if (epoch_ >= 0 && s.epoch < epoch_) { // from an older covmap process
-        stale_++;
-        return exact();
+TileMirror::Result TileMirror::apply(const coverage_tile_t &t) {
+    if (!tile_format_supported(t, &last_error_)) {
+        format_refused_++;
+        invalid_++;
+        return Result::kInvalid;
     }
-    if (s.epoch != epoch_)
-        new_epoch(s.epoch);
-    check_status(s.tile_seq_next); // the sequence verdict and lost last tiles
+    if (t.k < COV_K_MIN || t.k > COV_K_MAX || static_cast<size_t>(t.k) != t.levels.size() ||
+        t.n_values != COV_TILE_CELLS * t.k || t.batch_index < 0 || t.batch_index >= t.batch_size ||
+        t.seq < 0 || t.version < 0 || t.publication < 0)
+        return refuse("tile seq " + std::to_string(t.seq) + ": inconsistent sizes or ranges");
+    if (epoch_ >= 0 && t.epoch < epoch_) { // from an older covmap process
+        stale_++;
+        return Result::kApplied;
+    }
+    if (!grid_for(t)) {
+        invalid_++;
+        return Result::kInvalid;
+    }
+    const bool lost = count_loss(t);
+    if (!same_geometry(t) || t.tx < 0 || t.ty < 0 || t.tx >= tiles_x_ || t.ty >= tiles_y_)
+        return refuse("tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) +
+                      "): not a tile of the mirror's grid");
+    std::vector<cov_q16_t> v;
+    std::string err;
+    if (!decode_tile_values(t, &v, &err))
+        return refuse("tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) + "): " + err);
+    if (!store(t, v)) {
+        invalid_++;
+        return Result::kInvalid;
+    }
+    newest_pub_ = std::max(newest_pub_, t.publication);
+    return lost ? Result::kGap : Result::kApplied;
+}
 
+// The table of s into want_ (and the per-tile state sized from it when there is
+// no grid yet). false: undecodable, or another map's tile count.
+bool TileMirror::take_table(const coverage_status_t &s) {
     std::vector<TileVersion> entries;
-    if (!decode_tile_table(s, &entries, nullptr) ||
+    std::string err;
+    if (!decode_tile_table(s, &entries, &err) ||
         (grid_ && (s.tiles_x != tiles_x_ || s.tiles_y != tiles_y_))) {
-        tables_invalid_++;
-        table_known_ = false;
+        last_error_ = "status of publication " + std::to_string(s.publication) + ": " +
+                      (err.empty() ? "a table of another tile count than the grid's" : err);
         return false;
     }
     const size_t n = static_cast<size_t>(s.tiles_x) * static_cast<size_t>(s.tiles_y);
     if (held_.size() != n) { // no grid yet: size the per-tile state from the table
         held_.assign(n, 0);
         counted_.assign(n, 0);
-        in_batch_.assign(n, 0);
         missing_.assign(n, 0);
         missing_n_ = 0;
     }
@@ -251,36 +218,55 @@ bool TileMirror::check_status(const coverage_status_t &s) {
     table_seq_next_ = s.tile_seq_next;
     table_tx_ = s.tiles_x;
     table_ty_ = s.tiles_y;
-    // held tiles the table does not list are all ones at this publication
-    // (unless they came from a later one)
-    if (grid_) {
-        const size_t nv =
-            static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(cov_grid_levels_k(grid_));
-        size_t cursor = 0;
-        int32_t tx = 0, ty = 0;
-        std::vector<std::pair<int32_t, int32_t>> drop;
-        while (cov_grid_next_tile(grid_, &cursor, &tx, &ty)) {
-            const size_t i =
-                static_cast<size_t>(ty) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(tx);
-            if (want_[i] != 0 || held_[i] > table_pub_)
-                continue;
-            bool ones = held_[i] == 0;
-            if (ones) {
-                const cov_q16_t *d = cov_grid_tile(grid_, tx, ty);
-                for (size_t k = 0; k < nv && ones; k++)
-                    ones = d[k] == COV_Q16_ONE;
-            }
-            if (!ones)
-                drop.emplace_back(tx, ty);
+    return true;
+}
+
+// Held tiles the table does not list are all ones at its publication (unless
+// they came from a later one): clear those that are not.
+void TileMirror::clear_unlisted() {
+    if (!grid_)
+        return;
+    const size_t nv =
+        static_cast<size_t>(COV_TILE_CELLS) * static_cast<size_t>(cov_grid_levels_k(grid_.get()));
+    size_t cursor = 0;
+    int32_t tx = 0, ty = 0;
+    std::vector<std::pair<int32_t, int32_t>> drop;
+    while (cov_grid_next_tile(grid_.get(), &cursor, &tx, &ty)) {
+        const size_t i = index(tx, ty);
+        if (want_[i] != 0 || held_[i] > table_pub_)
+            continue;
+        bool ones = held_[i] == 0;
+        if (ones) {
+            const cov_q16_t *d = cov_grid_tile(grid_.get(), tx, ty);
+            for (size_t k = 0; k < nv && ones; k++)
+                ones = d[k] == COV_Q16_ONE;
         }
-        for (const auto &d : drop) {
-            clear_tile(d.first, d.second);
-            cleared_++;
-        }
+        if (!ones)
+            drop.emplace_back(tx, ty);
     }
+    for (const auto &d : drop) {
+        clear_tile(d.first, d.second);
+        cleared_++;
+    }
+}
+
+bool TileMirror::check_status(const coverage_status_t &s) {
+    if (epoch_ >= 0 && s.epoch < epoch_) { // from an older covmap process
+        stale_++;
+        return exact();
+    }
+    if (s.epoch != epoch_)
+        new_epoch(s.epoch);
+    count_lost_before(s.tile_seq_next);
+    if (!take_table(s)) {
+        tables_invalid_++;
+        table_known_ = false;
+        return false;
+    }
+    clear_unlisted();
     // missing and stale tiles
     missing_n_ = 0;
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < want_.size(); i++) {
         const bool miss = want_[i] > 0 && held_[i] < want_[i];
         if (miss && !missing_[i])
             detected_++;

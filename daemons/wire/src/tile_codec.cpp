@@ -15,6 +15,7 @@ void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
         raw[2 * i] = static_cast<uint8_t>(v[i] & 0xFFu);
         raw[2 * i + 1] = static_cast<uint8_t>(v[i] >> 8);
     }
+    t->format_version = coverage_tile_t::FORMAT_VERSION;
     t->n_values = static_cast<int32_t>(n);
     uLongf cap = compressBound(static_cast<uLong>(raw.size()));
     std::vector<uint8_t> z(cap);
@@ -30,7 +31,19 @@ void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
     t->n_bytes = static_cast<int32_t>(t->data.size());
 }
 
+bool tile_format_supported(const coverage_tile_t &t, std::string *err) {
+    if (t.format_version == coverage_tile_t::FORMAT_VERSION)
+        return true;
+    if (err)
+        *err = "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) + ") format " +
+               std::to_string(t.format_version) + ", this build reads " +
+               std::to_string(coverage_tile_t::FORMAT_VERSION);
+    return false;
+}
+
 bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, std::string *err) {
+    if (!tile_format_supported(t, err))
+        return false;
     if (t.n_values < 0 || t.n_values > (1 << 22) || t.n_bytes < 0 ||
         static_cast<size_t>(t.n_bytes) != t.data.size()) {
         if (err)

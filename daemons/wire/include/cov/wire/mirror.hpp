@@ -2,9 +2,7 @@
 // COVERAGE_TILE messages, that detects lost messages and repairs them tile by
 // tile.
 //
-// Two protocols, both on the same messages:
-//
-// Per-tile repair (check_status(const coverage_status_t&)). Every tile
+// Per-tile repair (check_status()). Every tile
 // carries its VERSION (the publication at which its content last changed) and
 // the map's EPOCH (one per covmap process); every COVERAGE_STATUS carries the
 // table of all tile versions of that publication. Comparing the versions it
@@ -17,15 +15,12 @@
 // arrived. Under random loss of tiles, requests and answers, a few rounds of
 // request and answer converge; a full batch never has to arrive complete.
 //
-// Sequence check (the older protocol, check_status(int64_t); used until a
-// status table is seen). Every tile message carries a gap-free sequence
-// number and its batch position; a jump in seq (or a batch that starts
-// mid-way) means tiles were lost: needs_resync() until a complete full batch
-// has been received (the tiles the batch did not carry are then cleared).
-//
-// Tiles are applied even while out of sync (they are exact), so the mirror is
-// only ever missing tiles or holding older versions, never wrong ones; an
-// older version of a tile than the one held is ignored.
+// A tile of another payload format (coverage_tile_t.format_version other than
+// FORMAT_VERSION), or one that is inconsistent, is refused and counted; the
+// next table then names it missing. Tiles are applied while inexact (they are
+// exact), so the mirror is only ever missing tiles or holding older versions,
+// never wrong ones; an older version of a tile than the one held is ignored.
+// The tile seq numbers only count loss events (gaps()); they steer nothing.
 #ifndef COV_WIRE_MIRROR_HPP
 #define COV_WIRE_MIRROR_HPP
 
@@ -39,6 +34,7 @@
 #include "cov/coverage_tile_t.hpp"
 #include "cov/wire/tile_codec.hpp"
 #include "libcov/cov.h"
+#include "libcov/handles.hpp"
 
 namespace cov {
 
@@ -50,16 +46,15 @@ class TileMirror {
     static constexpr size_t kMaxRequestTiles = 4096;
 
     TileMirror() = default;
-    ~TileMirror() { cov_grid_destroy(grid_); }
     TileMirror(const TileMirror &) = delete;
     TileMirror &operator=(const TileMirror &) = delete;
 
-    /// Apply one tile message. kGap: applied, but messages were lost before it.
-    /// kInvalid: the message is inconsistent (sizes, geometry, range) and was
-    /// dropped; the mirror then also needs a resync.
+    /// Apply one tile message. kGap: applied, but its seq jumped (messages were
+    /// lost before it). kInvalid: refused, nothing changed (another format
+    /// version, inconsistent sizes, geometry or range, a corrupt payload);
+    /// last_error() says why, and the next table names the tile missing.
     Result apply(const coverage_tile_t &t);
 
-    // ---- per-tile repair
     /// Compare with a COVERAGE_STATUS and its tile table (see above): tiles
     /// the table does not list are cleared, the missing and stale ones
     /// counted. Returns exact(). A status of an older epoch is ignored; a
@@ -83,24 +78,24 @@ class TileMirror {
     /// Tiles of the latest table not held at their listed version.
     int64_t missing_tiles() const { return missing_n_; }
 
-    // ---- sequence check (older protocol)
-    /// Check against a COVERAGE_STATUS: tiles up to tile_seq_next were sent.
-    /// Returns false (and flags a resync) if some were never received.
-    bool check_status(int64_t tile_seq_next);
-    /// With a table seen: !exact(). Before: the sequence check's verdict.
-    bool needs_resync() const { return table_known_ ? !exact() : needs_resync_; }
+    /// !exact(): the mirror lacks tiles, or no table is known yet.
+    bool needs_resync() const { return !exact(); }
+    /// Why the latest refused tile or table was refused (empty: none yet).
+    const std::string &last_error() const { return last_error_; }
 
-    const cov_grid_t *grid() const { return grid_; }
-    int64_t last_publication() const { return publication_; }
-    int64_t next_seq() const { return next_seq_; }
+    const cov_grid_t *grid() const { return grid_.get(); }
+    int64_t next_seq() const { return next_seq_; } ///< seq after the latest tile (-1: none)
 
     // ---- counters (since construction)
     int64_t gaps() const {
         return gaps_;
-    } ///< loss events: seq jumps, short batches, lost last tiles
+    } ///< loss events: seq jumps, lost last tiles (seen at a status)
     int64_t applied() const { return applied_; } ///< tile messages applied
-    int64_t invalid() const { return invalid_; } ///< tile messages refused
-    int64_t stale() const { return stale_; }     ///< older versions / epochs ignored
+    int64_t invalid() const { return invalid_; } ///< tile messages refused (any reason)
+    int64_t format_refused() const {
+        return format_refused_;
+    }                                        ///< of those, of another format version
+    int64_t stale() const { return stale_; } ///< older versions / epochs ignored
     int64_t tiles_missing_detected() const {
         return detected_;
     } ///< (tile, version) found missing, once each
@@ -111,22 +106,27 @@ class TileMirror {
     int64_t tables_invalid() const { return tables_invalid_; }
 
   private:
+    Result refuse(std::string why);
+    bool grid_for(const coverage_tile_t &t);
     bool same_geometry(const coverage_tile_t &t) const;
     bool make_grid(const coverage_tile_t &t);
     void new_epoch(int64_t epoch);
+    bool count_loss(const coverage_tile_t &t);
+    void count_lost_before(int64_t tile_seq_next);
+    bool store(const coverage_tile_t &t, const std::vector<cov_q16_t> &values);
+    bool take_table(const coverage_status_t &s);
+    void clear_unlisted();
     void clear_tile(int32_t tx, int32_t ty);
-    size_t n_tiles() const { return held_.size(); }
+    size_t index(int32_t tx, int32_t ty) const {
+        return static_cast<size_t>(ty) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(tx);
+    }
 
-    cov_grid_t *grid_ = nullptr;
+    GridPtr grid_;
     int32_t tiles_x_ = 0, tiles_y_ = 0; ///< of grid_
-    // sequence check
-    int64_t next_seq_ = -1; ///< expected seq (-1: nothing yet)
-    int64_t publication_ = -1;
-    int32_t batch_next_ = 0;      ///< expected batch_index within publication_
-    bool in_full_ = false;        ///< receiving a full batch
-    bool needs_resync_ = true;    ///< until a complete full batch arrives
+    std::string last_error_;
+    // loss counting (gaps_ only)
+    int64_t next_seq_ = -1;       ///< seq after the latest tile (-1: nothing yet)
     int64_t gap_counted_to_ = -1; ///< seqs below this are accounted for (received or counted lost)
-    std::vector<uint8_t> in_batch_; ///< tiles received in the current full batch
     // per-tile repair
     int64_t epoch_ = -1;
     std::vector<int64_t> held_;    ///< version held per tile (ty * tiles_x + tx; 0: all ones)
@@ -139,7 +139,7 @@ class TileMirror {
     int64_t newest_pub_ = -1; ///< newest publication of a tile received (this epoch)
     int64_t missing_n_ = 0;
     // counters
-    int64_t gaps_ = 0, applied_ = 0, invalid_ = 0, stale_ = 0;
+    int64_t gaps_ = 0, applied_ = 0, invalid_ = 0, format_refused_ = 0, stale_ = 0;
     int64_t detected_ = 0, repaired_ = 0, cleared_ = 0;
     int64_t requests_ = 0, full_requests_ = 0, tables_invalid_ = 0;
 };

@@ -4,7 +4,7 @@
 // Also the COVERAGE_STATUS tile table (per-tile versions, for the mirror's
 // per-tile repair), the grid geometry a tile carries (shared by the mirror and
 // covrender) and the largest map any of them accepts. The array-length
-// pre-checks of these types are cov::lcm_arrays_fit in cov/common/lcm_convert.hpp.
+// pre-checks of these types are cov::lcm_arrays_fit in cov/wire/lcm_convert.hpp.
 // Deterministic: the same values always give the same bytes.
 #ifndef COV_WIRE_TILE_CODEC_HPP
 #define COV_WIRE_TILE_CODEC_HPP
@@ -44,10 +44,15 @@ bool grid_config_from_tile(const coverage_tile_t &t, cov_grid_config_t *gc, std:
 /// Whether two grid geometries are the same (origin, cell, extent and every level).
 bool same_grid_geometry(const cov_grid_config_t &a, const cov_grid_config_t &b);
 
-/// Fill t.n_values, t.encoding, t.n_bytes, t.data from n values.
+/// Fill t.format_version, t.n_values, t.encoding, t.n_bytes, t.data from n values.
 void encode_tile_values(const cov_q16_t *values, size_t n, coverage_tile_t *t);
+/// Whether this build reads t's payload format (t.format_version ==
+/// coverage_tile_t::FORMAT_VERSION). false and *err ("tile (3, 4) format 2,
+/// this build reads 1") otherwise; err may be NULL.
+bool tile_format_supported(const coverage_tile_t &t, std::string *err);
 /// Decode t's payload into out (exactly t.n_values values). false and *err
-/// on a bad encoding, a size mismatch or a corrupt zlib stream.
+/// on another format version, a bad encoding, a size mismatch or a corrupt
+/// zlib stream.
 bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, std::string *err);
 
 /// One entry of the status tile table.
