@@ -38,7 +38,7 @@ target_link_libraries(cov_map_config PUBLIC cov_gis_workspace)
 
 add_library(cov_gis STATIC utm_frame.cpp layers.cpp geotiff.cpp vectors.cpp logtracks.cpp
             export.cpp)
-target_link_libraries(cov_gis PUBLIC cov_gis_workspace cov::core cov::daemon_common
+target_link_libraries(cov_gis PUBLIC cov_gis_workspace cov::core cov::daemon_common cov::wire
                       cov::lcmtypes_cpp GDAL::GDAL)
 add_library(cov::gis ALIAS cov_gis)
 

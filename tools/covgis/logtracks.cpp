@@ -12,17 +12,15 @@
 #include <stdexcept>
 
 #include "cov/common/lcmlog.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 namespace cov::gis {
 
 namespace {
 
+// The generated decode behind cov::decode_lcm's array-length pre-check.
 template <typename T> bool decode(const cov::replay::LogEvent &ev, T *m) {
-    try {
-        return m->decode(ev.data, 0, (int)ev.size) >= 0;
-    } catch (const std::exception &) { // a negative array length throws
-        return false;
-    }
+    return cov::decode_lcm(ev.data, ev.size, m);
 }
 
 bool finite(double a, double b) {

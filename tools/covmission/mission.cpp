@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "cov/common/lcm_handles.hpp"
 #include "cov/coverage_resync_t.hpp"
 #include "cov/mission_t.hpp"
 #include "cov/wire/lcm_convert.hpp"
@@ -22,6 +23,47 @@ namespace {
 constexpr int kRepairRounds = 8;           ///< request / answer rounds after a status
 constexpr int kDecisionRepairRounds = 64;  ///< before a decision
 constexpr double kTruthKeepS = 4 * 3600.0; ///< truth kept for the windows' NEES, s
+
+void check(cov_status_t st, const std::string &what) {
+    if (st != COV_OK)
+        throw std::runtime_error(what + ": " + cov_status_str(st));
+}
+
+// The map of the planned tracks followed exactly (no navigation error), of
+// the geometry of `like`, with the preset seabed curve `curve`. Throws
+// std::runtime_error naming the call that failed.
+GridPtr desired_map(const cov_grid_t *like, const std::string &curve,
+                    const std::vector<MissionTrack> &tracks) {
+    cov_grid_t *g = nullptr;
+    check(cov_grid_create(cov_grid_config(like), &g), "desired map: cov_grid_create");
+    GridPtr desired(g);
+    cov_curve_t *c = nullptr;
+    check(cov_curve_preset(curve.c_str(), &c), "desired map: seabed curve '" + curve + "'");
+    const CurvePtr cp(c);
+    cov_lookmodel_t *lm = nullptr;
+    check(cov_lookmodel_create(c, &cov_grid_config(g)->levels, &lm),
+          "desired map: cov_lookmodel_create");
+    const LookModelPtr lmp(lm);
+    for (const auto &tr : tracks) {
+        const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
+        const int n = std::max(2, static_cast<int>(len / 2.0) + 1);
+        const double hdg = std::atan2(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
+        std::vector<cov_pose_sample_t> s(static_cast<size_t>(n));
+        for (int i = 0; i < n; i++) {
+            const double f = static_cast<double>(i) / (n - 1);
+            s[static_cast<size_t>(i)] = {tr.utime + i,
+                                         tr.start_x_m + f * (tr.end_x_m - tr.start_x_m),
+                                         tr.start_y_m + f * (tr.end_y_m - tr.start_y_m),
+                                         hdg,
+                                         0,
+                                         0,
+                                         0};
+        }
+        check(cov_pass_apply(g, lm, s.data(), s.size(), nullptr),
+              "desired map: cov_pass_apply, track " + std::to_string(tr.id));
+    }
+    return desired;
+}
 
 uint64_t splitmix64(uint64_t x) {
     x += 0x9e3779b97f4a7c15ull;
@@ -41,7 +83,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     std::unique_ptr<PlanCore> plan;
     std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
     TileMirror mirror;
-    lcm_eventlog_t *log = nullptr;
+    EventLogPtr log;
     int64_t eventnum = 0;
     std::vector<uint8_t> buf;
 
@@ -94,7 +136,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         ev.datalen = n;
         ev.channel = const_cast<char *>(ch);
         ev.data = buf.data();
-        if (lcm_eventlog_write_event(log, &ev) != 0)
+        if (lcm_eventlog_write_event(log.get(), &ev) != 0)
             throw std::runtime_error("cannot write the LCM log");
         res.log_events++;
     }
@@ -362,8 +404,12 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         decision_ms.push_back(ms);
         if (m.keep_snapshots_ && finished_utime > 0) {
             cov_grid_t *g = nullptr;
-            if (cov_grid_clone(est->live(), &g) == COV_OK)
-                m.snapshots_.push_back({g, m.true_path_.size(), res.tracks});
+            const cov_status_t st = cov_grid_clone(est->live(), &g);
+            if (st != COV_OK)
+                throw std::runtime_error(std::string("snapshot after track ") +
+                                         std::to_string(res.tracks) +
+                                         ": cov_grid_clone: " + cov_status_str(st));
+            m.snapshots_.push_back({GridPtr(g), m.true_path_.size(), res.tracks});
         }
         mission_t mm;
         mm.utime = utime;
@@ -411,13 +457,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
 
 Mission::Mission(const MissionConfig &cfg) : impl_(new Impl(*this, cfg)), cfg_(cfg) {}
 
-Mission::~Mission() {
-    if (impl_ && impl_->log)
-        lcm_eventlog_destroy(impl_->log);
-    cov_grid_destroy(desired_);
-    for (auto &s : snapshots_)
-        cov_grid_destroy(s.grid);
-}
+Mission::~Mission() = default;
 
 const cov_grid_t *Mission::estimated() const {
     return impl_->est ? impl_->est->live() : nullptr;
@@ -456,7 +496,7 @@ MissionResult Mission::run() {
     if (!I.plan)
         throw std::runtime_error(err);
     if (!cfg_.log_path.empty()) {
-        I.log = lcm_eventlog_create(cfg_.log_path.c_str(), "w");
+        I.log.reset(lcm_eventlog_create(cfg_.log_path.c_str(), "w"));
         if (!I.log)
             throw std::runtime_error("cannot create LCM log " + cfg_.log_path);
     }
@@ -509,39 +549,11 @@ MissionResult Mission::run() {
     I.res.mission_time_s = static_cast<double>(t - t_start) * 1e-6;
     I.res.nav = I.report.totals();
 
-    // desired map: the planned tracks followed exactly
-    cov_grid_create(cov_grid_config(I.est->live()), &desired_);
-    {
-        cov_curve_t *c = nullptr;
-        cov_curve_preset(cfg_.map.default_curve.c_str(), &c);
-        cov_lookmodel_t *lm = nullptr;
-        if (c)
-            cov_lookmodel_create(c, &cov_grid_config(desired_)->levels, &lm);
-        for (const auto &tr : I.res.track_list) {
-            const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
-            const int n = std::max(2, static_cast<int>(len / 2.0) + 1);
-            const double hdg = std::atan2(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
-            std::vector<cov_pose_sample_t> s(static_cast<size_t>(n));
-            for (int i = 0; i < n; i++) {
-                const double f = static_cast<double>(i) / (n - 1);
-                s[static_cast<size_t>(i)] = {tr.utime + i,
-                                             tr.start_x_m + f * (tr.end_x_m - tr.start_x_m),
-                                             tr.start_y_m + f * (tr.end_y_m - tr.start_y_m),
-                                             hdg,
-                                             0,
-                                             0,
-                                             0};
-            }
-            if (lm)
-                cov_pass_apply(desired_, lm, s.data(), s.size(), nullptr);
-        }
-        cov_lookmodel_destroy(lm);
-        cov_curve_destroy(c);
-    }
+    desired_ = desired_map(I.est->live(), cfg_.map.default_curve, I.res.track_list);
     const cov_region_t *reg = I.est->region();
     const cov_objective_t &obj = cfg_.map.objective;
     cov_criteria_t c;
-    cov_criteria_eval(desired_, reg, &obj, &c);
+    check(cov_criteria_eval(desired_.get(), reg, &obj, &c), "desired map: cov_criteria_eval");
     I.res.cov_desired = c.mean;
     cov_criteria_eval(I.bel->live(), reg, &obj, &c);
     I.res.cov_believed = c.mean;
@@ -598,10 +610,7 @@ MissionResult Mission::run() {
         I.res.planner_ms_max = std::max(I.res.planner_ms_max, ms);
     }
     I.res.planner_ms_mean = I.decision_ms.empty() ? 0 : sum / I.decision_ms.size();
-    if (I.log) {
-        lcm_eventlog_destroy(I.log);
-        I.log = nullptr;
-    }
+    I.log.reset(); // closed: the log is complete on disk
     tracks_ = I.res.track_list;
     I.res.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -31,6 +31,7 @@
 #include "covnav/nav_core.hpp"
 #include "covnav/nav_report.hpp"
 #include "covsim/sim_core.hpp"
+#include "libcov/handles.hpp"
 #include "map_core.hpp"
 #include "plan_core.hpp"
 
@@ -112,7 +113,7 @@ class Mission {
     const cov_grid_t *estimated() const;
     const cov_grid_t *believed() const;
     const cov_grid_t *actual() const;
-    const cov_grid_t *desired() const { return desired_; }
+    const cov_grid_t *desired() const { return desired_.get(); }
     const cov_region_t *region() const;
     /// Every GPS fix and every smoothed window's NEES (after run()).
     const nav::NavReport &nav_report() const;
@@ -122,7 +123,7 @@ class Mission {
     /// Snapshot of the estimated map after each folded track (Fig. 9), with the
     /// true path length at that moment.
     struct Snapshot {
-        cov_grid_t *grid;
+        GridPtr grid;
         size_t true_path_len;
         int track;
     };
@@ -135,7 +136,7 @@ class Mission {
     struct Impl;
     std::unique_ptr<Impl> impl_;
     MissionConfig cfg_;
-    cov_grid_t *desired_ = nullptr;
+    GridPtr desired_;
     std::vector<std::pair<double, double>> true_path_, nav_path_;
     std::vector<Snapshot> snapshots_;
     std::vector<MissionTrack> tracks_;

@@ -100,7 +100,7 @@ bool render_mission_pngs(const Mission &m, const MissionConfig &mc, const std::s
                 const auto &t = m.tracks()[static_cast<size_t>(s.track - 1)];
                 so.current.push_back({t.id, {t.start_x_m, t.start_y_m}, {t.end_x_m, t.end_y_m}});
             }
-            MapInput mi = input(s.grid);
+            MapInput mi = input(s.grid.get());
             PanelSpec spec;
             spec.layer = Layer::Mean;
             char t[96];

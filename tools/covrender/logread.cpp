@@ -1,6 +1,8 @@
 // logread.cpp — see logread.hpp.
 #include "logread.hpp"
 
+#include "cov/common/lcm_handles.hpp"
+#include "cov/wire/lcm_convert.hpp"
 #include "cov/wire/tile_codec.hpp"
 
 #include <lcm/eventlog.h>
@@ -25,19 +27,9 @@ namespace cov::render {
 
 namespace {
 
-struct LogDel {
-    void operator()(lcm_eventlog_t *l) const { lcm_eventlog_destroy(l); }
-};
-struct EventDel {
-    void operator()(lcm_eventlog_event_t *e) const { lcm_eventlog_free_event(e); }
-};
-
+// The generated decode behind cov::decode_lcm's array-length pre-check.
 template <typename T> bool decode(const lcm_eventlog_event_t *ev, T *msg) {
-    try {
-        return msg->decode(ev->data, 0, ev->datalen) >= 0;
-    } catch (const std::exception &) { // std::length_error on a negative array length
-        return false;
-    }
+    return ev->datalen >= 0 && cov::decode_lcm(ev->data, static_cast<uint32_t>(ev->datalen), msg);
 }
 
 bool fin(double v) {
@@ -87,7 +79,8 @@ class Reader {
             return;
         }
         cov_grid_config_t cfg{};
-        if (!cov::grid_config_from_tile(m, &cfg, nullptr)) {
+        if (!cov::tile_format_supported(m, nullptr) ||
+            !cov::grid_config_from_tile(m, &cfg, nullptr)) {
             ++d_->counters.tiles_rejected;
             return;
         }
@@ -278,7 +271,7 @@ class Reader {
 } // namespace
 
 bool read_log(const std::string &path, const LogChannels &ch, LogData *out, std::string *err) {
-    std::unique_ptr<lcm_eventlog_t, LogDel> log(lcm_eventlog_create(path.c_str(), "r"));
+    cov::EventLogPtr log(lcm_eventlog_create(path.c_str(), "r"));
     if (!log) {
         if (err)
             *err = "cannot open LCM log '" + path + "': " + std::strerror(errno);
@@ -287,7 +280,7 @@ bool read_log(const std::string &path, const LogChannels &ch, LogData *out, std:
     *out = LogData{};
     Reader r(ch, out);
     for (;;) {
-        std::unique_ptr<lcm_eventlog_event_t, EventDel> ev(lcm_eventlog_read_next_event(log.get()));
+        cov::EventPtr ev(lcm_eventlog_read_next_event(log.get()));
         if (!ev)
             break;
         r.event(ev.get());

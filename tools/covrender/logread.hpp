@@ -42,16 +42,11 @@
 
 #include "render.hpp"
 
-extern "C" {
-#include "libcov/grid.h"
-}
+#include "libcov/handles.hpp"
 
 namespace cov::render {
 
-struct GridDeleter {
-    void operator()(cov_grid_t *g) const { cov_grid_destroy(g); }
-};
-using GridPtr = std::unique_ptr<cov_grid_t, GridDeleter>;
+using cov::GridPtr; // covrender's shell names it through this namespace
 
 struct LogChannels {
     std::string tile = "COVERAGE_TILE";

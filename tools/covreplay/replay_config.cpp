@@ -4,6 +4,7 @@
 #include "cov/common/toml_table.hpp"
 #include "covnav/nav_config.hpp"
 #include "covsim/sim_config.hpp"
+#include "libcov/handles.hpp"
 #include "map_config.hpp"
 #include "plan_config.hpp"
 
@@ -65,7 +66,7 @@ void load_replay_config(const std::string &path, const ConfigOverrides &ov, cons
         throw ConfigError(
             "seabed '" + rc.map.default_curve +
             "' is not a preset (cobble-10m, sand-10m, clay-10m) or a [map.curves] id");
-    cov_curve_destroy(test);
+    const CurvePtr owned(test); // only its existence was asked
 }
 
 } // namespace cov::replay
