@@ -7,13 +7,13 @@
 #include <cstdio>
 
 #include "cov/common/daemon.hpp"
-#include "cov/common/lcm_convert.hpp"
 #include "cov/coverage_resync_t.hpp"
 #include "cov/coverage_status_t.hpp"
 #include "cov/coverage_tile_t.hpp"
 #include "cov/nav_t.hpp"
 #include "cov/nav_trajectory_t.hpp"
 #include "cov/vehicle_t.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 namespace cov {
 namespace {
@@ -94,7 +94,8 @@ void PlanShell::on_tile(const lcm::ReceiveBuffer *rb, const std::string &ch) {
             g_log.log("%s: tiles lost before seq %lld: repair at the next status", ch.c_str(),
                       static_cast<long long>(t.seq));
         else
-            g_log.log("%s: inconsistent tile dropped: repair at the next status", ch.c_str());
+            g_log.log("%s: tile refused (%s): repair at the next status", ch.c_str(),
+                      mirror_.last_error().c_str());
         if (!mirror_.table_known())
             request_resync();
     } else if (was_out && !mirror_.needs_resync() && resync_outstanding_) {

@@ -11,11 +11,11 @@
 // vehicle is then assumed at the origin), and calls the planner whenever the
 // sequencer says kDecide on a mirror that agrees with the latest
 // COVERAGE_STATUS (check_status).
-// It never decides on a mirror that has lost tiles: a seq gap, an incomplete
-// batch, an invalid tile or a COVERAGE_STATUS whose tile_seq_next disagrees
-// with the mirror publishes a request on COVERAGE_RESYNC (a cov::mission_t with
-// state WAITING and reason "resync", repeated every resync_retry_us of tick()
-// time while unanswered) and the decision waits for the full batch.
+// It never decides on a mirror that is not exact: a lost, refused or stale tile
+// (against the COVERAGE_STATUS tile table) publishes a request on
+// COVERAGE_RESYNC (a cov::coverage_resync_t naming the tiles, or the whole map
+// before any table; repeated every resync_retry_us of tick() time while
+// unanswered) and the decision waits for the answer.
 //
 // UDP may lose a TRACK: the current track is re-sent at every heartbeat until
 // a VEHICLE message shows it started. MISSION is re-sent at 1 Hz (heartbeat)
@@ -37,7 +37,7 @@
 
 #include "cov/mission_t.hpp"
 #include "cov/track_t.hpp"
-#include "mirror.hpp"
+#include "cov/wire/mirror.hpp"
 #include "mission_sequencer.hpp"
 #include "plan_core.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "cov/common/lcm_convert.hpp"
+#include "cov/wire/lcm_convert.hpp"
 #include "map_fixture.hpp"
 #include "map_shell.hpp"
 #include "plan_shell.hpp"

@@ -10,11 +10,12 @@
 #include <random>
 #include <stdexcept>
 
-#include "cov/common/lcm_convert.hpp"
+#include "cov/common/lcm_handles.hpp"
 #include "cov/coverage_resync_t.hpp"
 #include "cov/mission_t.hpp"
-#include "covnav/nav_shell.hpp"
-#include "mirror.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/nav_convert.hpp"
 
 namespace cov {
 namespace {
@@ -48,7 +49,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     std::unique_ptr<PlanCore> plan;
     std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
     TileMirror mirror;
-    lcm_eventlog_t *log = nullptr;
+    EventLogPtr log;
     int64_t eventnum = 0;
     std::vector<uint8_t> buf;
 
@@ -98,7 +99,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         ev.datalen = n;
         ev.channel = const_cast<char *>(ch);
         ev.data = buf.data();
-        if (lcm_eventlog_write_event(log, &ev) != 0)
+        if (lcm_eventlog_write_event(log.get(), &ev) != 0)
             throw std::runtime_error("cannot write the LCM log");
         res.log_events++;
     }
@@ -398,10 +399,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
 
 Mission::Mission(const MissionConfig &cfg) : impl_(new Impl(*this, cfg)), cfg_(cfg) {}
 
-Mission::~Mission() {
-    if (impl_ && impl_->log)
-        lcm_eventlog_destroy(impl_->log);
-}
+Mission::~Mission() = default;
 
 const cov_grid_t *Mission::estimated() const {
     return impl_->est ? impl_->est->live() : nullptr;
@@ -441,7 +439,7 @@ void Mission::create_cores() {
     if (!I.plan)
         throw std::runtime_error(err);
     if (!cfg_.log_path.empty()) {
-        I.log = lcm_eventlog_create(cfg_.log_path.c_str(), "w");
+        I.log.reset(lcm_eventlog_create(cfg_.log_path.c_str(), "w"));
         if (!I.log)
             throw std::runtime_error("cannot create LCM log " + cfg_.log_path);
     }
@@ -596,10 +594,7 @@ MissionResult Mission::run() {
     I.res.nav = I.report.totals();
     build_desired();
     evaluate();
-    if (I.log) {
-        lcm_eventlog_destroy(I.log);
-        I.log = nullptr;
-    }
+    I.log.reset(); // closed: the log is complete on disk
     tracks_ = I.res.track_list;
     I.res.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -43,13 +43,11 @@
 #include "libcov/handles.hpp"
 #include "render.hpp"
 
-extern "C" {
-#include "libcov/grid.h"
-}
+#include "libcov/handles.hpp"
 
 namespace cov::render {
 
-using cov::GridPtr;
+using cov::GridPtr; // covrender's shell names it through this namespace
 
 struct LogChannels {
     std::string tile = "COVERAGE_TILE";

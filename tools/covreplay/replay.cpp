@@ -11,12 +11,12 @@
 #include <deque>
 #include <sstream>
 
-#include "cov/common/lcm_convert.hpp"
 #include "cov/mission_t.hpp"
 #include "cov/nav_status_t.hpp"
-#include "covnav/nav_shell.hpp"
+#include "cov/wire/lcm_convert.hpp"
+#include "cov/wire/mirror.hpp"
+#include "cov/wire/nav_convert.hpp"
 #include "libcov/mapfile.h"
-#include "mirror.hpp"
 #include "msgdiff.hpp"
 
 namespace cov::replay {
@@ -288,9 +288,9 @@ struct Replayer::Impl : public nav::NavSink {
         if (!o.has_status)
             return;
         emit(cfg.ch.status, o.status, o.status.utime);
-        mirror.check_status(o.status.tile_seq_next);
+        mirror.check_status(o.status);
         seq->on_status(from_lcm(o.status));
-        if (!mirror.needs_resync())
+        if (mirror.exact())
             step(false);
     }
 
@@ -299,12 +299,12 @@ struct Replayer::Impl : public nav::NavSink {
     void step(bool may_repair) {
         if (cfg.open_loop)
             return;
-        SeqStep st = seq->next({!mirror.needs_resync(), mirror.missing_tiles()});
+        SeqStep st = seq->next({mirror.exact(), mirror.missing_tiles()});
         if (st.action == SeqAction::kRequestTiles && may_repair) {
             est->request_resync();
             est->publish_now();
             flush_est(); // decides if that made the mirror exact
-            st = seq->next({!mirror.needs_resync(), mirror.missing_tiles()});
+            st = seq->next({mirror.exact(), mirror.missing_tiles()});
         }
         if (st.action == SeqAction::kDecide)
             decide(st);

@@ -15,8 +15,8 @@
 
 #include "cov/common/cli.hpp"
 #include "cov/common/daemon.hpp"
-#include "cov/common/lcm_convert.hpp"
 #include "cov/mission_t.hpp"
+#include "cov/wire/lcm_convert.hpp"
 #include "libcov/cov.h"
 #include "libcov/handles.hpp"
 #include "libcov/mapfile.h"
