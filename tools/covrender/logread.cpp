@@ -73,7 +73,7 @@ class Reader {
 
   private:
     void on_tile(const lcm_eventlog_event_t *ev) {
-        cov::coverage_tile_t m;
+        cov::coverage_tile_t m{};
         if (!decode(ev, &m)) {
             ++d_->counters.decode_failures;
             return;
@@ -114,7 +114,7 @@ class Reader {
     }
 
     void on_track(const lcm_eventlog_event_t *ev) {
-        cov::track_t m;
+        cov::track_t m{};
         if (!decode(ev, &m)) {
             ++d_->counters.decode_failures;
             return;
@@ -137,7 +137,7 @@ class Reader {
     }
 
     void on_nav(const lcm_eventlog_event_t *ev) {
-        cov::nav_t m;
+        cov::nav_t m{};
         if (!decode(ev, &m)) {
             ++d_->counters.decode_failures;
             return;
@@ -153,7 +153,7 @@ class Reader {
     }
 
     void on_truth(const lcm_eventlog_event_t *ev) {
-        cov::truth_t m;
+        cov::truth_t m{};
         if (!decode(ev, &m)) {
             ++d_->counters.decode_failures;
             return;
@@ -167,7 +167,7 @@ class Reader {
     }
 
     void on_vehicle(const lcm_eventlog_event_t *ev) {
-        cov::vehicle_t m;
+        cov::vehicle_t m{};
         if (!decode(ev, &m)) {
             ++d_->counters.decode_failures;
             return;
@@ -196,7 +196,7 @@ class Reader {
     }
 
     void on_traj(const lcm_eventlog_event_t *ev) {
-        cov::nav_trajectory_t m;
+        cov::nav_trajectory_t m{};
         if (!decode(ev, &m)) {
             ++d_->counters.decode_failures;
             return;
