@@ -4,7 +4,8 @@ add_library(cov_tile_codec STATIC tile_codec.cpp)
 target_include_directories(cov_tile_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_tile_codec PUBLIC cov::core cov::lcmtypes_cpp PRIVATE ZLIB::ZLIB)
 
-add_library(cov_map STATIC map_core.cpp map_config.cpp mirror.cpp map_shell.cpp)
+add_library(cov_map STATIC map_core.cpp map_core_create.cpp map_leg.cpp leg_tracker.cpp window_folder.cpp
+            map_publisher.cpp map_config.cpp mirror.cpp map_shell.cpp)
 target_include_directories(cov_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_map PUBLIC cov::core cov::io cov::lcmtypes_cpp cov::daemon_common
                       cov_tile_codec)

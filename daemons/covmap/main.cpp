@@ -186,13 +186,15 @@ int main(int argc, char **argv) {
     if (no_checkpoint)
         cfg.checkpoint_path.clear();
 
-    std::string err;
-    auto core = cov::MapCore::create(cfg.core, curves, &err);
-    cov::free_curves(curves);
-    if (!core) {
-        std::fprintf(stderr, "covmap: %s\n", err.c_str());
+    std::unique_ptr<cov::MapCore> core;
+    try {
+        core = cov::MapCore::create(cfg.core, curves);
+    } catch (const cov::ConfigError &e) {
+        cov::free_curves(curves);
+        std::fprintf(stderr, "covmap: %s\n", e.what());
         return 2;
     }
+    cov::free_curves(curves);
     const bool replay_log = !recover_log.empty() && access(recover_log.c_str(), F_OK) == 0;
     if (replay_log && !cfg.checkpoint_path.empty())
         std::fprintf(stderr,
@@ -205,12 +207,11 @@ int main(int argc, char **argv) {
         char e[512] = {0};
         cov_status_t st = cov_mapfile_load(cfg.checkpoint_path.c_str(), &g, &meta, e, sizeof e);
         if (st == COV_OK) {
-            std::string rerr;
-            bool ok = core->restore(g, meta.last_window_id, meta.utime, &rerr);
+            const cov::Input ok = core->restore(g, meta.last_window_id, meta.utime);
             cov_grid_destroy(g);
             if (!ok && !fresh) {
                 std::fprintf(stderr, "covmap: checkpoint %s: %s (use --fresh to start empty)\n",
-                             cfg.checkpoint_path.c_str(), rerr.c_str());
+                             cfg.checkpoint_path.c_str(), ok.reason);
                 return 1;
             }
             if (ok)
@@ -254,8 +255,7 @@ int main(int argc, char **argv) {
             bridge.drain();
         };
         rc = cov::run_lcm_loop(lcm.getUnderlyingLCM(), tasks, 1);
-        shell.core().publish_now();
-        shell.flush();
+        shell.publish_now();
         bridge.drain();
         if (!map_out.empty()) {
             cov_mapfile_meta_t meta{shell.core().last_utime(), shell.core().last_window_id(),

@@ -37,14 +37,21 @@ void MapShell::bad_message(const std::string &ch, const char *type) {
               type);
 }
 
+void MapShell::refused(const std::string &ch, int64_t utime, const Input &verdict) {
+    if (verdict)
+        return;
+    last_refusal_ = verdict.reason;
+    g_log.log("%s utime %lld refused: %s", ch.c_str(), static_cast<long long>(utime),
+              verdict.reason);
+}
+
 void MapShell::on_nav(const lcm::ReceiveBuffer *rb, const std::string &ch) {
     nav_t m;
     if (!decode_lcm(rb->data, rb->data_size, &m)) {
         core_->counters().nav_rejected++;
         return bad_message(ch, "cov.nav_t");
     }
-    if (!core_->on_nav(m))
-        g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    refused(ch, m.utime, core_->on_nav(m, &out_));
     flush();
 }
 
@@ -54,8 +61,7 @@ void MapShell::on_sonar(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         core_->counters().sonar_rejected++;
         return bad_message(ch, "cov.sonar_t");
     }
-    if (!core_->on_sonar(m))
-        g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    refused(ch, m.utime, core_->on_sonar(m));
     flush();
 }
 
@@ -65,8 +71,7 @@ void MapShell::on_vehicle(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         core_->counters().vehicle_rejected++;
         return bad_message(ch, "cov.vehicle_t");
     }
-    if (!core_->on_vehicle(m))
-        g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    refused(ch, m.utime, core_->on_vehicle(m));
     flush();
 }
 
@@ -76,8 +81,7 @@ void MapShell::on_trajectory(const lcm::ReceiveBuffer *rb, const std::string &ch
         core_->counters().trajectory_rejected++;
         return bad_message(ch, "cov.nav_trajectory_t");
     }
-    if (!core_->on_trajectory(m))
-        g_log.log("%s rejected: %s", ch.c_str(), core_->last_error().c_str());
+    refused(ch, m.utime, core_->on_trajectory(m, &out_));
     flush();
 }
 
@@ -89,12 +93,16 @@ void MapShell::on_resync(const lcm::ReceiveBuffer *rb, const std::string &) {
         core_->on_resync(r);
     else
         core_->request_resync();
-    core_->publish_now();
+    publish_now();
+}
+
+void MapShell::publish_now() {
+    core_->publish_now(&out_);
     flush();
 }
 
 void MapShell::flush() {
-    MapCore::Output out = core_->take_output();
+    MapCollector::Output out = out_.take();
     if (out.checkpoint_due && !checkpoint_path_.empty()) {
         cov_mapfile_meta_t meta{core_->last_utime(), core_->last_window_id(),
                                 core_->config().origin_lat_deg, core_->config().origin_lon_deg};
@@ -119,6 +127,7 @@ void MapShell::flush() {
     if (out.has_status) {
         lcm_->publish(ch_.status, &out.status);
         last_status_ = out.status;
+        last_refusal_.clear();
     }
 }
 
@@ -135,7 +144,8 @@ void MapShell::heartbeat() {
     s.vehicle_rejected = c.vehicle_rejected;
     s.checkpoints_written = c.checkpoints_written;
     s.checkpoint_failures = c.checkpoint_failures;
-    s.last_error = core_->last_error();
+    if (!last_refusal_.empty())
+        s.last_error = last_refusal_;
     lcm_->publish(ch_.heartbeat, &s);
 }
 

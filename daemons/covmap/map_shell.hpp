@@ -33,9 +33,12 @@ class MapShell {
     MapShell(lcm::LCM *lcm, std::unique_ptr<MapCore> core, MapChannels ch,
              std::string checkpoint_path);
     ~MapShell();
-    /// Handle pending outputs of the core: publish tiles and status, write a
-    /// checkpoint if one is due. Called after every input message.
+    /// Handle the core's outputs gathered since the last call: write a
+    /// checkpoint if one is due, publish tiles and status. Called after every
+    /// input message.
     void flush();
+    /// Publish the whole current state now (e.g. at shutdown) and flush.
+    void publish_now();
     MapCore &core() { return *core_; }
     /// Publish the latest COVERAGE_STATUS, counters refreshed, on the heartbeat
     /// channel (called at 1 Hz of wall-clock time by the daemon).
@@ -49,6 +52,7 @@ class MapShell {
     void on_trajectory(const lcm::ReceiveBuffer *rb, const std::string &ch);
     void on_resync(const lcm::ReceiveBuffer *rb, const std::string &ch);
     void bad_message(const std::string &ch, const char *type);
+    void refused(const std::string &ch, int64_t utime, const Input &verdict);
 
     lcm::LCM *lcm_;
     std::unique_ptr<MapCore> core_;
@@ -56,7 +60,9 @@ class MapShell {
     std::string checkpoint_path_;
     std::vector<lcm::Subscription *> subs_;
     int64_t decode_failures_ = 0;
+    MapCollector out_; ///< the core's outputs until flush()
     coverage_status_t last_status_{};
+    std::string last_refusal_; ///< latest refusal since the last status, for the heartbeat
 };
 
 } // namespace cov

@@ -183,24 +183,37 @@ inline Survey make_survey(uint64_t seed, int legs, double nav_hz = 5.0, double d
     return sv;
 }
 
-inline bool feed(cov::MapCore &c, const Event &e) {
+/// Feed one event; its outputs go to sink (nullptr: dropped). Fails with the
+/// core's reason when the event is refused.
+inline ::testing::AssertionResult feed(cov::MapCore &c, const Event &e,
+                                       cov::MapSink *sink = nullptr) {
+    cov::Input in;
     switch (e.kind) {
     case Event::kNav:
-        return c.on_nav(e.nav);
+        in = c.on_nav(e.nav, sink);
+        break;
     case Event::kSonar:
-        return c.on_sonar(e.sonar);
+        in = c.on_sonar(e.sonar);
+        break;
     case Event::kVehicle:
-        return c.on_vehicle(e.vehicle);
+        in = c.on_vehicle(e.vehicle);
+        break;
     default:
-        return c.on_trajectory(e.traj);
+        in = c.on_trajectory(e.traj, sink);
+        break;
     }
+    if (in)
+        return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "refused: " << in.reason;
 }
 
 inline std::unique_ptr<cov::MapCore> make_core(const cov::MapConfig &cfg = small_config()) {
-    std::string err;
-    auto c = cov::MapCore::create(cfg, {}, &err);
-    EXPECT_TRUE(c) << err;
-    return c;
+    try {
+        return cov::MapCore::create(cfg, {});
+    } catch (const cov::ConfigError &e) {
+        ADD_FAILURE() << e.what();
+        return nullptr;
+    }
 }
 
 /// Mean of E[W] over every cell of a grid (not only the workspace).

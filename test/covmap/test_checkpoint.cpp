@@ -71,8 +71,8 @@ TEST(Checkpoint, RoundTripIsBitIdentical) {
     EXPECT_FALSE(std::ifstream(p + ".tmp").good()) << "temporary file left behind";
     // AND a core restored from it publishes the same map
     auto fresh = make_core();
-    std::string rerr;
-    ASSERT_TRUE(fresh->restore(g, m2.last_window_id, m2.utime, &rerr)) << rerr;
+    const cov::Input restored = fresh->restore(g, m2.last_window_id, m2.utime);
+    ASSERT_TRUE(restored) << restored.reason;
     EXPECT_TRUE(cov_grid_equal(fresh->live(), core->live()));
     cov_grid_destroy(g);
 }

@@ -78,7 +78,7 @@ TEST(MapCore, RecomputeOnSmoothingGivesTheDirectSmoothedMap) {
     auto core = make_core();
     // WHEN the whole stream (filtered NAV, then NAV_TRAJECTORY per leg) is fed
     for (const auto &e : sv.events)
-        ASSERT_TRUE(feed(*core, e)) << core->last_error();
+        ASSERT_TRUE(feed(*core, e));
     // THEN the published map equals the map of the smoothed poses applied directly
     cov_grid_t *expect = direct_smoothed_map(*core, sv, 3);
     EXPECT_TRUE(cov_grid_equal(core->live(), expect));
@@ -179,27 +179,27 @@ TEST(MapCore, ARepublishedWindowReplacesItsFoldAndIsNeverCountedTwice) {
     // window extended to a later fix of the same surfacing)
     auto again = trajs.back()->traj;
     again.utime += 1000;
-    EXPECT_TRUE(core->on_trajectory(again)) << core->last_error();
+    EXPECT_TRUE(core->on_trajectory(again, nullptr));
     // THEN the refold waits for the next publication (at most one refold per
     // publication period), and is then redone from the base before the
     // window: the map is unchanged
     EXPECT_EQ(core->counters().redo_deferred, 1);
     EXPECT_TRUE(cov_grid_equal(ref, core->live()));
-    core->publish_now();
+    core->publish_now(nullptr);
     EXPECT_TRUE(cov_grid_equal(ref, core->live()));
     // WHEN it is re-published with different smoothed poses (shifted 5 m east)
     auto moved = again;
     moved.utime += 1000;
     for (auto &p : moved.samples)
         p.x_m += 5.0;
-    EXPECT_TRUE(core->on_trajectory(moved));
+    EXPECT_TRUE(core->on_trajectory(moved, nullptr));
     EXPECT_TRUE(cov_grid_equal(ref, core->live())); // not yet: held for the publication
-    core->publish_now();
+    core->publish_now(nullptr);
     // THEN the map is the first window plus the moved second one, not both versions
     auto other = make_core();
     for (const auto &e : sv.events) {
         if (e.kind == Event::kTrajectory && e.traj.window_id == 1) {
-            ASSERT_TRUE(other->on_trajectory(moved));
+            ASSERT_TRUE(other->on_trajectory(moved, nullptr));
         } else {
             ASSERT_TRUE(feed(*other, e));
         }
@@ -209,7 +209,7 @@ TEST(MapCore, ARepublishedWindowReplacesItsFoldAndIsNeverCountedTwice) {
     // AND an older window is refused and counted, the map unchanged
     auto old = trajs.front()->traj;
     old.utime = moved.utime + 1000;
-    EXPECT_FALSE(core->on_trajectory(old));
+    EXPECT_FALSE(core->on_trajectory(old, nullptr));
     EXPECT_EQ(core->counters().trajectory_rejected, 1);
     EXPECT_TRUE(cov_grid_equal(other->live(), core->live()));
     cov_grid_destroy(ref);
@@ -230,7 +230,7 @@ TEST(MapCore, TurnsAndSonarOffProduceNoLooks) {
     for (int i = 0; i < 100; i++) {
         Pose p{2000000 + i * 200000, 100.0 + 10 * std::sin(i * 0.035),
                75.0 + 10 * std::cos(i * 0.035), i * 0.035, 1.0};
-        ASSERT_TRUE(core->on_nav(make_nav(p, 0)));
+        ASSERT_TRUE(core->on_nav(make_nav(p, 0), nullptr));
     }
     // THEN no cell is looked at
     EXPECT_EQ(count_seen(core->live()), 0u);
@@ -240,7 +240,7 @@ TEST(MapCore, TurnsAndSonarOffProduceNoLooks) {
     ASSERT_TRUE(core->on_sonar(so));
     for (int i = 0; i < 100; i++) {
         Pose p{31000000 + i * 200000, 100.0, 20.0 + 0.3 * i, 0.0, 1.0};
-        ASSERT_TRUE(core->on_nav(make_nav(p, 0)));
+        ASSERT_TRUE(core->on_nav(make_nav(p, 0), nullptr));
     }
     EXPECT_EQ(count_seen(core->live()), 0u);
     // WHEN the sonar comes on on the same straight run
@@ -249,7 +249,7 @@ TEST(MapCore, TurnsAndSonarOffProduceNoLooks) {
     ASSERT_TRUE(core->on_sonar(so));
     for (int i = 0; i < 100; i++) {
         Pose p{61000000 + i * 200000, 100.0, 50.0 + 0.3 * i, 0.0, 1.0};
-        ASSERT_TRUE(core->on_nav(make_nav(p, 0)));
+        ASSERT_TRUE(core->on_nav(make_nav(p, 0), nullptr));
     }
     // THEN it looks
     EXPECT_GT(count_seen(core->live()), 1000u);
@@ -267,7 +267,7 @@ TEST(MapCore, BadInputIsRejectedCountedAndLeavesTheMapUnchanged) {
     ASSERT_EQ(sv.events[i].kind, Event::kNav);
     auto expect_rejected = [&](cov::nav_t m, const char *what) {
         const int64_t before = core->counters().nav_rejected;
-        EXPECT_FALSE(core->on_nav(m)) << what;
+        EXPECT_FALSE(core->on_nav(m, nullptr)) << what;
         EXPECT_EQ(core->counters().nav_rejected, before + 1) << what;
         EXPECT_TRUE(cov_grid_equal(ref, core->live())) << what;
     };
@@ -302,18 +302,24 @@ TEST(MapCore, BadInputIsRejectedCountedAndLeavesTheMapUnchanged) {
     so.utime = good.utime;
     so.on = true;
     so.curve = "no-such-seabed";
-    EXPECT_FALSE(core->on_sonar(so));
+    const cov::Input verdict = core->on_sonar(so);
+    EXPECT_FALSE(verdict);
+    EXPECT_STREQ(verdict.reason, "SONAR curve unknown");
     EXPECT_EQ(core->counters().sonar_rejected, 1);
-    EXPECT_NE(core->last_error().find("no-such-seabed"), std::string::npos);
     cov::nav_trajectory_t tr{};
     tr.utime = good.utime;
     tr.window_id = 0;
     tr.n_samples = 3; // but no samples
-    EXPECT_FALSE(core->on_trajectory(tr));
+    EXPECT_FALSE(core->on_trajectory(tr, nullptr));
     EXPECT_TRUE(cov_grid_equal(ref, core->live()));
-    // AND the stream continues normally afterwards
+    // AND the stream continues normally afterwards, the next status naming
+    // the last refusal
+    cov::MapCollector sink;
     for (; i < sv.events.size(); i++)
-        ASSERT_TRUE(feed(*core, sv.events[i])) << core->last_error();
+        ASSERT_TRUE(feed(*core, sv.events[i], &sink));
+    const cov::MapCollector::Output out = sink.take();
+    ASSERT_TRUE(out.has_status);
+    EXPECT_EQ(out.status.last_error, "NAV_TRAJECTORY n_samples 3 does not match its samples");
     EXPECT_EQ(core->last_window_id(), 0);
     cov_grid_destroy(ref);
 }
@@ -332,7 +338,7 @@ TEST(MapCore, ArrivalOrderOfSonarAndVehicleDoesNotChangeTheMap) {
     for (const auto &e : sv.events)
         ASSERT_TRUE(feed(*a, e));
     for (const auto &e : swapped)
-        ASSERT_TRUE(feed(*b, e)) << b->last_error();
+        ASSERT_TRUE(feed(*b, e));
     // THEN the maps are identical: the state at each NAV's utime is used
     EXPECT_TRUE(cov_grid_equal(a->live(), b->live()));
     EXPECT_GT(grid_mean(a->live()), 0.55);
@@ -344,9 +350,10 @@ TEST(MapCore, ATileRewrittenWithTheSameBytesIsNotSentAgain) {
     // GIVEN a folded 2-leg survey whose every publication a mirror received
     Survey sv = make_survey(14, 2);
     auto core = make_core();
+    cov::MapCollector sink;
     cov::TileMirror mirror;
     auto deliver = [&]() {
-        auto out = core->take_output();
+        auto out = sink.take();
         for (const auto &t : out.tiles)
             EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kApplied);
         if (out.has_status)
@@ -354,10 +361,10 @@ TEST(MapCore, ATileRewrittenWithTheSameBytesIsNotSentAgain) {
         return out;
     };
     for (const auto &e : sv.events) {
-        ASSERT_TRUE(feed(*core, e));
+        ASSERT_TRUE(feed(*core, e, &sink));
         deliver();
     }
-    core->publish_now();
+    core->publish_now(&sink);
     deliver();
     ASSERT_TRUE(mirror.exact());
     std::vector<const Event *> trajs;
@@ -369,8 +376,8 @@ TEST(MapCore, ATileRewrittenWithTheSameBytesIsNotSentAgain) {
     // the refold rewrites its tiles with the same bytes
     auto again = trajs.back()->traj;
     again.utime += 1000;
-    ASSERT_TRUE(core->on_trajectory(again)) << core->last_error();
-    core->publish_now();
+    ASSERT_TRUE(core->on_trajectory(again, &sink));
+    core->publish_now(&sink);
     auto out = deliver();
     // THEN no tile is sent, none gets a new version, they are counted, and the
     // mirror is still exact
@@ -384,8 +391,8 @@ TEST(MapCore, ATileRewrittenWithTheSameBytesIsNotSentAgain) {
     moved.utime += 1000;
     for (auto &p : moved.samples)
         p.x_m += 5.0;
-    ASSERT_TRUE(core->on_trajectory(moved));
-    core->publish_now();
+    ASSERT_TRUE(core->on_trajectory(moved, &sink));
+    core->publish_now(&sink);
     out = deliver();
     // THEN the changed tiles are sent (with this publication's version) and the
     // mirror equals the new map
@@ -400,11 +407,12 @@ TEST(MapCore, TileVersionsAndTheStatusTableDescribeThePublishedMap) {
     // GIVEN a 2-leg survey
     Survey sv = make_survey(51, 2);
     auto core = make_core();
+    cov::MapCollector sink;
     std::map<std::pair<int32_t, int32_t>, int64_t> last_sent; // version of the last copy sent
     int checked = 0;
     for (const auto &e : sv.events) {
-        feed(*core, e);
-        auto out = core->take_output();
+        feed(*core, e, &sink);
+        auto out = sink.take();
         for (const auto &t : out.tiles) {
             // THEN a tile of a delta publication changed in it: its version is that publication
             if (!t.full) {
@@ -441,10 +449,11 @@ TEST(MapCore, ARepairRequestIsAnsweredWithJustTheNamedTiles) {
     // GIVEN a core after a 1-leg survey, everything published
     Survey sv = make_survey(52, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     for (const auto &e : sv.events)
-        feed(*core, e);
-    core->publish_now();
-    auto first = core->take_output();
+        feed(*core, e, &sink);
+    core->publish_now(&sink);
+    auto first = sink.take();
     std::vector<std::pair<int32_t, int32_t>> held;
     const int32_t TX = cov_grid_tiles_x(core->live()), TY = cov_grid_tiles_y(core->live());
     for (int32_t ty = 0; ty < TY; ty++)
@@ -463,8 +472,8 @@ TEST(MapCore, ARepairRequestIsAnsweredWithJustTheNamedTiles) {
     r.requester = "test";
     ASSERT_EQ(core->tile_version(TX - 1, TY - 1), 0);
     EXPECT_EQ(core->on_resync(r), 3);
-    core->publish_now();
-    auto out = core->take_output();
+    core->publish_now(&sink);
+    auto out = sink.take();
     // THEN the answer carries the two tiles (not the all-ones one), at their versions, not full
     ASSERT_EQ(out.tiles.size(), 2u);
     for (const auto &t : out.tiles) {
@@ -476,13 +485,13 @@ TEST(MapCore, ARepairRequestIsAnsweredWithJustTheNamedTiles) {
     }
     EXPECT_EQ(core->counters().tiles_resent, 2);
     // WHEN the next publication comes THEN the requests are not repeated
-    core->publish_now();
-    EXPECT_TRUE(core->take_output().tiles.empty());
+    core->publish_now(&sink);
+    EXPECT_TRUE(sink.take().tiles.empty());
     // WHEN a request is of another epoch (or full) THEN the whole map is republished
     r.epoch = core->epoch() - 1;
     EXPECT_EQ(core->on_resync(r), -1);
-    core->publish_now();
-    auto full = core->take_output();
+    core->publish_now(&sink);
+    auto full = sink.take();
     ASSERT_EQ(full.tiles.size(), cov_grid_tiles_allocated(core->live()));
     EXPECT_TRUE(full.tiles.front().full);
     EXPECT_EQ(core->counters().resync_full, 1);
@@ -524,13 +533,14 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) 
     cov::MapConfig cfg = small_config();
     cfg.publish_period_s = 2.0;
     auto core = make_core(cfg);
+    cov::MapCollector sink;
     size_t folds_with_open_legs = 0, publications = 0;
     for (size_t i = 0; i < order.size(); i++) {
         const bool traj = order[i].kind == Event::kTrajectory;
         if (traj && core->provisional_legs() > 0)
             folds_with_open_legs++;
-        ASSERT_TRUE(feed(*core, order[i])) << i << ": " << core->last_error();
-        auto out = core->take_output();
+        ASSERT_TRUE(feed(*core, order[i], &sink)) << i;
+        auto out = sink.take();
         publications += out.has_status;
         // THEN what the core keeps incrementally equals a recomputation from
         // scratch (after every fold and publication, and every 25th message)
@@ -549,16 +559,19 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) 
     // AND after the held re-publication is folded (publish_now) the map is the
     // one of a core that saw only the moved version of the last window
     EXPECT_GE(core->counters().redo_deferred, 1);
-    core->publish_now();
+    core->publish_now(&sink);
     std::string why;
     ASSERT_TRUE(core->self_check(&why)) << why;
     auto other = make_core(cfg);
     for (size_t i = 0; i + 2 < order.size(); i++) {
         const bool last_window =
             order[i].kind == Event::kTrajectory && order[i].traj.window_id == again.traj.window_id;
-        ASSERT_TRUE(last_window ? other->on_trajectory(again.traj) : feed(*other, order[i]));
+        if (last_window)
+            ASSERT_TRUE(other->on_trajectory(again.traj, nullptr));
+        else
+            ASSERT_TRUE(feed(*other, order[i]));
     }
-    other->publish_now();
+    other->publish_now(nullptr);
     EXPECT_EQ(cov_grid_equal(other->live(), core->live()), 1);
     // AND the fixture did exercise the cases: folds with later legs open, and publications
     EXPECT_GE(folds_with_open_legs, 3u);

@@ -21,13 +21,14 @@ namespace {
 // repair requests; after every status the mirror asks and the core answers.
 struct LossyLink {
     cov::MapCore &core;
+    cov::MapCollector &sink; ///< where core's outputs go
     cov::TileMirror &mirror;
     double drop;
     std::mt19937_64 rng;
     int64_t dropped = 0, sent = 0, rounds = 0, false_exact = 0, exact_checks = 0;
 
-    LossyLink(cov::MapCore &c, cov::TileMirror &m, double f, uint64_t seed)
-        : core(c), mirror(m), drop(f), rng(seed) {}
+    LossyLink(cov::MapCore &c, cov::MapCollector &o, cov::TileMirror &m, double f, uint64_t seed)
+        : core(c), sink(o), mirror(m), drop(f), rng(seed) {}
     bool lose() { return std::uniform_real_distribution<double>(0, 1)(rng) < drop; }
     // exact() must never be claimed for a mirror that differs from the map
     void check_exact_means_equal() {
@@ -38,7 +39,7 @@ struct LossyLink {
             false_exact++;
     }
     // returns true if the output had a status
-    bool deliver(const cov::MapCore::Output &out) {
+    bool deliver(const cov::MapCollector::Output &out) {
         for (const auto &t : out.tiles) {
             sent++;
             if (lose()) {
@@ -54,7 +55,7 @@ struct LossyLink {
         return true;
     }
     void flush(int max_rounds) {
-        if (!deliver(core.take_output()))
+        if (!deliver(sink.take()))
             return;
         for (int r = 0; r < max_rounds && !mirror.exact(); r++) {
             cov::coverage_resync_t req;
@@ -64,23 +65,24 @@ struct LossyLink {
             if (lose())
                 continue;
             core.on_resync(req);
-            core.publish_now();
-            deliver(core.take_output());
+            core.publish_now(&sink);
+            deliver(sink.take());
         }
     }
 };
 
 // Every tile and the status of one survey, without loss.
 struct Stream {
-    std::vector<cov::MapCore::Output> outs;
+    std::vector<cov::MapCollector::Output> outs;
 };
 Stream record(cov::MapCore &core, const Survey &sv) {
     Stream st;
-    core.publish_now();
-    st.outs.push_back(core.take_output());
+    cov::MapCollector sink;
+    core.publish_now(&sink);
+    st.outs.push_back(sink.take());
     for (const auto &e : sv.events) {
-        feed(core, e);
-        auto out = core.take_output();
+        feed(core, e, &sink);
+        auto out = sink.take();
         if (!out.tiles.empty() || out.has_status)
             st.outs.push_back(std::move(out));
     }
@@ -103,11 +105,12 @@ TEST(Mirror, RebuiltFromTilesEqualsTheMapBitForBit) {
     // GIVEN a 3-leg survey and a mirror fed every COVERAGE_TILE covmap publishes
     Survey sv = make_survey(21, 3);
     auto core = make_core();
+    cov::MapCollector sink;
     cov::TileMirror mirror;
     size_t tiles = 0, checked = 0;
     for (const auto &e : sv.events) {
-        ASSERT_TRUE(feed(*core, e));
-        auto out = core->take_output();
+        ASSERT_TRUE(feed(*core, e, &sink));
+        auto out = sink.take();
         for (const auto &t : out.tiles) {
             ASSERT_NE(mirror.apply(t), cov::TileMirror::Result::kInvalid);
             tiles++;
@@ -131,12 +134,13 @@ TEST(Mirror, ADroppedTileIsDetectedAndAResyncRepairsIt) {
     // GIVEN a survey whose tile stream loses one message mid-way
     Survey sv = make_survey(22, 2);
     auto core = make_core();
+    cov::MapCollector sink;
     cov::TileMirror mirror;
     bool dropped = false;
     int64_t status_seq = 0;
     for (const auto &e : sv.events) {
-        feed(*core, e);
-        auto out = core->take_output();
+        feed(*core, e, &sink);
+        auto out = sink.take();
         for (const auto &t : out.tiles) {
             if (!dropped && t.seq == 40) {
                 dropped = true;
@@ -153,8 +157,8 @@ TEST(Mirror, ADroppedTileIsDetectedAndAResyncRepairsIt) {
     EXPECT_GE(mirror.gaps(), 1);
     // WHEN it asks for a resync and receives the full batch
     core->request_resync();
-    core->publish_now();
-    auto out = core->take_output();
+    core->publish_now(&sink);
+    auto out = sink.take();
     ASSERT_FALSE(out.tiles.empty());
     EXPECT_TRUE(out.tiles.front().full);
     for (const auto &t : out.tiles)
@@ -170,12 +174,13 @@ TEST(Mirror, ALostLastTileIsDetectedFromTheStatus) {
     // GIVEN a stream where the final tile of the last publication is lost
     Survey sv = make_survey(23, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     cov::TileMirror mirror;
     std::vector<cov::coverage_tile_t> all;
     int64_t seq_next = 0;
     for (const auto &e : sv.events) {
-        feed(*core, e);
-        auto out = core->take_output();
+        feed(*core, e, &sink);
+        auto out = sink.take();
         for (auto &t : out.tiles)
             all.push_back(t);
         if (out.has_status)
@@ -193,10 +198,11 @@ TEST(Mirror, CorruptCompressedPayloadIsRefused) {
     // GIVEN a real compressed tile from covmap, with its zlib stream damaged
     Survey sv = make_survey(24, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     std::vector<cov::coverage_tile_t> tiles;
     for (const auto &e : sv.events) {
-        feed(*core, e);
-        for (auto &t : core->take_output().tiles)
+        feed(*core, e, &sink);
+        for (auto &t : sink.take().tiles)
             tiles.push_back(t);
     }
     ASSERT_FALSE(tiles.empty());
@@ -233,15 +239,16 @@ TEST(MirrorRepair, TheStatusTableAgreesAfterEveryLossFreePublication) {
     // GIVEN a 3-leg survey and a mirror fed every tile and status
     Survey sv = make_survey(31, 3);
     auto core = make_core();
+    cov::MapCollector sink;
     cov::TileMirror mirror;
     int statuses = 0;
-    core->publish_now();
-    std::vector<cov::MapCore::Output> outs;
-    outs.push_back(core->take_output());
+    core->publish_now(&sink);
+    std::vector<cov::MapCollector::Output> outs;
+    outs.push_back(sink.take());
     for (size_t k = 0; k <= sv.events.size(); k++) {
         if (k > 0) {
-            feed(*core, sv.events[k - 1]);
-            outs.push_back(core->take_output());
+            feed(*core, sv.events[k - 1], &sink);
+            outs.push_back(sink.take());
         }
         for (const auto &t : outs.back().tiles) {
             // THEN every tile carries the core's epoch and its current version
@@ -275,13 +282,15 @@ TEST(MirrorRepair, ThirtyPercentTileAndRequestLossIsRepairedTileByTile) {
     // GIVEN a 4-leg survey whose tiles AND repair requests lose 30 % at random
     Survey sv = make_survey(32, 4);
     auto core = make_core();
+    cov::MapCollector sink;
     cov::TileMirror mirror;
-    LossyLink link(*core, mirror, 0.3, 4242);
-    core->publish_now(); // the first, full publication (a few hundred tiles, 30 % of them lost)
+    LossyLink link(*core, sink, mirror, 0.3, 4242);
+    core->publish_now(
+        &sink); // the first, full publication (a few hundred tiles, 30 % of them lost)
     link.flush(8);
     int statuses = 0, exact_after = 0;
     for (const auto &e : sv.events) {
-        feed(*core, e);
+        feed(*core, e, &sink);
         const int64_t pub = core->publication();
         link.flush(8); // WHEN after every status the mirror asks and the core answers
         if (core->publication() == pub)
@@ -290,7 +299,7 @@ TEST(MirrorRepair, ThirtyPercentTileAndRequestLossIsRepairedTileByTile) {
         exact_after += mirror.exact();
     }
     // WHEN the loop settles (more rounds at the end, as before a decision)
-    core->publish_now();
+    core->publish_now(&sink);
     link.flush(64);
     // THEN the mirror is exact and equal to the map bit for bit
     EXPECT_TRUE(mirror.exact());
@@ -312,6 +321,7 @@ TEST(MirrorRepair, TheRequestNamesExactlyTheMissingAndTheStaleTiles) {
     // GIVEN every publication of a 2-leg survey
     Survey sv = make_survey(33, 2);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     // a tile sent in several publications: the mirror will miss its LAST version
     std::map<std::pair<int32_t, int32_t>, std::vector<const cov::coverage_tile_t *>> by_tile;
@@ -355,8 +365,8 @@ TEST(MirrorRepair, TheRequestNamesExactlyTheMissingAndTheStaleTiles) {
     EXPECT_EQ(req.n_tiles, 2);
     // WHEN the core answers
     EXPECT_EQ(core->on_resync(req), 2);
-    core->publish_now();
-    auto ans = core->take_output();
+    core->publish_now(&sink);
+    auto ans = sink.take();
     // THEN with just those two tiles (the map did not change), at their versions
     ASSERT_EQ(ans.tiles.size(), 2u);
     for (const auto &t : ans.tiles) {
@@ -374,6 +384,7 @@ TEST(MirrorRepair, ALostLastTileIsFoundFromTheTable) {
     // GIVEN a stream whose very last tile is lost
     Survey sv = make_survey(34, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     const cov::coverage_tile_t *lost = nullptr;
     for (const auto &o : st.outs)
@@ -406,6 +417,7 @@ TEST(MirrorRepair, AHeldTileTheTableDoesNotListIsCleared) {
     // map never touched, with an old version (as left behind by a map that dropped it)
     Survey sv = make_survey(35, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     cov::TileMirror mirror;
     replay_all(mirror, st);
@@ -435,8 +447,8 @@ TEST(MirrorRepair, AHeldTileTheTableDoesNotListIsCleared) {
     mirror.apply(stray);
     ASSERT_NE(cov_grid_equal(mirror.grid(), core->live()), 1);
     // WHEN the next status comes
-    core->publish_now();
-    auto o = core->take_output();
+    core->publish_now(&sink);
+    auto o = sink.take();
     ASSERT_TRUE(o.tiles.empty());
     // THEN the mirror clears it by itself: exact and equal again
     EXPECT_TRUE(mirror.check_status(o.status));
@@ -448,6 +460,7 @@ TEST(MirrorRepair, TilesOfALaterPublicationWaitForItsStatus) {
     // GIVEN an exact mirror
     Survey sv = make_survey(36, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     size_t last_with_tiles = 0;
     for (size_t i = 0; i < st.outs.size(); i++)
@@ -476,6 +489,7 @@ TEST(MirrorRepair, TilesOfALaterPublicationWaitForItsStatus) {
 TEST(MirrorRepair, AnOlderVersionOfATileNeverReplacesANewerOne) {
     Survey sv = make_survey(37, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     std::map<std::pair<int32_t, int32_t>, std::vector<const cov::coverage_tile_t *>> by_tile;
     for (const auto &o : st.outs)
@@ -505,6 +519,7 @@ TEST(MirrorRepair, ANewEpochEmptiesTheMirrorAndTheOldOneIsIgnored) {
     // GIVEN a mirror exact against covmap process A
     Survey sv = make_survey(38, 2);
     auto a = make_core();
+    cov::MapCollector a_out;
     cov::TileMirror mirror;
     Stream sa = record(*a, sv);
     for (const auto &o : sa.outs) {
@@ -518,10 +533,11 @@ TEST(MirrorRepair, ANewEpochEmptiesTheMirrorAndTheOldOneIsIgnored) {
     // WHEN covmap restarts (process B, its first publication later in message time,
     // it has the second leg only) and only its status reaches the mirror
     auto b = make_core();
-    cov::MapCore::Output ob;
+    cov::MapCollector b_out;
+    cov::MapCollector::Output ob;
     for (size_t k = sv.events.size() / 2; k < sv.events.size(); k++) {
-        feed(*b, sv.events[k]);
-        auto o = b->take_output();
+        feed(*b, sv.events[k], &b_out);
+        auto o = b_out.take();
         ob.tiles.insert(ob.tiles.end(), o.tiles.begin(), o.tiles.end());
         if (o.has_status) {
             ob.has_status = true;
@@ -552,6 +568,7 @@ TEST(MirrorRepair, LongRequestsAreCappedAndTheRestFollows) {
     // GIVEN a mirror that received only the status of a map of many tiles
     Survey sv = make_survey(39, 3);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     cov::TileMirror mirror;
     const cov::coverage_status_t &last = st.outs.back().status;
@@ -569,8 +586,8 @@ TEST(MirrorRepair, LongRequestsAreCappedAndTheRestFollows) {
         for (int32_t i : req.tiles)
             EXPECT_TRUE(asked.insert(i).second) << "asked twice: " << i;
         core->on_resync(req);
-        core->publish_now();
-        auto o = core->take_output();
+        core->publish_now(&sink);
+        auto o = sink.take();
         for (const auto &t : o.tiles)
             mirror.apply(t);
         mirror.check_status(o.status);
@@ -582,6 +599,7 @@ TEST(MirrorRepair, LongRequestsAreCappedAndTheRestFollows) {
 TEST(MirrorRepair, AnUndecodableTableLeavesTheMirrorInexactAndItAsksForEverything) {
     Survey sv = make_survey(40, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     cov::TileMirror mirror;
     replay_all(mirror, st);
@@ -599,8 +617,8 @@ TEST(MirrorRepair, AnUndecodableTableLeavesTheMirrorInexactAndItAsksForEverythin
     EXPECT_TRUE(req.full);
     // a full request is answered with the whole map, which makes it exact again
     EXPECT_EQ(core->on_resync(req), -1);
-    core->publish_now();
-    auto o = core->take_output();
+    core->publish_now(&sink);
+    auto o = sink.take();
     for (const auto &t : o.tiles)
         mirror.apply(t);
     EXPECT_TRUE(mirror.check_status(o.status));
@@ -704,6 +722,7 @@ TEST(TileTable, StatusAndResyncArrayLengthsArePrecheckedBeforeDecode) {
     // GIVEN a real status (with a table and an error text) and a repair request
     Survey sv = make_survey(41, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     cov::coverage_status_t s = st.outs.back().status;
     s.last_error = "some error";
@@ -739,6 +758,7 @@ TEST(MirrorLimits, AStatusOrTileClaimingAHugeGridIsRefusedBeforeAnyAllocation) {
     // GIVEN an empty mirror and a valid status of a small map
     Survey sv = make_survey(40, 1);
     auto core = make_core();
+    cov::MapCollector sink;
     Stream st = record(*core, sv);
     cov::TileMirror mirror;
     // WHEN a status claims 2048 x 2048 tiles (4.2e6 > kMaxMapTiles; its
@@ -776,12 +796,17 @@ TEST(MirrorLimits, CovmapRefusesAMapLargerThanSubscribersAccept) {
     cfg.height_m = 20000;
     std::string err;
     // THEN covmap refuses it, naming the size and the limit
-    EXPECT_EQ(cov::MapCore::create(cfg, {}, &err), nullptr);
+    try {
+        cov::MapCore::create(cfg, {});
+        ADD_FAILURE() << "a 1.56e6-tile map was accepted";
+    } catch (const cov::ConfigError &e) {
+        err = e.what();
+    }
     EXPECT_NE(err.find("1562500 tiles"), std::string::npos) << err;
     // AND 16 km x 16 km (1e6 tiles) is accepted (the directory only, no tile;
     // a small workspace keeps the region raster quick)
     cfg.width_m = 16000;
     cfg.height_m = 16000;
     cfg.workspace_xy_m = {0, 0, 300, 0, 300, 200, 0, 200};
-    EXPECT_NE(cov::MapCore::create(cfg, {}, &err), nullptr) << err;
+    EXPECT_NO_THROW(cov::MapCore::create(cfg, {}));
 }

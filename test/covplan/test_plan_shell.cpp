@@ -108,6 +108,7 @@ struct Wire {
 /// covmission decides (start; after each track, on the folded window).
 struct Direct {
     std::unique_ptr<cov::MapCore> map = make_core();
+    cov::MapCollector out; ///< the map core's outputs
     std::unique_ptr<cov::PlanCore> plan;
     std::vector<cov::PlanDecision> decisions;
     bool started = false, after_track = false;
@@ -121,7 +122,7 @@ struct Direct {
     }
     /// Feed one event; returns true if a decision is now due.
     bool feed_event(const Event &e, bool decide_now = true) {
-        feed(*map, e);
+        feed(*map, e, &out);
         bool due = false;
         if (e.kind == Event::kNav) {
             nx = e.nav.x_m;
@@ -182,7 +183,7 @@ TEST_P(PlanShellOverMemq, DecidesAsThePlannerFedTheMapDirectly) {
         publish(lcm, e);
         drain(lcm);
         direct.feed_event(e);
-        (void)direct.map->take_output();
+        (void)direct.out.take();
     }
 
     // THEN the shell took the same decisions, at the same points, as the
@@ -247,7 +248,7 @@ TEST_P(PlanShellLostTile, RequestsAResyncAndDoesNotDecideOnTheStaleMirror) {
     bool dropped = false;
     int32_t lost_tx = -1, lost_ty = -1;
     auto publish_map = [&](bool may_drop) {
-        cov::MapCore::Output out = direct.map->take_output();
+        cov::MapCollector::Output out = direct.out.take();
         const size_t lose = GetParam() == Lost::kFirstOfBatch ? 0 : out.tiles.size() - 1;
         for (size_t i = 0; i < out.tiles.size(); i++) {
             const cov::coverage_tile_t &t = out.tiles[i];
@@ -297,13 +298,13 @@ TEST_P(PlanShellLostTile, RequestsAResyncAndDoesNotDecideOnTheStaleMirror) {
     EXPECT_EQ(wire.tracks.size(), 1u);
     EXPECT_TRUE(shell.awaiting());
     // AND more statuses of the same (still out-of-sync) mirror change nothing
-    direct.map->publish_now();
+    direct.map->publish_now(&direct.out);
     publish_map(false);
     EXPECT_EQ(shell.decisions().size(), 1u);
 
     // WHEN covmap answers the request with a full batch
     direct.map->request_resync();
-    direct.map->publish_now();
+    direct.map->publish_now(&direct.out);
     publish_map(false);
     // THEN the mirror is exact again and the shell decides on it exactly as
     // the planner fed the map directly

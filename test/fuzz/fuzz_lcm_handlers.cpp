@@ -64,22 +64,25 @@ cov::nav::NavParams fuzz_nav_params() {
 
 struct Pipeline : cov::nav::NavSink {
     std::unique_ptr<cov::MapCore> map;
+    cov::MapCollector out;     ///< the map core's outputs until drain()
     cov::TileMirror mirror;    ///< fed the fuzzed COVERAGE_TILE messages
     cov::TileMirror published; ///< fed what the MapCore publishes
     cov::nav::NavCore nav{fuzz_nav_params(), cov::GeoOrigin{}};
 
-    void on_nav(const cov::nav::NavEstimate &e) override { map->on_nav(cov::nav::to_nav_msg(e)); }
+    void on_nav(const cov::nav::NavEstimate &e) override {
+        map->on_nav(cov::nav::to_nav_msg(e), &out);
+    }
     void on_trajectory(const cov::nav::Trajectory &t) override {
-        map->on_trajectory(cov::nav::to_trajectory_msg(t));
+        map->on_trajectory(cov::nav::to_trajectory_msg(t), &out);
     }
     void drain() {
-        cov::MapCore::Output out = map->take_output();
-        for (const cov::coverage_tile_t &t : out.tiles)
+        const cov::MapCollector::Output o = out.take();
+        for (const cov::coverage_tile_t &t : o.tiles)
             if (published.apply(t) == cov::TileMirror::Result::kInvalid)
                 std::abort();
         // nothing is lost between the core and this mirror: after every status
         // it must equal the published map exactly (the repair protocol's invariant)
-        if (out.has_status && !published.check_status(out.status))
+        if (o.has_status && !published.check_status(o.status))
             std::abort();
     }
 };
@@ -94,10 +97,11 @@ template <typename Msg> bool decode(const uint8_t *p, size_t n, Msg *m) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     Pipeline pl;
-    std::string err;
-    pl.map = cov::MapCore::create(fuzz_map_config(), cov::CurveSet{}, &err);
-    if (!pl.map)
+    try {
+        pl.map = cov::MapCore::create(fuzz_map_config(), cov::CurveSet{});
+    } catch (const cov::ConfigError &) {
         std::abort(); // the fixed config must be accepted
+    }
 
     size_t pos = 0;
     int records = 0;
@@ -119,7 +123,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         case covfuzz::kMapNav: {
             cov::nav_t m;
             if (decode(p, n, &m))
-                pl.map->on_nav(m);
+                pl.map->on_nav(m, &pl.out);
             break;
         }
         case covfuzz::kMapSonar: {
@@ -137,7 +141,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         case covfuzz::kMapTrajectory: {
             cov::nav_trajectory_t m;
             if (decode(p, n, &m))
-                pl.map->on_trajectory(m);
+                pl.map->on_trajectory(m, &pl.out);
             break;
         }
         case covfuzz::kMirrorTile: {
@@ -190,7 +194,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         }
         pl.drain();
     }
-    pl.map->publish_now();
+    pl.map->publish_now(&pl.out);
     pl.drain();
     (void)pl.map->criteria();
     // what the map core keeps incrementally (live, the undo journal, the

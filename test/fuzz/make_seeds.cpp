@@ -204,12 +204,14 @@ void logs_and_messages() {
     mc.height_m = 150;
     mc.cell_m = 1.0;
     mc.workspace_xy_m = {20, 10, 180, 10, 180, 140, 20, 140};
-    std::string err;
-    auto core = cov::MapCore::create(mc, cov::CurveSet{}, &err);
-    if (!core) {
-        std::fprintf(stderr, "MapCore: %s\n", err.c_str());
+    std::unique_ptr<cov::MapCore> core;
+    try {
+        core = cov::MapCore::create(mc, cov::CurveSet{});
+    } catch (const cov::ConfigError &e) {
+        std::fprintf(stderr, "MapCore: %s\n", e.what());
         std::exit(1);
     }
+    cov::MapCollector out;
     std::vector<uint8_t> tiles;
     int ntiles = 0;
     for (const auto &[ch, b] : lm.msgs) {
@@ -217,7 +219,7 @@ void logs_and_messages() {
         if (ch == "NAV") {
             cov::nav_t m;
             if (m.decode(b.data(), 0, static_cast<int>(n)) >= 0)
-                core->on_nav(m);
+                core->on_nav(m, &out);
         } else if (ch == "SONAR") {
             cov::sonar_t m;
             if (m.decode(b.data(), 0, static_cast<int>(n)) >= 0)
@@ -227,7 +229,7 @@ void logs_and_messages() {
             if (m.decode(b.data(), 0, static_cast<int>(n)) >= 0)
                 core->on_vehicle(m);
         }
-        for (const cov::coverage_tile_t &t : core->take_output().tiles) {
+        for (const cov::coverage_tile_t &t : out.take().tiles) {
             if (ntiles >= 6)
                 break;
             std::vector<uint8_t> enc(static_cast<size_t>(t.getEncodedSize()));

@@ -38,6 +38,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     std::unique_ptr<sim::Sim> sim;
     std::unique_ptr<nav::NavCore> nav;
     std::unique_ptr<MapCore> est, bel, act;
+    MapCollector est_out; // est's outputs until flush_est()/repair() handle them
     std::unique_ptr<PlanCore> plan;
     std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
     TileMirror mirror;
@@ -99,10 +100,8 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         res.log_events++;
     }
 
-    void drain(MapCore &c) { (void)c.take_output(); }
-
     // The map core's publication to the planner's mirror over the lossy link.
-    void deliver(const MapCore::Output &out) {
+    void deliver(const MapCollector::Output &out) {
         MissionLoss &L = res.loss;
         for (const auto &t : out.tiles) {
             write("COVERAGE_TILE", t, t.utime);
@@ -140,15 +139,15 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
             const int queued = est->on_resync(req);
             if (queued > 0)
                 L.tiles_requested += queued;
-            est->publish_now();
+            est->publish_now(&est_out);
             L.repair_publications++;
-            deliver(est->take_output());
+            deliver(est_out.take());
         }
         return mirror.exact();
     }
 
     void flush_est() {
-        MapCore::Output out = est->take_output();
+        MapCollector::Output out = est_out.take();
         deliver(out);
         if (!out.has_status)
             return;
@@ -172,8 +171,6 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         bel->on_sonar(s);
         act->on_sonar(s);
         flush_est();
-        drain(*bel);
-        drain(*act);
     }
 
     // ---- simulator outputs
@@ -205,8 +202,6 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         bel->on_vehicle(v);
         act->on_vehicle(v);
         flush_est();
-        drain(*bel);
-        drain(*act);
         if (on_track && !was_on)
             set_sonar(true, s.utime);
         if (s.event == VehicleEvent::kTrackFinished) {
@@ -236,8 +231,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         t.y_m = s.y_m;
         t.heading_rad = s.heading_rad;
         t.window_id = 0;
-        act->on_nav(t);
-        drain(*act);
+        act->on_nav(t, nullptr);
     }
 
     // ---- navigation outputs
@@ -248,14 +242,13 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         if (lose(nav_rng, cfg.drop_nav)) {
             res.loss.nav_dropped++; // lost on its way to the estimated map
         } else {
-            est->on_nav(msg);
+            est->on_nav(msg, &est_out);
             flush_est();
         }
         nav_t b = msg;
         b.pos_cov[0] = b.pos_cov[1] = b.pos_cov[2] = b.pos_cov[3] = 0.0;
         b.window_id = 0;
-        bel->on_nav(b);
-        drain(*bel);
+        bel->on_nav(b, nullptr);
         if (e.status != nav::NavStatus::kUninitialised) {
             const TruthSample tr = sim->truth();
             const double err = std::hypot(msg.x_m - tr.x_m, msg.y_m - tr.y_m);
@@ -330,7 +323,7 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         for (const auto &p : msg.samples)
             last_traj.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
                                  0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
-        est->on_trajectory(msg);
+        est->on_trajectory(msg, &est_out);
         flush_est();
         if (awaiting && !done && finished_utime > 0 && t.window_end_utime >= finished_utime)
             decide(msg.utime);
@@ -443,15 +436,11 @@ MissionResult Mission::run() {
     I.sim.reset(new sim::Sim(cfg_.sim));
     I.nav.reset(new nav::NavCore(cfg_.nav, cfg_.origin));
     std::string err;
-    I.est = MapCore::create(cfg_.map, {}, &err);
-    if (!I.est)
-        throw std::runtime_error(err);
+    I.est = MapCore::create(cfg_.map, {});
     MapConfig eval = cfg_.map;
     eval.publish_period_s = 1e9; // evaluation maps publish nothing of use
-    I.bel = MapCore::create(eval, {}, &err);
-    I.act = MapCore::create(eval, {}, &err);
-    if (!I.bel || !I.act)
-        throw std::runtime_error(err);
+    I.bel = MapCore::create(eval, {});
+    I.act = MapCore::create(eval, {});
     I.plan = PlanCore::create(cfg_.plan, &err);
     if (!I.plan)
         throw std::runtime_error(err);
@@ -473,7 +462,7 @@ MissionResult Mission::run() {
     const int64_t t_start = I.sim->utime();
     I.est->on_vehicle(
         to_lcm(VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced, -1, 0.0, 0.0}));
-    I.est->publish_now(); // a full first publication: the planner's mirror starts exact
+    I.est->publish_now(&I.est_out); // a full first publication: the planner's mirror starts exact
     I.flush_est();
     I.decide(t_start);
     const int64_t step = 100000; // 0.1 s of simulated time per loop
@@ -501,7 +490,7 @@ MissionResult Mission::run() {
         }
     }
     I.running = false;
-    I.est->publish_now();
+    I.est->publish_now(&I.est_out);
     I.flush_est();
     I.repair(I.est->last_utime(), kDecisionRepairRounds);
     I.res.loss.final_exact =

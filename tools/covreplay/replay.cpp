@@ -175,6 +175,7 @@ struct Replayer::Impl : public nav::NavSink {
     ReplayConfig cfg;
     std::unique_ptr<nav::NavCore> nav;
     std::unique_ptr<MapCore> est;
+    MapCollector est_out; // est's outputs until flush_est() handles them
     std::unique_ptr<PlanCore> plan;
     TileMirror mirror;
     LogWriter *out = nullptr;
@@ -285,7 +286,7 @@ struct Replayer::Impl : public nav::NavSink {
     // ---- covmission's wiring (Mission::Impl), minus the simulator and the
     // evaluation maps
     void flush_est() {
-        MapCore::Output o = est->take_output();
+        MapCollector::Output o = est_out.take();
         for (const auto &t : o.tiles) {
             emit(cfg.ch.tile, t, t.utime);
             mirror.apply(t);
@@ -307,7 +308,7 @@ struct Replayer::Impl : public nav::NavSink {
             res->nav_path.emplace_back(msg.x_m, msg.y_m);
             last_path_utime = msg.utime;
         }
-        est->on_nav(msg);
+        est->on_nav(msg, &est_out);
         flush_est();
     }
 
@@ -318,7 +319,7 @@ struct Replayer::Impl : public nav::NavSink {
         for (const auto &p : msg.samples)
             last_traj.push_back({p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov[0],
                                  0.5 * (p.pos_cov[1] + p.pos_cov[2]), p.pos_cov[3]});
-        est->on_trajectory(msg);
+        est->on_trajectory(msg, &est_out);
         flush_est();
         if (!cfg.open_loop && awaiting && !done && finished_utime > 0 &&
             t.window_end_utime >= finished_utime)
@@ -338,7 +339,7 @@ struct Replayer::Impl : public nav::NavSink {
     void decide(int64_t utime) {
         if (mirror.needs_resync()) {
             est->request_resync();
-            est->publish_now();
+            est->publish_now(&est_out);
             flush_est();
         }
         const nav::NavEstimate e = nav->estimate();
@@ -408,9 +409,12 @@ std::unique_ptr<Replayer> Replayer::create(const ReplayConfig &cfg, std::string 
         *err = std::string("[nav] ") + e.what();
         return nullptr;
     }
-    I.est = MapCore::create(cfg.map, cfg.curves, err);
-    if (!I.est)
+    try {
+        I.est = MapCore::create(cfg.map, cfg.curves);
+    } catch (const ConfigError &e) {
+        *err = e.what();
         return nullptr;
+    }
     I.plan = PlanCore::create(cfg.plan, err);
     if (!I.plan)
         return nullptr;
@@ -464,7 +468,7 @@ bool Replayer::run(LogReader &log, const LogScan &scan, LogWriter *out, ReplayRe
         vehicle_t v = to_lcm(
             VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced, -1, 0.0, 0.0});
         I.est->on_vehicle(v);
-        I.est->publish_now();
+        I.est->publish_now(&I.est_out);
         I.flush_est();
         if (!I.cfg.open_loop)
             I.decide(t_start);
@@ -615,7 +619,7 @@ bool Replayer::run(LogReader &log, const LogScan &scan, LogWriter *out, ReplayRe
         }
     }
     // covmission's end: one more publication
-    I.est->publish_now();
+    I.est->publish_now(&I.est_out);
     I.flush_est();
     I.finish_checks();
     if (progress)

@@ -14,13 +14,12 @@
 
 #include <toml++/toml.h>
 
+#include "cov/common/core_status.hpp"
+
 namespace cov {
 
-/** Configuration error; what() names the table and key. */
-class ConfigError : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
+// ConfigError (what() names the table and key) is the cores' one, from
+// core_status.hpp.
 
 /** Parse a TOML file; throws ConfigError with the parser's message. */
 toml::table parse_toml_file(const std::string &path);
