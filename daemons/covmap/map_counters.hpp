@@ -4,6 +4,8 @@
 
 #include <cstdint>
 
+#include "cov/coverage_status_t.hpp"
+
 namespace cov {
 
 struct MapCounters {
@@ -19,6 +21,20 @@ struct MapCounters {
     int64_t tiles_unchanged = 0; ///< written tiles not sent: their bytes equal the published ones
     int64_t redo_deferred = 0;   ///< re-published windows held for the next publication
 };
+
+/// The counters COVERAGE_STATUS carries.
+inline void put_counters(const MapCounters &c, coverage_status_t *s) {
+    s->nav_accepted = c.nav_accepted;
+    s->nav_rejected = c.nav_rejected;
+    s->trajectory_accepted = c.trajectory_accepted;
+    s->trajectory_rejected = c.trajectory_rejected;
+    s->sonar_accepted = c.sonar_accepted;
+    s->sonar_rejected = c.sonar_rejected;
+    s->vehicle_accepted = c.vehicle_accepted;
+    s->vehicle_rejected = c.vehicle_rejected;
+    s->checkpoints_written = c.checkpoints_written;
+    s->checkpoint_failures = c.checkpoint_failures;
+}
 
 } // namespace cov
 

@@ -183,7 +183,6 @@ void MapPublisher::publish(const cov_grid_t *live, const MapState &st, int64_t u
 void MapPublisher::send_status(const cov_grid_t *live, const MapState &st, int64_t utime,
                                MapSink &sink) {
     const cov_criteria_t &c = criteria_;
-    const MapCounters &n = counters_;
     coverage_status_t s{};
     s.utime = utime;
     s.publication = publication_;
@@ -204,16 +203,7 @@ void MapPublisher::send_status(const cov_grid_t *live, const MapState &st, int64
     const cov_grid_t *grids[3] = {live, st.base, pub_.get()}; // a shared tile counted once
     s.memory_bytes = static_cast<int64_t>(cov_grid_memory_bytes_of(grids, 3) + st.undo_bytes);
     s.provisional_legs = st.provisional_legs;
-    s.nav_accepted = n.nav_accepted;
-    s.nav_rejected = n.nav_rejected;
-    s.trajectory_accepted = n.trajectory_accepted;
-    s.trajectory_rejected = n.trajectory_rejected;
-    s.sonar_accepted = n.sonar_accepted;
-    s.sonar_rejected = n.sonar_rejected;
-    s.vehicle_accepted = n.vehicle_accepted;
-    s.vehicle_rejected = n.vehicle_rejected;
-    s.checkpoints_written = n.checkpoints_written;
-    s.checkpoint_failures = n.checkpoint_failures;
+    put_counters(counters_, &s);
     s.last_error = status_error_;
     s.epoch = epoch_;
     std::vector<TileVersion> table;

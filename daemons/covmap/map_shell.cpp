@@ -133,17 +133,7 @@ void MapShell::flush() {
 
 void MapShell::heartbeat() {
     coverage_status_t s = last_status_;
-    const MapCounters &c = core_->counters();
-    s.nav_accepted = c.nav_accepted;
-    s.nav_rejected = c.nav_rejected;
-    s.trajectory_accepted = c.trajectory_accepted;
-    s.trajectory_rejected = c.trajectory_rejected;
-    s.sonar_accepted = c.sonar_accepted;
-    s.sonar_rejected = c.sonar_rejected;
-    s.vehicle_accepted = c.vehicle_accepted;
-    s.vehicle_rejected = c.vehicle_rejected;
-    s.checkpoints_written = c.checkpoints_written;
-    s.checkpoint_failures = c.checkpoint_failures;
+    put_counters(core_->counters(), &s);
     if (!last_refusal_.empty())
         s.last_error = last_refusal_;
     lcm_->publish(ch_.heartbeat, &s);
