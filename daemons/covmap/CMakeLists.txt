@@ -5,7 +5,8 @@ add_library(cov_map_config STATIC map_config.cpp)
 target_include_directories(cov_map_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_map_config PUBLIC cov::core cov::daemon_common cov::wire)
 
-add_library(cov_map STATIC map_core.cpp map_shell.cpp)
+add_library(cov_map STATIC map_core.cpp map_core_create.cpp map_leg.cpp leg_tracker.cpp window_folder.cpp
+            map_publisher.cpp map_shell.cpp)
 target_include_directories(cov_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_map PUBLIC cov::core cov::io cov::lcmtypes_cpp cov::daemon_common
                       cov::wire cov_map_config)

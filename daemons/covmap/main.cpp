@@ -119,11 +119,10 @@ bool restore_checkpoint(const std::string &path, bool fresh, cov::MapCore *core)
     const cov_status_t st = cov_mapfile_load(path.c_str(), &raw, &meta, e, sizeof e);
     if (st == COV_OK) {
         const cov::GridPtr g(raw);
-        std::string rerr;
-        const bool ok = core->restore(g.get(), meta.last_window_id, meta.utime, &rerr);
+        const cov::Input ok = core->restore(g.get(), meta.last_window_id, meta.utime);
         if (!ok && !fresh) {
             std::fprintf(stderr, "covmap: checkpoint %s: %s (use --fresh to start empty)\n",
-                         path.c_str(), rerr.c_str());
+                         path.c_str(), ok.reason);
             return false;
         }
         if (ok)
@@ -173,8 +172,7 @@ int run(lcm::LCM *lcm, std::unique_ptr<cov::MapCore> core, const Options &o,
         bridge.drain();
     };
     int rc = cov::run_lcm_loop(lcm->getUnderlyingLCM(), tasks, 1);
-    shell.core().publish_now();
-    shell.flush();
+    shell.publish_now();
     bridge.drain();
     if (!o.map_out.empty() && !save_map_out(o.map_out, shell.core(), cfg))
         rc = 1;
@@ -198,13 +196,15 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "covmap: %s\n", e.what());
         return 2;
     }
-    std::string err;
-    auto core = cov::MapCore::create(cfg.core, curves, &err);
-    cov::free_curves(curves);
-    if (!core) {
-        std::fprintf(stderr, "covmap: %s\n", err.c_str());
+    std::unique_ptr<cov::MapCore> core;
+    try {
+        core = cov::MapCore::create(cfg.core, curves);
+    } catch (const cov::ConfigError &e) {
+        cov::free_curves(curves);
+        std::fprintf(stderr, "covmap: %s\n", e.what());
         return 2;
     }
+    cov::free_curves(curves);
     const bool replay_log = !o.recover_log.empty() && access(o.recover_log.c_str(), F_OK) == 0;
     if (replay_log && !cfg.checkpoint_path.empty())
         std::fprintf(stderr,

@@ -175,6 +175,7 @@ struct Replayer::Impl : public nav::NavSink {
     ReplayConfig cfg;
     std::unique_ptr<nav::NavCore> nav;
     std::unique_ptr<MapCore> est;
+    MapCollector est_out; // est's outputs until flush_est() handles them
     std::unique_ptr<PlanCore> plan;
     TileMirror mirror;
     LogWriter *out = nullptr;
@@ -280,7 +281,7 @@ struct Replayer::Impl : public nav::NavSink {
     // ---- covmission's wiring (Mission::Impl), minus the simulator and the
     // evaluation maps
     void flush_est() {
-        MapCore::Output o = est->take_output();
+        MapCollector::Output o = est_out.take();
         for (const auto &t : o.tiles) {
             emit(cfg.ch.tile, t, t.utime);
             mirror.apply(t);
@@ -302,7 +303,7 @@ struct Replayer::Impl : public nav::NavSink {
         SeqStep st = seq->next({mirror.exact(), mirror.missing_tiles()});
         if (st.action == SeqAction::kRequestTiles && may_repair) {
             est->request_resync();
-            est->publish_now();
+            est->publish_now(&est_out);
             flush_est(); // decides if that made the mirror exact
             st = seq->next({mirror.exact(), mirror.missing_tiles()});
         }
@@ -321,7 +322,7 @@ struct Replayer::Impl : public nav::NavSink {
             res->nav_path.emplace_back(msg.x_m, msg.y_m);
             last_path_utime = msg.utime;
         }
-        est->on_nav(msg);
+        est->on_nav(msg, &est_out);
         flush_est();
     }
 
@@ -329,7 +330,7 @@ struct Replayer::Impl : public nav::NavSink {
         nav_trajectory_t msg = nav::to_trajectory_msg(t);
         emit(cfg.ch.trajectory, msg, msg.utime);
         seq->on_trajectory(from_lcm(msg)); // before the fold: its status makes the decision due
-        est->on_trajectory(msg);
+        est->on_trajectory(msg, &est_out);
         flush_est();
         step(true);
     }
@@ -394,7 +395,7 @@ struct Replayer::Impl : public nav::NavSink {
         res->start_utime = t_start;
         est->on_vehicle(to_lcm(
             VehicleSample{t_start, VehicleEvent::kNone, VehicleMode::kSurfaced, -1, 0.0, 0.0}));
-        est->publish_now();
+        est->publish_now(&est_out);
         flush_est();
         seq->on_start(t_start);
         step(true);
@@ -544,9 +545,12 @@ std::unique_ptr<Replayer> Replayer::create(const ReplayConfig &cfg, std::string 
         *err = std::string("[nav] ") + e.what();
         return nullptr;
     }
-    I.est = MapCore::create(cfg.map, cfg.curves, err);
-    if (!I.est)
+    try {
+        I.est = MapCore::create(cfg.map, cfg.curves);
+    } catch (const ConfigError &e) {
+        *err = e.what();
         return nullptr;
+    }
     I.plan = PlanCore::create(cfg.plan, err);
     if (!I.plan)
         return nullptr;
@@ -592,7 +596,7 @@ bool Replayer::run(LogReader &log, const LogScan &scan, LogWriter *out, ReplayRe
         I.event(ev, derived, &last_input_utime);
     }
     // covmission's end: one more publication
-    I.est->publish_now();
+    I.est->publish_now(&I.est_out);
     I.flush_est();
     I.finish_checks();
     if (progress)
