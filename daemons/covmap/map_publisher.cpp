@@ -1,7 +1,7 @@
 // map_publisher.cpp - see map_publisher.hpp.
 #include "map_publisher.hpp"
 
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 
 #include <algorithm>
 #include <cstring>

@@ -13,8 +13,8 @@ bool LegGeometry::heads_north_from(double vy_m) const {
     return std::fabs(vy_m - south_end_m()) <= std::fabs(vy_m - north_end_m());
 }
 
-Leg LegGeometry::leg_at(double offset_m, double vy_m) const {
-    Leg l;
+PlannedLeg LegGeometry::leg_at(double offset_m, double vy_m) const {
+    PlannedLeg l;
     l.north = heads_north_from(vy_m);
     l.offset_m = offset_m;
     l.start_x_m = l.end_x_m = offset_m;

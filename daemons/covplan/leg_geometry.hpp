@@ -19,7 +19,7 @@
 namespace cov {
 
 /// A leg's end points (m, local frame) and direction of travel.
-struct Leg {
+struct PlannedLeg {
     double offset_m = 0; ///< d: the leg's east coordinate
     double start_x_m = 0, start_y_m = 0, end_x_m = 0, end_y_m = 0;
     bool north = true; ///< heading 0 (else pi)
@@ -43,7 +43,7 @@ class LegGeometry {
     /// southern end is the nearer, ties north).
     bool heads_north_from(double vy_m) const;
     /// The leg at offset d flown from a vehicle at northing vy_m.
-    Leg leg_at(double offset_m, double vy_m) const;
+    PlannedLeg leg_at(double offset_m, double vy_m) const;
     /// Offsets lo, lo + step, ... <= hi (+1e-9), each snapped to the centre of
     /// its grid column; step > 0.
     static std::vector<double> offsets(const cov_grid_config_t &grid, double lo_m, double hi_m,

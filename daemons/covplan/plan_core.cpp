@@ -131,7 +131,7 @@ void PlanCore::judge(const cov_grid_t *map, PlanDecision *d) const {
                            : d->confident_mean > cfg_.objective.w_avg;
 }
 
-void PlanCore::hand_out(PlanDecision *d, const Leg &leg) {
+void PlanCore::hand_out(PlanDecision *d, const PlannedLeg &leg) {
     d->offset_m = leg.offset_m;
     d->start_x_m = leg.start_x_m;
     d->start_y_m = leg.start_y_m;

@@ -83,7 +83,7 @@ class PlanCore {
 
   private:
     void judge(const cov_grid_t *map, PlanDecision *d) const;
-    void hand_out(PlanDecision *d, const Leg &leg);
+    void hand_out(PlanDecision *d, const PlannedLeg &leg);
 
     PlanConfig cfg_;
     CurvePtr curve_;

@@ -7,7 +7,7 @@
 
 #include "map_publisher.hpp"
 #include "part_fixture.hpp"
-#include "tile_codec.hpp"
+#include "cov/wire/tile_codec.hpp"
 
 using namespace covtest;
 

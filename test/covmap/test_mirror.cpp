@@ -236,8 +236,9 @@ TEST(Mirror, ATileOfAnotherFormatVersionIsRefusedAndTheMirrorIsExactOrMissingNev
     Survey sv = make_survey(38, 2);
     auto core = make_core();
     Stream st = record(*core, sv);
-    core->publish_now(); // a final status of the map as it is now
-    st.outs.push_back(core->take_output());
+    cov::MapCollector sink;
+    core->publish_now(&sink); // a final status of the map as it is now
+    st.outs.push_back(sink.take());
     cov::TileMirror mirror;
     const size_t half = st.outs.size() / 2;
     std::set<int64_t> refused; // tile indices, ty * tiles_x + tx
@@ -283,8 +284,8 @@ TEST(Mirror, ATileOfAnotherFormatVersionIsRefusedAndTheMirrorIsExactOrMissingNev
     EXPECT_GT(compared, 0);
     // WHEN the map answers the request in this build's format
     core->on_resync(req);
-    core->publish_now();
-    auto ans = core->take_output();
+    core->publish_now(&sink);
+    auto ans = sink.take();
     for (const auto &t : ans.tiles)
         EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kApplied);
     // THEN the mirror is exact and equal to the map

@@ -27,7 +27,7 @@ cov_grid_config_t half_metre_grid() {
 TEST(LegGeometry, ALegStartsAtTheNearerEndAndRunsInBeyondTheBox) {
     // GIVEN a vehicle south of the box, then one north of it
     // WHEN the leg at 30 m is laid out for each
-    const cov::Leg up = kLegs.leg_at(30, -5), down = kLegs.leg_at(30, 85);
+    const cov::PlannedLeg up = kLegs.leg_at(30, -5), down = kLegs.leg_at(30, 85);
     // THEN it runs from the nearer end, 10 m beyond the box at both ends
     EXPECT_TRUE(up.north);
     EXPECT_EQ(up.start_y_m, -10);
