@@ -101,6 +101,9 @@ void validate(const NavParams &p) {
     require(p.dropout_vel_std_mps > 0.0 && p.dropout_vel_std_mps < 10.0, "dropout_vel_std_mps");
     require(p.surface_drift_std_mps > 0.0 && p.surface_drift_std_mps < 10.0,
             "surface_drift_std_mps");
+    require(p.helm_speed_rel_std >= 0.0 && p.helm_speed_rel_std <= 2.0, "helm_speed_rel_std");
+    require(p.current_rw_mps_per_sqrt_s >= 0.0 && p.current_rw_mps_per_sqrt_s < 1.0,
+            "current_rw_mps_per_sqrt_s");
     require(p.max_speed_mps > 0.0 && p.max_speed_mps <= 50.0, "max_speed_mps");
     require(p.max_dvl_gap_s > p.dvl_timeout_s && p.max_dvl_gap_s <= 3600.0, "max_dvl_gap_s");
     require(p.nav_rate_hz > 0.0 && p.nav_rate_hz <= 1000.0, "nav_rate_hz");
@@ -193,62 +196,117 @@ void NavCore::push_step(int64_t utime, const StateMat &F, const StateVec &x_pred
     counters_.window_merges = win_.merges();
 }
 
+NavCore::StepVelocity NavCore::step_velocity(bool dvl_valid, double psi) const {
+    const double sp = std::sin(psi), cp = std::cos(psi);
+    StepVelocity v;
+    if (!dvl_valid && helm_speed_known_) {
+        // Without bottom lock the vehicle moves at its through-water velocity
+        // (the helm's speed along the heading now) plus the water current,
+        // which is fixed in the world, not in the body: the last valid ping's
+        // ground velocity minus the through-water velocity then.
+        v.ve = helm_speed_mps_ * sp + current_e_mps_;
+        v.vn = helm_speed_mps_ * cp + current_n_mps_;
+        v.re = ground_e_unscaled_; // the current came from a scaled DVL velocity
+        v.rn = ground_n_unscaled_;
+        return v;
+    }
+    // body velocity in the local frame: forward -> (sin, cos), starboard -> (cos, -sin)
+    v.re = u_fwd_ * sp + u_stb_ * cp;
+    v.rn = u_fwd_ * cp - u_stb_ * sp;
+    v.ve = x_(kScale) * v.re;
+    v.vn = x_(kScale) * v.rn;
+    return v;
+}
+
+double NavCore::dropout_var_rate(double base_std_mps, double psi, bool dvl_valid,
+                                 double t_s) const {
+    if (dvl_valid || !helm_speed_known_)
+        return base_std_mps * base_std_mps; // nothing but the held velocity is known
+    // Helm model (step_velocity): its velocity error is the last ping's own
+    // error (frozen into the current), the current's change since (a random
+    // walk), and the error of the through-water velocity's change d since the
+    // last ping (the vehicle follows the helm's speed only to helm_speed_rel_std:
+    // slip, acceleration).
+    const double de = helm_speed_mps_ * std::sin(psi) - through_water_e_mps_;
+    const double dn = helm_speed_mps_ * std::cos(psi) - through_water_n_mps_;
+    const double q = p_.current_rw_mps_per_sqrt_s * p_.current_rw_mps_per_sqrt_s;
+    return last_ping_vel_var_ + q * t_s +
+           p_.helm_speed_rel_std * p_.helm_speed_rel_std * (de * de + dn * dn);
+}
+
+void NavCore::note_current(double psi) {
+    const double sp = std::sin(psi), cp = std::cos(psi);
+    ground_e_unscaled_ = u_fwd_ * sp + u_stb_ * cp;
+    ground_n_unscaled_ = u_fwd_ * cp - u_stb_ * sp;
+    through_water_e_mps_ = helm_speed_mps_ * sp;
+    through_water_n_mps_ = helm_speed_mps_ * cp;
+    current_e_mps_ = x_(kScale) * ground_e_unscaled_ - through_water_e_mps_;
+    current_n_mps_ = x_(kScale) * ground_n_unscaled_ - through_water_n_mps_;
+    const double g2 =
+        x_(kScale) * x_(kScale) *
+        (ground_e_unscaled_ * ground_e_unscaled_ + ground_n_unscaled_ * ground_n_unscaled_);
+    last_ping_vel_var_ = x_(kScale) * x_(kScale) * dvl_var_ + heading_var_now(t_us_) * g2;
+}
+
+// Correlated velocity error since the start of the dropout (or surface drift):
+// var = sd^2 T^2, added as sd^2 (T1^2 - T0^2) per step.
+double NavCore::correlated_var(bool surface, double dt, double var_rate) {
+    if (surface != surface_step_)
+        dropout_s_ = 0.0;
+    surface_step_ = surface;
+    const double t1 = dropout_s_ + dt;
+    const double var = var_rate * (t1 * t1 - dropout_s_ * dropout_s_);
+    dropout_s_ = t1;
+    return var;
+}
+
+bool NavCore::at_surface(int64_t utime) const {
+    return !p_.dvl_at_surface && !dived(utime) &&
+           ((have_mode_ && mode_ == VehicleMode::kSurfaced) ||
+            (depth_utime_ > 0 && dt_s(depth_utime_, utime) <= p_.depth_timeout_s));
+}
+
 void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     const double dt = dt_s(t_us_, utime);
     if (dt <= 0.0)
         return;
     const double lambda = nis_.factor();
     window_factor_ = std::max(window_factor_, lambda);
-    const bool surface = !p_.dvl_at_surface && !dived(utime) &&
-                         ((have_mode_ && mode_ == VehicleMode::kSurfaced) ||
-                          (depth_utime_ > 0 && dt_s(depth_utime_, utime) <= p_.depth_timeout_s));
+    const bool surface = at_surface(utime);
     StateMat F = StateMat::Identity();
     StateVec xp = x_;
     Mat2 Qp = Mat2::Identity() * (p_.pos_rw_m_per_sqrt_s * p_.pos_rw_m_per_sqrt_s * dt);
     const double psi_var = heading_var_now(utime);
     const double psi = heading_rad_ - heading_error(x_, heading_rad_);
     const double s = x_(kScale);
-    const double sp = std::sin(psi), cp = std::cos(psi);
-    // body velocity in the local frame: forward -> (sin, cos), starboard -> (cos, -sin)
-    const double re = u_fwd_ * sp + u_stb_ * cp;
-    const double rn = u_fwd_ * cp - u_stb_ * sp;
-    const double ve = s * re, vn = s * rn;
-    xp(kX) += ve * dt;
-    xp(kY) += vn * dt;
+    const StepVelocity v = step_velocity(dvl_valid, psi);
+    xp(kX) += v.ve * dt;
+    xp(kY) += v.vn * dt;
     if (surface) {
         // The DVL moves the estimate but teaches the calibration nothing (no
-        // coupling to heading error or scale), and the velocity carries a
-        // correlated error since the last fix: var = sd^2 T^2.
-        if (!surface_step_)
-            dropout_s_ = 0.0;
-        surface_step_ = true;
-        const double t1 = dropout_s_ + dt;
-        Qp += Mat2::Identity() * (p_.surface_drift_std_mps * p_.surface_drift_std_mps *
-                                  (t1 * t1 - dropout_s_ * dropout_s_));
-        dropout_s_ = t1;
+        // coupling to heading error or scale), with a correlated error since the last fix.
+        const double rate =
+            dropout_var_rate(p_.surface_drift_std_mps, psi, dvl_valid, dropout_s_ + dt);
+        Qp += Mat2::Identity() * correlated_var(true, dt, rate);
     } else {
-        if (surface_step_)
-            dropout_s_ = 0.0;
-        surface_step_ = false;
         // d(ve)/d(psi) = vn, d(vn)/d(psi) = -ve; d(psi)/d(b0, b1, b2) = -(1, cos, sin) psi_c
         const double h[3] = {1.0, std::cos(heading_rad_), std::sin(heading_rad_)};
         for (int i = 0; i < 3; i++) {
-            F(kX, kBias + i) = -vn * h[i] * dt;
-            F(kY, kBias + i) = ve * h[i] * dt;
+            F(kX, kBias + i) = -v.vn * h[i] * dt;
+            F(kY, kBias + i) = v.ve * h[i] * dt;
         }
-        F(kX, kScale) = re * dt;
-        F(kY, kScale) = rn * dt;
-        const Vec2 g(vn * dt, -ve * dt); // position sensitivity to heading error
+        F(kX, kScale) = v.re * dt;
+        F(kY, kScale) = v.rn * dt;
+        const Vec2 g(v.vn * dt, -v.ve * dt); // position sensitivity to heading error
         Qp += psi_var * g * g.transpose();
         if (dvl_valid) {
             Qp += Mat2::Identity() * (s * s * dvl_var * dt * dt);
+            surface_step_ = false;
             dropout_s_ = 0.0;
         } else {
-            // fully correlated velocity error over the dropout: var = sd^2 T^2
-            const double t1 = dropout_s_ + dt;
-            Qp += Mat2::Identity() * (p_.dropout_vel_std_mps * p_.dropout_vel_std_mps *
-                                      (t1 * t1 - dropout_s_ * dropout_s_));
-            dropout_s_ = t1;
+            const double rate =
+                dropout_var_rate(p_.dropout_vel_std_mps, psi, dvl_valid, dropout_s_ + dt);
+            Qp += Mat2::Identity() * correlated_var(false, dt, rate);
         }
     }
     StateMat Q = StateMat::Zero();
@@ -263,8 +321,8 @@ void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     x_ = xp;
     P_ = Pp;
     t_us_ = utime;
-    vel_e_ = ve;
-    vel_n_ = vn;
+    vel_e_ = v.ve;
+    vel_n_ = v.vn;
     push_step(utime, F, xp, Pp);
 }
 
@@ -376,6 +434,7 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
         u_stb_ = d.starboard_mps;
         dvl_var_ = sd * sd;
         last_valid_dvl_utime_ = d.utime;
+        note_current(heading_rad_ - heading_error(x_, heading_rad_));
         ++counters_.dvl_accepted;
     } else {
         r.dropout = true;
@@ -396,6 +455,9 @@ void NavCore::add_vehicle(const VehicleSample &v) {
         surfaced_utime_ = v.utime;
     mode_ = v.mode;
     have_mode_ = true;
+    // a helm that never reports a speed (0) leaves the dropout model on the held velocity
+    helm_speed_mps_ = std::isfinite(v.speed_mps) && v.speed_mps > 0.0 ? v.speed_mps : 0.0;
+    helm_speed_known_ = helm_speed_known_ || helm_speed_mps_ > 0.0;
     vehicle_depth_m_ = std::isfinite(v.depth_m) ? v.depth_m : 0.0;
 }
 

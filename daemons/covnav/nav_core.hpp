@@ -78,14 +78,19 @@ struct NavParams {
     double period_timeout_factor = 2.5;  ///< timeouts are at least this many observed periods
     double dropout_vel_std_mps = 0.2;    ///< velocity error during dropouts, m/s (correlated)
     double surface_drift_std_mps = 0.25; ///< DVL velocity error at the surface (correlated), m/s
-    bool dvl_at_surface = false;         ///< trust DVL pings while at the surface
-    double max_speed_mps = 5.0;          ///< faster DVL measurement is refused, m/s
-    double max_dvl_gap_s = 60.0;         ///< a longer gap between DVL pings is refused, s
-    double nav_rate_hz = 5.0;            ///< NAV output rate (in message time), Hz
-    double trajectory_rate_hz = 5.0;     ///< sample rate of NAV_TRAJECTORY, Hz
-    double window_merge_s = 30.0;   ///< a fix within this of the previous extends its window, s
-    double aided_timeout_s = 30.0;  ///< status AIDED for this long after a fix, s
-    int64_t window_capacity = 8192; ///< filter steps kept for smoothing (longer dives: merged)
+    /// 1-sigma of the vehicle's through-water speed relative to the helm's
+    /// commanded speed, applied to a speed or heading change during a dropout
+    double helm_speed_rel_std = 0.2;
+    /// change of the water current during a dropout (random walk), m/s/sqrt(s)
+    double current_rw_mps_per_sqrt_s = 0.01;
+    bool dvl_at_surface = false;     ///< trust DVL pings while at the surface
+    double max_speed_mps = 5.0;      ///< faster DVL measurement is refused, m/s
+    double max_dvl_gap_s = 60.0;     ///< a longer gap between DVL pings is refused, s
+    double nav_rate_hz = 5.0;        ///< NAV output rate (in message time), Hz
+    double trajectory_rate_hz = 5.0; ///< sample rate of NAV_TRAJECTORY, Hz
+    double window_merge_s = 30.0;    ///< a fix within this of the previous extends its window, s
+    double aided_timeout_s = 30.0;   ///< status AIDED for this long after a fix, s
+    int64_t window_capacity = 8192;  ///< filter steps kept for smoothing (longer dives: merged)
     double min_dive_s = 60.0;     ///< a window this long or longer is a dive for the NIS monitor, s
     int nis_window = 10;          ///< surfacings the NIS monitor remembers
     double nis_confidence = 0.8;  ///< level of its upper confidence bound
@@ -268,6 +273,16 @@ class NavCore {
         double x_m, y_m, var_m2;
     };
 
+    /** World velocity integrated over one step, and its part per unit DVL scale. */
+    struct StepVelocity {
+        double ve = 0.0, vn = 0.0; ///< m/s
+        double re = 0.0, rn = 0.0; ///< d(ve, vn)/d(scale), m/s
+    };
+    StepVelocity step_velocity(bool dvl_valid, double psi) const;
+    double dropout_var_rate(double base_std_mps, double psi, bool dvl_valid, double t_s) const;
+    double correlated_var(bool surface, double dt, double var_rate);
+    void note_current(double psi);
+    bool at_surface(int64_t utime) const;
     void predict(int64_t utime, bool dvl_valid, double dvl_var);
     void push_step(int64_t utime, const StateMat &F, const StateVec &x_pred,
                    const StateMat &P_pred);
@@ -301,8 +316,16 @@ class NavCore {
     int64_t last_dvl_utime_ = 0;
     bool have_dvl_ = false;
     double u_fwd_ = 0.0, u_stb_ = 0.0; // last valid body velocity, m/s
-    double dvl_var_ = 0.0;             // its noise variance per component, (m/s)^2
-    bool gap_candidate_ = false;       // a ping after a long gap was seen
+    // at the last valid ping (world frame): DVL ground velocity / scale, the
+    // helm's through-water velocity and the current they imply, m/s
+    double ground_e_unscaled_ = 0.0, ground_n_unscaled_ = 0.0;
+    double through_water_e_mps_ = 0.0, through_water_n_mps_ = 0.0;
+    double current_e_mps_ = 0.0, current_n_mps_ = 0.0;
+    double last_ping_vel_var_ = 0.0; // its velocity error variance per axis, (m/s)^2
+    double helm_speed_mps_ = 0.0;    // VEHICLE speed_mps, commanded through water
+    bool helm_speed_known_ = false;  // the helm has reported a speed > 0
+    double dvl_var_ = 0.0;           // its noise variance per component, (m/s)^2
+    bool gap_candidate_ = false;     // a ping after a long gap was seen
     int64_t gap_candidate_utime_ = 0;
     int64_t last_valid_dvl_utime_ = 0;
     double dropout_s_ = 0.0;    // current dropout duration, s
