@@ -15,7 +15,17 @@ using Gain = Eigen::Matrix<double, kStateDim, 2>;
 
 void require(bool ok, const char *field) {
     if (!ok)
-        throw std::invalid_argument(std::string("nav: invalid value of ") + field);
+        throw ConfigError(std::string("nav: invalid value of ") + field);
+}
+
+/// The local frame, or ConfigError naming the bad origin.
+LocalFrame make_frame(const GeoOrigin &origin) {
+    try {
+        return LocalFrame(origin);
+    } catch (const std::invalid_argument &e) {
+        throw ConfigError(std::string("nav: [origin] lat_deg ") + std::to_string(origin.lat_deg) +
+                          ", lon_deg " + std::to_string(origin.lon_deg) + ": " + e.what());
+    }
 }
 
 void symmetrize(StateMat *P) {
@@ -134,7 +144,7 @@ void PeriodMonitor::add(int64_t utime) {
 }
 
 NavCore::NavCore(const NavParams &p, const GeoOrigin &origin)
-    : p_(p), frame_(origin), win_((validate(p), p.window_capacity)),
+    : p_(p), frame_(make_frame(origin)), win_((validate(p), p.window_capacity)),
       nis_({p.nis_window, p.nis_confidence, p.nis_prior_count, p.max_inflation}) {
     const size_t cap = static_cast<size_t>(p_.window_capacity);
     out_.resize(cap);
@@ -326,19 +336,19 @@ void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     push_step(utime, F, xp, Pp);
 }
 
-InputResult NavCore::add_heading(const HeadingSample &h) {
-    InputResult r;
+Input NavCore::add_heading(const HeadingSample &h) {
+    Reject rej = Reject::kNone;
     if (!std::isfinite(h.heading_rad) || !std::isfinite(h.std_rad)) {
-        r.reason = Reject::kNonFinite;
+        rej = Reject::kNonFinite;
     } else if (std::fabs(h.heading_rad) > 4.0 * kPi || h.std_rad > 1.0 ||
                !utime_plausible(h.utime)) {
-        r.reason = Reject::kAbsurdValue;
+        rej = Reject::kAbsurdValue;
     } else if (have_heading_ && h.utime <= heading_utime_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     }
-    if (r.reason != Reject::kNone) {
+    if (rej != Reject::kNone) {
         ++counters_.heading_rejected;
-        return r;
+        return Input::refused(reject_str(rej));
     }
     const double sd = std::max(h.std_rad > 0.0 ? h.std_rad : p_.heading_noise_std_rad,
                                p_.heading_noise_floor_rad);
@@ -350,41 +360,39 @@ InputResult NavCore::add_heading(const HeadingSample &h) {
     counters_.heading_period_s = heading_period_.period_s();
     counters_.heading_rate_contradicts_config = heading_period_.period_s() > p_.heading_timeout_s;
     ++counters_.heading_accepted;
-    r.accepted = true;
-    return r;
+    return Input::ok();
 }
 
-InputResult NavCore::add_depth(const DepthSample &d) {
-    InputResult r;
+Input NavCore::add_depth(const DepthSample &d) {
+    Reject rej = Reject::kNone;
     if (!std::isfinite(d.depth_m) || !std::isfinite(d.std_m)) {
-        r.reason = Reject::kNonFinite;
+        rej = Reject::kNonFinite;
     } else if (!utime_plausible(d.utime) || d.depth_m < -100.0 || d.depth_m > 12000.0) {
-        r.reason = Reject::kAbsurdValue;
+        rej = Reject::kAbsurdValue;
     } else if (depth_utime_ > 0 && d.utime <= depth_utime_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     }
-    if (r.reason != Reject::kNone) {
+    if (rej != Reject::kNone) {
         ++counters_.depth_rejected;
-        return r;
+        return Input::refused(reject_str(rej));
     }
     depth_utime_ = d.utime;
     depth_m_ = d.depth_m;
     ++counters_.depth_accepted;
-    r.accepted = true;
-    return r;
+    return Input::ok();
 }
 
-InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
-    InputResult r;
+Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
+    Reject rej = Reject::kNone;
     if (d.valid && (!std::isfinite(d.forward_mps) || !std::isfinite(d.starboard_mps) ||
                     !std::isfinite(d.fom_mps))) {
-        r.reason = Reject::kNonFinite;
+        rej = Reject::kNonFinite;
     } else if (!utime_plausible(d.utime) ||
                (d.valid && (std::hypot(d.forward_mps, d.starboard_mps) > p_.max_speed_mps ||
                             d.fom_mps > 1.0))) {
-        r.reason = Reject::kAbsurdValue;
+        rej = Reject::kAbsurdValue;
     } else if (have_dvl_ && d.utime <= last_dvl_utime_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     } else if (have_dvl_ && dt_s(last_dvl_utime_, d.utime) > p_.max_dvl_gap_s) {
         // a lone jump is refused; if the next ping follows this one, the DVL resumed
         if (gap_candidate_ && d.utime > gap_candidate_utime_ &&
@@ -393,14 +401,14 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
         } else {
             gap_candidate_ = true;
             gap_candidate_utime_ = d.utime;
-            r.reason = Reject::kTimeGap;
+            rej = Reject::kTimeGap;
         }
     } else if (initialised_ && d.utime < t_us_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     }
-    if (r.reason != Reject::kNone) {
+    if (rej != Reject::kNone) {
         ++counters_.dvl_rejected;
-        return r;
+        return Input::refused(reject_str(rej));
     }
     gap_candidate_ = false;
     have_dvl_ = true;
@@ -417,9 +425,8 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
             last_valid_dvl_utime_ = d.utime;
             dvl_var_ = sd * sd;
         }
-        r.reason = initialised_ ? Reject::kNoHeading : Reject::kNotInitialised;
-        ++counters_.dvl_ignored;
-        return r;
+        ++counters_.dvl_ignored; // taken: held for the first prediction
+        return Input::ok();
     }
     const bool fresh = d.valid && dt_s(t_us_, d.utime) <= dvl_timeout_s();
     predict(d.utime, fresh, sd * sd);
@@ -437,28 +444,33 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
         note_current(heading_rad_ - heading_error(x_, heading_rad_));
         ++counters_.dvl_accepted;
     } else {
-        r.dropout = true;
         ++counters_.dvl_dropouts;
     }
-    r.accepted = true;
     maybe_emit_nav(sink);
-    return r;
+    return Input::ok();
 }
 
-void NavCore::add_vehicle(const VehicleSample &v) {
-    ++counters_.vehicle_msgs;
+Input NavCore::add_vehicle(const VehicleSample &v) {
     if (v.mode != VehicleMode::kSurfaced && v.mode != VehicleMode::kOnTrack &&
-        v.mode != VehicleMode::kIdle)
-        return;
+        v.mode != VehicleMode::kIdle) {
+        ++counters_.vehicle_rejected;
+        return Input::refused("unknown vehicle mode");
+    }
+    if (!utime_plausible(v.utime)) {
+        ++counters_.vehicle_rejected;
+        return Input::refused(reject_str(Reject::kAbsurdValue));
+    }
+    ++counters_.vehicle_msgs;
     if (v.mode == VehicleMode::kSurfaced &&
         (!have_mode_ || mode_ != VehicleMode::kSurfaced || v.event == VehicleEvent::kSurfaced))
         surfaced_utime_ = v.utime;
     mode_ = v.mode;
     have_mode_ = true;
+    vehicle_depth_m_ = std::isfinite(v.depth_m) ? v.depth_m : 0.0;
     // a helm that never reports a speed (0) leaves the dropout model on the held velocity
     helm_speed_mps_ = std::isfinite(v.speed_mps) && v.speed_mps > 0.0 ? v.speed_mps : 0.0;
     helm_speed_known_ = helm_speed_known_ || helm_speed_mps_ > 0.0;
-    vehicle_depth_m_ = std::isfinite(v.depth_m) ? v.depth_m : 0.0;
+    return Input::ok();
 }
 
 Reject NavCore::check_gps(const GpsSample &g, double *zx, double *zy) const {
@@ -478,7 +490,7 @@ Reject NavCore::check_gps(const GpsSample &g, double *zx, double *zy) const {
     return Reject::kNone;
 }
 
-GpsResult NavCore::add_gps(const GpsSample &g, NavSink *sink) {
+Input NavCore::add_gps(const GpsSample &g, NavSink *sink) {
     GpsResult r;
     double zx = 0.0, zy = 0.0;
     r.reason = check_gps(g, &zx, &zy);
@@ -492,7 +504,7 @@ GpsResult NavCore::add_gps(const GpsSample &g, NavSink *sink) {
             if (sink != nullptr)
                 sink->on_fix(g, r);
         }
-        return r;
+        return Input::refused(reject_str(r.reason));
     }
     const double sd =
         std::max(g.h_std_m > 0.0 ? g.h_std_m : p_.gps_noise_std_m, p_.gps_noise_floor_m);
@@ -505,7 +517,7 @@ GpsResult NavCore::add_gps(const GpsSample &g, NavSink *sink) {
     if (sink != nullptr)
         sink->on_fix(g, r);
     maybe_emit_nav(sink);
-    return r;
+    return Input::ok(); // taken: accepted, pending, gated or reset, as on_fix says
 }
 
 bool NavCore::agree(const PendingFix &a, const PendingFix &b) const {

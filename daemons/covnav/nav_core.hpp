@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cov/common/core_status.hpp"
 #include "cov/common/geo.hpp"
 #include "cov/common/samples.hpp"
 #include "covnav/nis_monitor.hpp"
@@ -103,7 +104,7 @@ struct NavParams {
     int init_fixes = 3;
 };
 
-/** Throws std::invalid_argument naming the first bad field. */
+/** Throws cov::ConfigError naming the first bad field. */
 void validate(const NavParams &p);
 
 /** Why an input was refused. */
@@ -121,11 +122,10 @@ enum class Reject : int8_t {
 };
 const char *reject_str(Reject r);
 
-/** Outcome of one input. */
+/** The filter's verdict on a GPS fix (the base of GpsResult). */
 struct InputResult {
     bool accepted = false; ///< used by the filter
     Reject reason = Reject::kNone;
-    bool dropout = false; ///< DVL: invalid (or surface) ping, predicted with inflated uncertainty
 };
 
 /** What became of a GPS fix (the navigation report's "outcome"). */
@@ -208,6 +208,7 @@ struct NavCounters {
     int64_t gps_init_pending = 0;  ///< fixes held as candidates until init_fixes agree
     int64_t depth_accepted = 0, depth_rejected = 0;
     int64_t vehicle_msgs = 0, windows_published = 0;
+    int64_t vehicle_rejected = 0;   ///< unknown mode or implausible stamp
     int64_t window_merges = 0;      ///< dives longer than the window: steps merged (never dropped)
     int64_t resets = 0;             ///< re-initialisations on GPS after a lock-out
     int64_t surfacings = 0;         ///< fixes fed to the NIS monitor
@@ -238,20 +239,25 @@ class PeriodMonitor {
 
 class NavCore {
   public:
-    /** Throws std::invalid_argument on bad parameters (start-up only). */
+    /** Throws cov::ConfigError on bad parameters (start-up only). Nothing else throws.
+     *  Every add_*() returns a cov::Input (core_status.hpp): a refused input is
+     *  counted and leaves the state unchanged; its reason is a static string. */
     NavCore(const NavParams &p, const GeoOrigin &origin);
 
-    /** One DVL ping: predicts to its time. Emits NAV to `sink` (may be NULL) when due. */
-    InputResult add_dvl(const DvlSample &s, NavSink *sink);
+    /** One DVL ping: predicts to its time. Emits NAV to `sink` (may be NULL) when due.
+     *  Before initialisation (or the first heading) a ping is taken and held. */
+    Input add_dvl(const DvlSample &s, NavSink *sink);
     /** One compass heading: stored for the next prediction. */
-    InputResult add_heading(const HeadingSample &s);
+    Input add_heading(const HeadingSample &s);
     /** One GPS fix: init_fixes agreeing fixes initialise; later fixes are gated; an
-     *  accepted fix closes (or extends) the window and emits its smoothed trajectory. */
-    GpsResult add_gps(const GpsSample &s, NavSink *sink);
+     *  accepted fix closes (or extends) the window and emits its smoothed trajectory.
+     *  Refused: malformed, stale or taken while dived (the last also goes to on_fix).
+     *  Taken fixes report their outcome (accepted, pending, gated, reset) in on_fix. */
+    Input add_gps(const GpsSample &s, NavSink *sink);
     /** Vehicle state: decides dived / surfaced (see the header comment). */
-    void add_vehicle(const VehicleSample &s);
+    Input add_vehicle(const VehicleSample &s);
     /** Depth below the surface. */
-    InputResult add_depth(const DepthSample &s);
+    Input add_depth(const DepthSample &s);
 
     bool initialised() const { return initialised_; }
     NavEstimate estimate() const;

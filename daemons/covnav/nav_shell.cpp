@@ -83,6 +83,12 @@ void NavShell::on_nav(const NavEstimate &e) {
     lcm_->publish(ch_.nav, &m);
 }
 
+void NavShell::on_fix(const GpsSample &g, const GpsResult &r) {
+    if (r.outcome == FixOutcome::kGated || r.outcome == FixOutcome::kReset)
+        log_.log("GPS: %s (test ratio %.2f), utime %lld", fix_outcome_str(r.outcome), r.test_ratio,
+                 (long long)g.utime);
+}
+
 void NavShell::on_trajectory(const Trajectory &t) {
     const cov::nav_trajectory_t m = to_trajectory_msg(t);
     lcm_->publish(ch_.trajectory, &m);
@@ -95,9 +101,9 @@ void NavShell::on_dvl(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         log_.log("%s: decode failed, dropped", ch.c_str());
         return;
     }
-    const InputResult r = core_.add_dvl(from_lcm(m), this);
-    if (!r.accepted && r.reason != Reject::kNotInitialised && r.reason != Reject::kNoHeading)
-        log_.log("%s: rejected (%s)", ch.c_str(), reject_str(r.reason));
+    const Input r = core_.add_dvl(from_lcm(m), this);
+    if (!r)
+        log_.log("%s: rejected (%s), utime %lld", ch.c_str(), r.reason, (long long)m.utime);
 }
 
 void NavShell::on_heading(const lcm::ReceiveBuffer *rb, const std::string &ch) {
@@ -107,9 +113,9 @@ void NavShell::on_heading(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         log_.log("%s: decode failed, dropped", ch.c_str());
         return;
     }
-    const InputResult r = core_.add_heading(from_lcm(m));
-    if (!r.accepted)
-        log_.log("%s: rejected (%s)", ch.c_str(), reject_str(r.reason));
+    const Input r = core_.add_heading(from_lcm(m));
+    if (!r)
+        log_.log("%s: rejected (%s), utime %lld", ch.c_str(), r.reason, (long long)m.utime);
 }
 
 void NavShell::on_gps(const lcm::ReceiveBuffer *rb, const std::string &ch) {
@@ -119,10 +125,9 @@ void NavShell::on_gps(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         log_.log("%s: decode failed, dropped", ch.c_str());
         return;
     }
-    const GpsResult r = core_.add_gps(from_lcm(m), this);
-    if (!r.accepted)
-        log_.log("%s: rejected (%s, test ratio %.2f)", ch.c_str(), reject_str(r.reason),
-                 r.test_ratio);
+    const Input r = core_.add_gps(from_lcm(m), this);
+    if (!r)
+        log_.log("%s: rejected (%s), utime %lld", ch.c_str(), r.reason, (long long)m.utime);
 }
 
 void NavShell::on_vehicle(const lcm::ReceiveBuffer *rb, const std::string &ch) {
@@ -132,7 +137,9 @@ void NavShell::on_vehicle(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         log_.log("%s: decode failed, dropped", ch.c_str());
         return;
     }
-    core_.add_vehicle(from_lcm(m));
+    const Input r = core_.add_vehicle(from_lcm(m));
+    if (!r)
+        log_.log("%s: rejected (%s), utime %lld", ch.c_str(), r.reason, (long long)m.utime);
 }
 
 void NavShell::on_depth(const lcm::ReceiveBuffer *rb, const std::string &ch) {
@@ -142,9 +149,9 @@ void NavShell::on_depth(const lcm::ReceiveBuffer *rb, const std::string &ch) {
         log_.log("%s: decode failed, dropped", ch.c_str());
         return;
     }
-    const InputResult r = core_.add_depth(from_lcm(m));
-    if (!r.accepted)
-        log_.log("%s: rejected (%s)", ch.c_str(), reject_str(r.reason));
+    const Input r = core_.add_depth(from_lcm(m));
+    if (!r)
+        log_.log("%s: rejected (%s), utime %lld", ch.c_str(), r.reason, (long long)m.utime);
 }
 
 void NavShell::publish_status() {

@@ -41,6 +41,7 @@ class NavShell : public NavSink {
 
     void on_nav(const NavEstimate &e) override;
     void on_trajectory(const Trajectory &t) override;
+    void on_fix(const GpsSample &g, const GpsResult &r) override;
 
   private:
     void on_dvl(const lcm::ReceiveBuffer *rb, const std::string &ch);

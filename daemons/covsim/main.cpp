@@ -181,9 +181,9 @@ struct TrackInbox {
             duplicates++; // a re-send of the track already taken (the planner repeats
             return;       // TRACK until VEHICLE shows it started): never fly it twice
         }
-        if (!sim->command_track(cov::from_lcm(m))) {
-            log.log("%s: track %lld refused (non-finite or degenerate)", ch.c_str(),
-                    static_cast<long long>(m.track_id));
+        if (const cov::Input in = sim->command_track(cov::from_lcm(m)); !in) {
+            log.log("%s: track %lld refused (%s)", ch.c_str(), static_cast<long long>(m.track_id),
+                    in.reason);
             return;
         }
         received = true;

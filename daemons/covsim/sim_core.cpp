@@ -40,15 +40,16 @@ int64_t period_steps(double rate_hz, int64_t step_us, const char *name) {
     const double period_us = 1e6 / rate_hz;
     const int64_t n = static_cast<int64_t>(std::llround(period_us / static_cast<double>(step_us)));
     if (n < 1 || std::fabs(static_cast<double>(n * step_us) - period_us) > 0.5) {
-        throw std::invalid_argument(std::string("sim: ") + name +
-                                    " period is not a multiple of the integration step");
+        throw ConfigError(std::string("sim: ") + name + " period (" + std::to_string(period_us) +
+                          " us) is not a multiple of the integration step (" +
+                          std::to_string(step_us) + " us)");
     }
     return n;
 }
 
 void require(bool ok, const char *field) {
     if (!ok)
-        throw std::invalid_argument(std::string("sim: invalid value of ") + field);
+        throw ConfigError(std::string("sim: invalid value of ") + field);
 }
 
 } // namespace
@@ -268,22 +269,28 @@ void Sim::begin_surface_interval(bool draw_length) {
     }
 }
 
-bool Sim::command_track(const TrackCommand &t) {
+Input Sim::command_track(const TrackCommand &t) {
     if (t.track_id < 0) {
         has_pending_ = false;
-        return true;
+        return Input::ok();
     }
     const double len = std::hypot(t.end_x_m - t.start_x_m, t.end_y_m - t.start_y_m);
+    const char *why = nullptr;
     if (!std::isfinite(t.start_x_m) || !std::isfinite(t.start_y_m) || !std::isfinite(t.end_x_m) ||
-        !std::isfinite(t.end_y_m) || !std::isfinite(len) || len < 1.0 || len > 1e5 ||
-        !std::isfinite(t.speed_mps) || t.speed_mps > 5.0) {
+        !std::isfinite(t.end_y_m) || !std::isfinite(len) || !std::isfinite(t.speed_mps))
+        why = "non-finite track";
+    else if (len < 1.0 || len > 1e5)
+        why = "track length outside [1 m, 100 km]";
+    else if (t.speed_mps > 5.0)
+        why = "track speed above 5 m/s";
+    if (why != nullptr) {
         ++counters_.tracks_rejected;
-        return false;
+        return Input::refused(why);
     }
     pending_ = t;
     has_pending_ = true;
     ++counters_.tracks_received;
-    return true;
+    return Input::ok();
 }
 
 bool Sim::idle() const {

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "cov/common/core_status.hpp"
 #include "cov/common/geo.hpp"
 #include "cov/common/samples.hpp"
 
@@ -139,7 +140,7 @@ struct SimParams {
     double clock_jitter_max_s = 0.0; ///< s
 };
 
-/** Throws std::invalid_argument naming the first bad field. */
+/** Throws cov::ConfigError naming the first bad field. */
 void validate(const SimParams &p);
 
 /** The fixed lawnmower over the configured box (N-S legs, first leg at box_x_m). */
@@ -199,15 +200,15 @@ class Rng {
 
 class Sim {
   public:
-    /** Throws std::invalid_argument on bad parameters (start-up only). */
+    /** Throws cov::ConfigError on bad parameters (start-up only); nothing else throws. */
     explicit Sim(const SimParams &p);
 
     /**
      * Command the next track. It replaces any pending track; the current track
      * (if any) is finished first. track_id < 0 cancels the pending track.
-     * Returns false (and counts) for non-finite or zero-length tracks.
+     * Refuses (counted, nothing changes) non-finite, degenerate or too fast tracks.
      */
-    bool command_track(const TrackCommand &t);
+    Input command_track(const TrackCommand &t);
 
     /** Advance to `utime` (us) in fixed steps, emitting due samples to `sink`. */
     void step_to(int64_t utime, SimSink &sink);

@@ -6,7 +6,7 @@
 // whole input, so sequences of mixed messages reach deep state:
 //   NAV / SONAR / VEHICLE / NAV_TRAJECTORY -> cov::MapCore  (covmap)
 //   COVERAGE_TILE                          -> cov::TileMirror (covplan's mirror)
-//   DVL / HEADING / GPS / VEHICLE          -> cov::nav::NavCore (covnav)
+//   DVL / HEADING / GPS / VEHICLE / DEPTH  -> cov::nav::NavCore (covnav)
 // and, as in the live system, NavCore's NAV / NAV_TRAJECTORY outputs go on to
 // the MapCore and the MapCore's tiles to a second mirror. Invariants checked
 // (abort = a finding): tiles the MapCore publishes are never refused by a
@@ -22,6 +22,7 @@
 #include <cov/coverage_resync_t.hpp>
 #include <cov/coverage_status_t.hpp>
 #include <cov/coverage_tile_t.hpp>
+#include <cov/depth_t.hpp>
 #include <cov/dvl_t.hpp>
 #include <cov/gps_t.hpp>
 #include <cov/heading_t.hpp>
@@ -183,6 +184,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             cov::vehicle_t m;
             if (decode(p, n, &m))
                 pl.nav.add_vehicle(cov::from_lcm(m));
+            break;
+        }
+        case covfuzz::kNavDepth: {
+            cov::depth_t m;
+            if (decode(p, n, &m))
+                pl.nav.add_depth(cov::from_lcm(m));
             break;
         }
         default:

@@ -29,7 +29,8 @@ enum Channel : uint8_t {
     kNavVehicle = 8,    ///< VEHICLE        -> NavCore::add_vehicle
     kMirrorStatus = 9,  ///< COVERAGE_STATUS -> TileMirror::check_status + repair_request
     kMapResync = 10,    ///< COVERAGE_RESYNC -> MapCore::on_resync
-    kChannelCount = 11
+    kNavDepth = 11,     ///< DEPTH          -> NavCore::add_depth
+    kChannelCount = 12
 };
 
 /** The selector for an LCM channel name, or -1 (VEHICLE goes to the map core;
@@ -55,6 +56,8 @@ inline int channel_of(const std::string &name) {
         return kMirrorStatus;
     if (name == "COVERAGE_RESYNC")
         return kMapResync;
+    if (name == "DEPTH")
+        return kNavDepth;
     return -1;
 }
 

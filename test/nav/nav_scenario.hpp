@@ -64,6 +64,7 @@ struct RunHooks {
     std::function<void(GpsSample *, int surfacing)> gps_mutate; ///< a faulty receiver
     std::function<void(HeadingSample *)> heading_mutate;        ///< a faulty compass
     std::function<void(DvlSample *)> dvl_mutate;                ///< a faulty DVL
+    std::function<void(VehicleSample *)> vehicle_mutate;        ///< a different helm
 };
 
 /** Runs `tracks` in order (the next one is commanded when the sim is idle). */
@@ -76,6 +77,8 @@ inline RunResult run_scenario(const sim::SimParams &sp, const nav::NavParams &np
         RunHooks *hooks = nullptr;
         int surfacing = 0;
         bool dived = false;
+        nav::GpsResult last_fix; // what on_fix reported during the current add_gps
+        bool have_fix = false;
         void on_heading(const HeadingSample &h0) override {
             HeadingSample h = h0;
             if (hooks->heading_mutate)
@@ -86,11 +89,13 @@ inline RunResult run_scenario(const sim::SimParams &sp, const nav::NavParams &np
             DvlSample d = d0;
             if (hooks->dvl_mutate)
                 hooks->dvl_mutate(&d);
-            const nav::InputResult r = core->add_dvl(d, this);
+            const int64_t used0 = core->counters().dvl_accepted + core->counters().dvl_dropouts;
+            core->add_dvl(d, this);
             const TruthSample t = sim->truth();
             out->truth_at[d.utime] = t;
-            if (!core->initialised() || !r.accepted)
-                return;
+            if (!core->initialised() ||
+                core->counters().dvl_accepted + core->counters().dvl_dropouts == used0)
+                return; // refused, or held before the filter runs
             StepRecord s;
             s.utime = d.utime;
             s.truth = t;
@@ -99,7 +104,7 @@ inline RunResult run_scenario(const sim::SimParams &sp, const nav::NavParams &np
             s.x = s.state.head<2>();
             s.P = s.cov.block<2, 2>(0, 0);
             s.dived = dived;
-            s.dropout = r.dropout;
+            s.dropout = !d.valid;
             out->steps.push_back(s);
         }
         void on_depth(const DepthSample &d) override { core->add_depth(d); }
@@ -107,7 +112,10 @@ inline RunResult run_scenario(const sim::SimParams &sp, const nav::NavParams &np
             if (v.event == VehicleEvent::kSurfaced)
                 ++surfacing;
             dived = v.mode == VehicleMode::kOnTrack;
-            core->add_vehicle(v);
+            VehicleSample m = v;
+            if (hooks->vehicle_mutate)
+                hooks->vehicle_mutate(&m);
+            core->add_vehicle(m);
         }
         void on_gps(const GpsSample &g0, bool outlier) override {
             if (hooks->gps_filter && !hooks->gps_filter(g0, outlier, surfacing))
@@ -118,13 +126,18 @@ inline RunResult run_scenario(const sim::SimParams &sp, const nav::NavParams &np
             GpsRecord rec;
             rec.g = g;
             rec.outlier = outlier;
-            rec.r = core->add_gps(g, this);
+            have_fix = false;
+            const Input in = core->add_gps(g, this);
+            rec.r = have_fix ? last_fix : nav::GpsResult{};
+            (void)in; // refused fixes keep the default (not accepted) result
             rec.state_after = core->state();
             rec.truth = sim->truth();
             out->gps.push_back(rec);
         }
         void on_nav(const nav::NavEstimate &e) override { out->nav_out.push_back(e); }
         void on_fix(const GpsSample &g, const nav::GpsResult &r) override {
+            last_fix = r;
+            have_fix = true;
             out->fixes.push_back({g, r});
         }
         void on_trajectory(const nav::Trajectory &t) override {
@@ -159,6 +172,23 @@ inline RunResult run_scenario(const sim::SimParams &sp, const nav::NavParams &np
     out.final_state = core.state();
     out.final_truth = s.truth();
     return out;
+}
+
+/** Feeds one fix and returns the outcome NavCore reported through on_fix, with
+ *  the verdict; a fix refused before on_fix keeps a default (not accepted) result. */
+struct FixResult {
+    Input input;
+    nav::GpsResult r;
+};
+inline FixResult add_fix(nav::NavCore &core, const GpsSample &g) {
+    struct Catch : nav::NavSink {
+        FixResult *o = nullptr;
+        void on_fix(const GpsSample &, const nav::GpsResult &r) override { o->r = r; }
+    } c;
+    FixResult o;
+    c.o = &o;
+    o.input = core.add_gps(g, &c);
+    return o;
 }
 
 /** A single 200 m northbound track from the origin (the paper's track length). */

@@ -114,6 +114,32 @@ struct Origin {
     }
 };
 
+TEST(NavAdapt, RefusedInputsNameTheirCheckAreCountedAndChangeNothing) {
+    // GIVEN an initialised filter
+    Origin o;
+    ASSERT_TRUE(o.core.initialised());
+    const nav::StateVec x = o.core.state();
+    const nav::StateMat P = o.core.covariance();
+    // WHEN a VEHICLE with an unknown mode, a NaN depth and a NaN heading arrive
+    const VehicleSample v{o.t, VehicleEvent::kNone, static_cast<VehicleMode>(42), -1, 30.0, 1.0};
+    const Input vi = o.core.add_vehicle(v);
+    const Input di = o.core.add_depth({o.t + 1, std::nan(""), 0.05});
+    const Input hi = o.core.add_heading({o.t + 1, std::nan(""), -1.0});
+    // THEN each is refused with a static reason naming the check, counted, and
+    // the state is unchanged: the 30 m "depth" of the refused VEHICLE does not
+    // make the next fix a dived one
+    EXPECT_FALSE(vi.accepted);
+    EXPECT_STREQ(vi.reason, "unknown vehicle mode");
+    EXPECT_STREQ(di.reason, nav::reject_str(nav::Reject::kNonFinite));
+    EXPECT_STREQ(hi.reason, nav::reject_str(nav::Reject::kNonFinite));
+    EXPECT_EQ(o.core.counters().vehicle_rejected, 1);
+    EXPECT_EQ(o.core.counters().depth_rejected, 1);
+    EXPECT_EQ(o.core.counters().heading_rejected, 1);
+    EXPECT_EQ(o.core.state(), x);
+    EXPECT_EQ(o.core.covariance(), P);
+    EXPECT_FALSE(o.core.dived(o.t));
+}
+
 TEST(NavAdapt, GpsIsRefusedWhileDepthOrTheVehicleSaysDived) {
     // GIVEN an initialised filter on a vehicle that reports MODE_IDLE (no track)
     Origin o;
@@ -122,29 +148,33 @@ TEST(NavAdapt, GpsIsRefusedWhileDepthOrTheVehicleSaysDived) {
     // WHEN a DEPTH of 2 m (deeper than gps_max_depth_m) precedes a fix
     o.tick(1.0);
     ASSERT_TRUE(o.core.add_depth({o.t, 2.0, 0.05}).accepted);
-    const nav::GpsResult a = o.core.add_gps(o.fix(), nullptr);
-    // THEN the fix is refused as taken while dived, and counted
-    EXPECT_EQ(a.reason, nav::Reject::kWhileDived);
-    EXPECT_EQ(a.outcome, nav::FixOutcome::kRefused);
+    const FixResult a = add_fix(o.core, o.fix());
+    // THEN the fix is refused as taken while dived, reported, and counted
+    EXPECT_FALSE(a.input.accepted);
+    EXPECT_STREQ(a.input.reason, nav::reject_str(nav::Reject::kWhileDived));
+    EXPECT_EQ(a.r.reason, nav::Reject::kWhileDived);
+    EXPECT_EQ(a.r.outcome, nav::FixOutcome::kRefused);
     EXPECT_EQ(o.core.counters().gps_refused_dived, 1);
     // WHEN the depth comes back to 0.2 m THEN fixes are used again
     o.tick(1.0);
     o.core.add_depth({o.t, 0.2, 0.05});
-    EXPECT_TRUE(o.core.add_gps(o.fix(), nullptr).accepted);
+    EXPECT_TRUE(add_fix(o.core, o.fix()).r.accepted);
     // WHEN the depth is stale and VEHICLE says IDLE at 3 m THEN refused
     o.tick(30.0);
     o.core.add_vehicle({o.t, VehicleEvent::kNone, VehicleMode::kIdle, -1, 3.0, 0.0});
-    EXPECT_EQ(o.core.add_gps(o.fix(), nullptr).reason, nav::Reject::kWhileDived);
+    EXPECT_STREQ(o.core.add_gps(o.fix(), nullptr).reason,
+                 nav::reject_str(nav::Reject::kWhileDived));
     // WHEN VEHICLE says ON_TRACK at the surface by depth THEN still refused
     o.tick(1.0);
     o.core.add_depth({o.t, 0.0, 0.05});
     o.core.add_vehicle({o.t, VehicleEvent::kNone, VehicleMode::kOnTrack, 1, 0.0, 0.0});
-    EXPECT_EQ(o.core.add_gps(o.fix(), nullptr).reason, nav::Reject::kWhileDived);
+    EXPECT_STREQ(o.core.add_gps(o.fix(), nullptr).reason,
+                 nav::reject_str(nav::Reject::kWhileDived));
     EXPECT_EQ(o.core.counters().gps_refused_dived, 3);
     // WHEN it surfaces THEN accepted
     o.tick(1.0);
     o.core.add_vehicle({o.t, VehicleEvent::kSurfaced, VehicleMode::kSurfaced, 1, 0.0, 0.0});
-    EXPECT_TRUE(o.core.add_gps(o.fix(), nullptr).accepted);
+    EXPECT_TRUE(add_fix(o.core, o.fix()).r.accepted);
 }
 
 // Fixes after the first reset: (index of the reset in r.fixes, accepted after it).

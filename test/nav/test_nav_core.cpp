@@ -99,8 +99,10 @@ TEST(NavCore, DvlDropoutsAreCountedAndStayConsistent) {
     EXPECT_GT(n_drop, 20);
 }
 
-TEST(NavCore, DvlDropoutInflatesUncertainty) {
-    // GIVEN two filters fed the same simulated inputs, no simulated dropouts
+TEST(NavCore, DvlDropoutWithoutTheHelmsSpeedInflatesUncertainty) {
+    // GIVEN two filters fed the same simulated inputs, no simulated dropouts, and
+    // a helm that reports no speed (so a dropout holds the last velocity; the
+    // helm model is ADropoutFollowsTheHelmsSpeedAndAWorldFixedCurrent)
     sim::SimParams sp;
     sp.seed = 15;
     sp.dvl_dropout_rate_per_s = 0.0;
@@ -111,7 +113,9 @@ TEST(NavCore, DvlDropoutInflatesUncertainty) {
             a.add_heading(h);
             b.add_heading(h);
         }
-        void on_vehicle(const VehicleSample &v) override {
+        void on_vehicle(const VehicleSample &v0) override {
+            VehicleSample v = v0;
+            v.speed_mps = 0.0;
             a.add_vehicle(v);
             b.add_vehicle(v);
         }
@@ -133,7 +137,7 @@ TEST(NavCore, DvlDropoutInflatesUncertainty) {
     two.drop_to = two.drop_from + 10 * 1000000LL;
     // WHEN filter b loses the DVL for 10 s mid-track
     s.step_to(two.drop_to - 1, two);
-    // THEN b's position variance exceeds a's by about the modelled
+    // THEN b's position variance exceeds a's by about the held-velocity model's
     // (dropout_vel_std * 10 s)^2 per axis, and both remain SPD
     const double sd = nav::NavParams{}.dropout_vel_std_mps * 10.0;
     const double extra =
@@ -274,17 +278,17 @@ TEST_F(NavCoreBadInput, NaNInputsRejectedAndEstimateContinues) {
     d.utime = t + 100000;
     d.valid = true;
     d.forward_mps = kNaN;
-    EXPECT_EQ(core_->add_dvl(d, nullptr).reason, nav::Reject::kNonFinite);
+    EXPECT_STREQ(core_->add_dvl(d, nullptr).reason, nav::reject_str(nav::Reject::kNonFinite));
     HeadingSample h;
     h.utime = t + 100000;
     h.heading_rad = kNaN;
-    EXPECT_EQ(core_->add_heading(h).reason, nav::Reject::kNonFinite);
+    EXPECT_STREQ(core_->add_heading(h).reason, nav::reject_str(nav::Reject::kNonFinite));
     GpsSample g;
     g.utime = t + 100000;
     g.lat_deg = kNaN;
     g.lon_deg = sp_.origin.lon_deg;
     g.fix_quality = 1;
-    EXPECT_EQ(core_->add_gps(g, nullptr).reason, nav::Reject::kNonFinite);
+    EXPECT_STREQ(core_->add_gps(g, nullptr).reason, nav::reject_str(nav::Reject::kNonFinite));
     // THEN nothing changed and each rejection is counted
     expect_unchanged(x, P, t);
     EXPECT_EQ(core_->counters().dvl_rejected, c0.dvl_rejected + 1);
@@ -309,23 +313,23 @@ TEST_F(NavCoreBadInput, AbsurdVelocityAndTimeBackwardsRejected) {
     d.valid = true;
     d.forward_mps = 50.0;
     d.fom_mps = 0.02;
-    EXPECT_EQ(core_->add_dvl(d, nullptr).reason, nav::Reject::kAbsurdValue);
+    EXPECT_STREQ(core_->add_dvl(d, nullptr).reason, nav::reject_str(nav::Reject::kAbsurdValue));
     d.forward_mps = 1.5;
     d.utime = t - 1000000;
-    EXPECT_EQ(core_->add_dvl(d, nullptr).reason, nav::Reject::kTimeBackwards);
+    EXPECT_STREQ(core_->add_dvl(d, nullptr).reason, nav::reject_str(nav::Reject::kTimeBackwards));
     HeadingSample h;
     h.utime = t - 5000000;
     h.heading_rad = 0.1;
-    EXPECT_EQ(core_->add_heading(h).reason, nav::Reject::kTimeBackwards);
+    EXPECT_STREQ(core_->add_heading(h).reason, nav::reject_str(nav::Reject::kTimeBackwards));
     // AND a GPS message without a fix, and one while dived
     GpsSample g;
     g.utime = t + 50000;
     g.lat_deg = sp_.origin.lat_deg;
     g.lon_deg = sp_.origin.lon_deg;
     g.fix_quality = 0;
-    EXPECT_EQ(core_->add_gps(g, nullptr).reason, nav::Reject::kNoFix);
+    EXPECT_STREQ(core_->add_gps(g, nullptr).reason, nav::reject_str(nav::Reject::kNoFix));
     g.fix_quality = 1;
-    EXPECT_EQ(core_->add_gps(g, nullptr).reason, nav::Reject::kWhileDived);
+    EXPECT_STREQ(core_->add_gps(g, nullptr).reason, nav::reject_str(nav::Reject::kWhileDived));
     // THEN the state is unchanged
     expect_unchanged(x, P, t);
 }
@@ -343,10 +347,13 @@ TEST_F(NavCoreBadInput, GpsOutlierOneKilometreAwayRejected) {
     core_->frame().to_geodetic(x(nav::kX) + 1000.0, x(nav::kY), &g.lat_deg, &g.lon_deg);
     g.h_std_m = 2.0;
     g.fix_quality = 1;
-    const nav::GpsResult r = core_->add_gps(g, nullptr);
+    const FixResult o = add_fix(*core_, g);
+    const nav::GpsResult &r = o.r;
+    EXPECT_TRUE(o.input.accepted); // taken and judged: its outcome is in on_fix
     // THEN it is rejected by the gate, its test ratio reported, the state unchanged
     EXPECT_FALSE(r.accepted);
     EXPECT_EQ(r.reason, nav::Reject::kGate);
+    EXPECT_EQ(r.outcome, nav::FixOutcome::kGated);
     EXPECT_GT(r.test_ratio, 100.0);
     EXPECT_NEAR(r.innov_e_m, 1000.0, 1.0);
     EXPECT_EQ(core_->state(), x);
@@ -378,10 +385,11 @@ TEST(NavCore, AnOutlierAmongTheFirstFixesDoesNotInitialiseTheFilter) {
         frame.to_geodetic(east[k], 20.0, &g.lat_deg, &g.lon_deg);
         g.h_std_m = 2.0;
         g.fix_quality = 1;
-        const nav::GpsResult r = core.add_gps(g, nullptr);
+        const nav::GpsResult r = add_fix(core, g).r;
         if (!core.initialised()) {
             // WHEN fewer than three consistent fixes have arrived THEN it waits
             EXPECT_EQ(r.reason, nav::Reject::kNotInitialised);
+            EXPECT_EQ(r.outcome, nav::FixOutcome::kPending);
             ++pending;
         } else {
             // THEN it initialises on three fixes that agree, at the good position
@@ -409,22 +417,24 @@ TEST(NavCore, StampsAtOrBeforeTheEpochAreRefusedBeforeAnyTimeArithmetic) {
     frame.to_geodetic(10.0, 20.0, &g.lat_deg, &g.lon_deg);
     g.h_std_m = 2.0;
     g.fix_quality = 1;
-    ASSERT_EQ(core.add_gps(g, nullptr).reason, nav::Reject::kNotInitialised);
+    ASSERT_EQ(add_fix(core, g).r.outcome, nav::FixOutcome::kPending);
     // WHEN fixes, pings and headings stamped INT64_MIN, -1, 0, 2^62 and INT64_MAX arrive
     for (const int64_t bad : {std::numeric_limits<int64_t>::min(), int64_t{-1}, int64_t{0},
                               kUtimeMax, std::numeric_limits<int64_t>::max()}) {
         g.utime = bad;
         // THEN each is refused as an absurd value and counted
-        EXPECT_EQ(core.add_gps(g, nullptr).reason, nav::Reject::kAbsurdValue) << bad;
+        EXPECT_STREQ(core.add_gps(g, nullptr).reason, nav::reject_str(nav::Reject::kAbsurdValue))
+            << bad;
         DvlSample d;
         d.utime = bad;
         d.valid = true;
         d.forward_mps = 1.5;
         d.fom_mps = 0.02;
-        EXPECT_EQ(core.add_dvl(d, nullptr).reason, nav::Reject::kAbsurdValue) << bad;
+        EXPECT_STREQ(core.add_dvl(d, nullptr).reason, nav::reject_str(nav::Reject::kAbsurdValue))
+            << bad;
         HeadingSample h;
         h.utime = bad;
-        EXPECT_EQ(core.add_heading(h).reason, nav::Reject::kAbsurdValue) << bad;
+        EXPECT_STREQ(core.add_heading(h).reason, nav::reject_str(nav::Reject::kAbsurdValue)) << bad;
     }
     EXPECT_EQ(core.counters().gps_invalid, 5);
     EXPECT_EQ(core.counters().dvl_rejected, 5);
@@ -460,13 +470,78 @@ TEST(NavCore, DeterministicForTheSameSeed) {
     }
 }
 
-TEST(NavCore, RefusesBadParameters) {
+// A bottom-lock loss that begins while the vehicle waits at the surface and
+// lasts into its surface transit: the held velocity is that of a stopped
+// vehicle (the low-cost-auv resets of issue 13). Returns the run and the
+// largest position error and NEES during the loss.
+struct SurfaceLoss {
+    RunResult r;
+    double max_err_m = 0.0, max_nees = 0.0;
+    int steps = 0;
+};
+SurfaceLoss surface_transit_loss(bool helm_reports_speed) {
+    sim::SimParams sp;
+    sp.seed = 3;
+    sp.gps_outlier_prob = 0.0;
+    sp.dvl_dropout_rate_per_s = 0.0;
+    const int64_t from = sp.start_utime + 5 * 1000000LL, to = sp.start_utime + 60 * 1000000LL;
+    RunHooks hooks;
+    hooks.dvl_mutate = [=](DvlSample *d) {
+        d->valid = d->valid && (d->utime < from || d->utime >= to);
+    };
+    hooks.gps_filter = [=](const GpsSample &g, bool, int) {
+        return g.utime < from || g.utime >= to;
+    };
+    if (!helm_reports_speed)
+        hooks.vehicle_mutate = [](VehicleSample *v) { v->speed_mps = 0.0; };
+    TrackCommand t = one_track()[0];
+    t.start_y_m = 150.0; // 150 m away: 100 s of surface transit at 1.5 m/s
+    t.end_y_m = 350.0;
+    SurfaceLoss o;
+    o.r = run_scenario(sp, nav::NavParams{}, {t}, hooks);
+    for (const auto &st : o.r.steps) {
+        if (st.utime < from || st.utime >= to)
+            continue;
+        ++o.steps;
+        o.max_err_m =
+            std::max(o.max_err_m, std::hypot(st.x(0) - st.truth.x_m, st.x(1) - st.truth.y_m));
+        o.max_nees = std::max(o.max_nees, nees2(st.x, st.P, st.truth.x_m, st.truth.y_m));
+    }
+    return o;
+}
+
+TEST(NavCore, ADropoutFollowsTheHelmsSpeedAndAWorldFixedCurrent) {
+    // GIVEN a DVL that loses bottom lock for 55 s while the vehicle, stopped at
+    // the surface, is commanded into a 1.5 m/s surface transit, and no GPS then
+    // WHEN the helm reports its commanded speed on VEHICLE
+    const SurfaceLoss a = surface_transit_loss(true);
+    // THEN the prediction moves with the vehicle: the truth stays inside the
+    // 99.9 % ellipse (2-dof NEES < 13.8) and within 15 m throughout the loss
+    ASSERT_GT(a.steps, 200);
+    EXPECT_LT(a.max_nees, 13.8);
+    EXPECT_LT(a.max_err_m, 15.0);
+    EXPECT_EQ(a.r.counters.resets, 0);
+    // WHEN the helm reports no speed THEN only the held (stopped) velocity is
+    // known and the same loss ends far off: what the helm's speed is for
+    const SurfaceLoss b = surface_transit_loss(false);
+    EXPECT_GT(b.max_err_m, 50.0);
+}
+
+TEST(NavCore, RefusesBadParametersWithConfigErrorNamingThem) {
+    // GIVEN a negative gate, or an origin at latitude 95 deg
     nav::NavParams p;
     p.gps_gate_chi2 = -1.0;
-    EXPECT_THROW(nav::NavCore(p, GeoOrigin{}), std::invalid_argument);
     GeoOrigin o;
     o.lat_deg = 95.0;
-    EXPECT_THROW(nav::NavCore(nav::NavParams{}, o), std::invalid_argument);
+    // WHEN a core is built THEN it throws cov::ConfigError naming the field
+    EXPECT_THROW(nav::NavCore(p, GeoOrigin{}), ConfigError);
+    EXPECT_THROW(nav::NavCore(nav::NavParams{}, o), ConfigError);
+    try {
+        nav::NavCore c(p, GeoOrigin{});
+        ADD_FAILURE() << "bad gate accepted";
+    } catch (const ConfigError &e) {
+        EXPECT_NE(std::string(e.what()).find("gps_gate_chi2"), std::string::npos) << e.what();
+    }
 }
 
 } // namespace

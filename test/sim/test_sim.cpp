@@ -182,9 +182,14 @@ TEST(Sim, FollowsTrackCommandsAndRefusesBadOnes) {
     TrackCommand bad;
     bad.track_id = 3;
     bad.end_x_m = NAN;
-    EXPECT_FALSE(s.command_track(bad));
+    const Input nan_track = s.command_track(bad);
     bad.end_x_m = 0.0;
-    EXPECT_FALSE(s.command_track(bad));
+    const Input short_track = s.command_track(bad);
+    // THEN both are refused, each with the check it failed, and counted
+    EXPECT_FALSE(nan_track.accepted);
+    EXPECT_STREQ(nan_track.reason, "non-finite track");
+    EXPECT_FALSE(short_track.accepted);
+    EXPECT_STREQ(short_track.reason, "track length outside [1 m, 100 km]");
     EXPECT_EQ(s.counters().tracks_rejected, 2);
     // AND a good track 40 m east of the start
     TrackCommand t;

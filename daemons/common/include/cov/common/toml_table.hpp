@@ -14,13 +14,9 @@
 
 #include <toml++/toml.h>
 
-namespace cov {
+#include "cov/common/core_status.hpp" // cov::ConfigError: what() names the table and key
 
-/** Configuration error; what() names the table and key. */
-class ConfigError : public std::runtime_error {
-  public:
-    using std::runtime_error::runtime_error;
-};
+namespace cov {
 
 /** Parse a TOML file; throws ConfigError with the parser's message. */
 toml::table parse_toml_file(const std::string &path);
