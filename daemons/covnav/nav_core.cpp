@@ -382,7 +382,9 @@ Input NavCore::add_depth(const DepthSample &d) {
     return Input::ok();
 }
 
-Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
+// The DVL checks. Not const: a lone ping after a long gap is remembered, so
+// that the next one (the DVL resumed) is taken.
+Reject NavCore::check_dvl(const DvlSample &d) {
     Reject rej = Reject::kNone;
     if (d.valid && (!std::isfinite(d.forward_mps) || !std::isfinite(d.starboard_mps) ||
                     !std::isfinite(d.fom_mps))) {
@@ -406,6 +408,11 @@ Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
     } else if (initialised_ && d.utime < t_us_) {
         rej = Reject::kTimeBackwards;
     }
+    return rej;
+}
+
+Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
+    const Reject rej = check_dvl(d);
     if (rej != Reject::kNone) {
         ++counters_.dvl_rejected;
         return Input::refused(reject_str(rej));

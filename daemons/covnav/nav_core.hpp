@@ -300,6 +300,7 @@ class NavCore {
     double dvl_timeout_s() const;
     bool agree(const PendingFix &a, const PendingFix &b) const;
     Reject check_gps(const GpsSample &g, double *zx, double *zy) const;
+    Reject check_dvl(const DvlSample &d);
     GpsResult init_on(const GpsSample &g, double zx, double zy, double var, NavSink *sink);
     void initialise(int64_t utime, double zx, double zy, double var);
     GpsResult update(const GpsSample &g, double zx, double zy, double var, NavSink *sink);
