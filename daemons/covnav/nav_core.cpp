@@ -15,7 +15,17 @@ using Gain = Eigen::Matrix<double, kStateDim, 2>;
 
 void require(bool ok, const char *field) {
     if (!ok)
-        throw std::invalid_argument(std::string("nav: invalid value of ") + field);
+        throw ConfigError(std::string("nav: invalid value of ") + field);
+}
+
+/// The local frame, or ConfigError naming the bad origin.
+LocalFrame make_frame(const GeoOrigin &origin) {
+    try {
+        return LocalFrame(origin);
+    } catch (const std::invalid_argument &e) {
+        throw ConfigError(std::string("nav: [origin] lat_deg ") + std::to_string(origin.lat_deg) +
+                          ", lon_deg " + std::to_string(origin.lon_deg) + ": " + e.what());
+    }
 }
 
 void symmetrize(StateMat *P) {
@@ -101,6 +111,9 @@ void validate(const NavParams &p) {
     require(p.dropout_vel_std_mps > 0.0 && p.dropout_vel_std_mps < 10.0, "dropout_vel_std_mps");
     require(p.surface_drift_std_mps > 0.0 && p.surface_drift_std_mps < 10.0,
             "surface_drift_std_mps");
+    require(p.helm_speed_rel_std >= 0.0 && p.helm_speed_rel_std <= 2.0, "helm_speed_rel_std");
+    require(p.current_rw_mps_per_sqrt_s >= 0.0 && p.current_rw_mps_per_sqrt_s < 1.0,
+            "current_rw_mps_per_sqrt_s");
     require(p.max_speed_mps > 0.0 && p.max_speed_mps <= 50.0, "max_speed_mps");
     require(p.max_dvl_gap_s > p.dvl_timeout_s && p.max_dvl_gap_s <= 3600.0, "max_dvl_gap_s");
     require(p.nav_rate_hz > 0.0 && p.nav_rate_hz <= 1000.0, "nav_rate_hz");
@@ -131,7 +144,7 @@ void PeriodMonitor::add(int64_t utime) {
 }
 
 NavCore::NavCore(const NavParams &p, const GeoOrigin &origin)
-    : p_(p), frame_(origin), win_((validate(p), p.window_capacity)),
+    : p_(p), frame_(make_frame(origin)), win_((validate(p), p.window_capacity)),
       nis_({p.nis_window, p.nis_confidence, p.nis_prior_count, p.max_inflation}) {
     const size_t cap = static_cast<size_t>(p_.window_capacity);
     out_.resize(cap);
@@ -193,62 +206,117 @@ void NavCore::push_step(int64_t utime, const StateMat &F, const StateVec &x_pred
     counters_.window_merges = win_.merges();
 }
 
+NavCore::StepVelocity NavCore::step_velocity(bool dvl_valid, double psi) const {
+    const double sp = std::sin(psi), cp = std::cos(psi);
+    StepVelocity v;
+    if (!dvl_valid && helm_speed_known_) {
+        // Without bottom lock the vehicle moves at its through-water velocity
+        // (the helm's speed along the heading now) plus the water current,
+        // which is fixed in the world, not in the body: the last valid ping's
+        // ground velocity minus the through-water velocity then.
+        v.ve = helm_speed_mps_ * sp + current_e_mps_;
+        v.vn = helm_speed_mps_ * cp + current_n_mps_;
+        v.re = ground_e_unscaled_; // the current came from a scaled DVL velocity
+        v.rn = ground_n_unscaled_;
+        return v;
+    }
+    // body velocity in the local frame: forward -> (sin, cos), starboard -> (cos, -sin)
+    v.re = u_fwd_ * sp + u_stb_ * cp;
+    v.rn = u_fwd_ * cp - u_stb_ * sp;
+    v.ve = x_(kScale) * v.re;
+    v.vn = x_(kScale) * v.rn;
+    return v;
+}
+
+double NavCore::dropout_var_rate(double base_std_mps, double psi, bool dvl_valid,
+                                 double t_s) const {
+    if (dvl_valid || !helm_speed_known_)
+        return base_std_mps * base_std_mps; // nothing but the held velocity is known
+    // Helm model (step_velocity): its velocity error is the last ping's own
+    // error (frozen into the current), the current's change since (a random
+    // walk), and the error of the through-water velocity's change d since the
+    // last ping (the vehicle follows the helm's speed only to helm_speed_rel_std:
+    // slip, acceleration).
+    const double de = helm_speed_mps_ * std::sin(psi) - through_water_e_mps_;
+    const double dn = helm_speed_mps_ * std::cos(psi) - through_water_n_mps_;
+    const double q = p_.current_rw_mps_per_sqrt_s * p_.current_rw_mps_per_sqrt_s;
+    return last_ping_vel_var_ + q * t_s +
+           p_.helm_speed_rel_std * p_.helm_speed_rel_std * (de * de + dn * dn);
+}
+
+void NavCore::note_current(double psi) {
+    const double sp = std::sin(psi), cp = std::cos(psi);
+    ground_e_unscaled_ = u_fwd_ * sp + u_stb_ * cp;
+    ground_n_unscaled_ = u_fwd_ * cp - u_stb_ * sp;
+    through_water_e_mps_ = helm_speed_mps_ * sp;
+    through_water_n_mps_ = helm_speed_mps_ * cp;
+    current_e_mps_ = x_(kScale) * ground_e_unscaled_ - through_water_e_mps_;
+    current_n_mps_ = x_(kScale) * ground_n_unscaled_ - through_water_n_mps_;
+    const double g2 =
+        x_(kScale) * x_(kScale) *
+        (ground_e_unscaled_ * ground_e_unscaled_ + ground_n_unscaled_ * ground_n_unscaled_);
+    last_ping_vel_var_ = x_(kScale) * x_(kScale) * dvl_var_ + heading_var_now(t_us_) * g2;
+}
+
+// Correlated velocity error since the start of the dropout (or surface drift):
+// var = sd^2 T^2, added as sd^2 (T1^2 - T0^2) per step.
+double NavCore::correlated_var(bool surface, double dt, double var_rate) {
+    if (surface != surface_step_)
+        dropout_s_ = 0.0;
+    surface_step_ = surface;
+    const double t1 = dropout_s_ + dt;
+    const double var = var_rate * (t1 * t1 - dropout_s_ * dropout_s_);
+    dropout_s_ = t1;
+    return var;
+}
+
+bool NavCore::at_surface(int64_t utime) const {
+    return !p_.dvl_at_surface && !dived(utime) &&
+           ((have_mode_ && mode_ == VehicleMode::kSurfaced) ||
+            (depth_utime_ > 0 && dt_s(depth_utime_, utime) <= p_.depth_timeout_s));
+}
+
 void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     const double dt = dt_s(t_us_, utime);
     if (dt <= 0.0)
         return;
     const double lambda = nis_.factor();
     window_factor_ = std::max(window_factor_, lambda);
-    const bool surface = !p_.dvl_at_surface && !dived(utime) &&
-                         ((have_mode_ && mode_ == VehicleMode::kSurfaced) ||
-                          (depth_utime_ > 0 && dt_s(depth_utime_, utime) <= p_.depth_timeout_s));
+    const bool surface = at_surface(utime);
     StateMat F = StateMat::Identity();
     StateVec xp = x_;
     Mat2 Qp = Mat2::Identity() * (p_.pos_rw_m_per_sqrt_s * p_.pos_rw_m_per_sqrt_s * dt);
     const double psi_var = heading_var_now(utime);
     const double psi = heading_rad_ - heading_error(x_, heading_rad_);
     const double s = x_(kScale);
-    const double sp = std::sin(psi), cp = std::cos(psi);
-    // body velocity in the local frame: forward -> (sin, cos), starboard -> (cos, -sin)
-    const double re = u_fwd_ * sp + u_stb_ * cp;
-    const double rn = u_fwd_ * cp - u_stb_ * sp;
-    const double ve = s * re, vn = s * rn;
-    xp(kX) += ve * dt;
-    xp(kY) += vn * dt;
+    const StepVelocity v = step_velocity(dvl_valid, psi);
+    xp(kX) += v.ve * dt;
+    xp(kY) += v.vn * dt;
     if (surface) {
         // The DVL moves the estimate but teaches the calibration nothing (no
-        // coupling to heading error or scale), and the velocity carries a
-        // correlated error since the last fix: var = sd^2 T^2.
-        if (!surface_step_)
-            dropout_s_ = 0.0;
-        surface_step_ = true;
-        const double t1 = dropout_s_ + dt;
-        Qp += Mat2::Identity() * (p_.surface_drift_std_mps * p_.surface_drift_std_mps *
-                                  (t1 * t1 - dropout_s_ * dropout_s_));
-        dropout_s_ = t1;
+        // coupling to heading error or scale), with a correlated error since the last fix.
+        const double rate =
+            dropout_var_rate(p_.surface_drift_std_mps, psi, dvl_valid, dropout_s_ + dt);
+        Qp += Mat2::Identity() * correlated_var(true, dt, rate);
     } else {
-        if (surface_step_)
-            dropout_s_ = 0.0;
-        surface_step_ = false;
         // d(ve)/d(psi) = vn, d(vn)/d(psi) = -ve; d(psi)/d(b0, b1, b2) = -(1, cos, sin) psi_c
         const double h[3] = {1.0, std::cos(heading_rad_), std::sin(heading_rad_)};
         for (int i = 0; i < 3; i++) {
-            F(kX, kBias + i) = -vn * h[i] * dt;
-            F(kY, kBias + i) = ve * h[i] * dt;
+            F(kX, kBias + i) = -v.vn * h[i] * dt;
+            F(kY, kBias + i) = v.ve * h[i] * dt;
         }
-        F(kX, kScale) = re * dt;
-        F(kY, kScale) = rn * dt;
-        const Vec2 g(vn * dt, -ve * dt); // position sensitivity to heading error
+        F(kX, kScale) = v.re * dt;
+        F(kY, kScale) = v.rn * dt;
+        const Vec2 g(v.vn * dt, -v.ve * dt); // position sensitivity to heading error
         Qp += psi_var * g * g.transpose();
         if (dvl_valid) {
             Qp += Mat2::Identity() * (s * s * dvl_var * dt * dt);
+            surface_step_ = false;
             dropout_s_ = 0.0;
         } else {
-            // fully correlated velocity error over the dropout: var = sd^2 T^2
-            const double t1 = dropout_s_ + dt;
-            Qp += Mat2::Identity() * (p_.dropout_vel_std_mps * p_.dropout_vel_std_mps *
-                                      (t1 * t1 - dropout_s_ * dropout_s_));
-            dropout_s_ = t1;
+            const double rate =
+                dropout_var_rate(p_.dropout_vel_std_mps, psi, dvl_valid, dropout_s_ + dt);
+            Qp += Mat2::Identity() * correlated_var(false, dt, rate);
         }
     }
     StateMat Q = StateMat::Zero();
@@ -263,24 +331,24 @@ void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     x_ = xp;
     P_ = Pp;
     t_us_ = utime;
-    vel_e_ = ve;
-    vel_n_ = vn;
+    vel_e_ = v.ve;
+    vel_n_ = v.vn;
     push_step(utime, F, xp, Pp);
 }
 
-InputResult NavCore::add_heading(const HeadingSample &h) {
-    InputResult r;
+Input NavCore::add_heading(const HeadingSample &h) {
+    Reject rej = Reject::kNone;
     if (!std::isfinite(h.heading_rad) || !std::isfinite(h.std_rad)) {
-        r.reason = Reject::kNonFinite;
+        rej = Reject::kNonFinite;
     } else if (std::fabs(h.heading_rad) > 4.0 * kPi || h.std_rad > 1.0 ||
                !utime_plausible(h.utime)) {
-        r.reason = Reject::kAbsurdValue;
+        rej = Reject::kAbsurdValue;
     } else if (have_heading_ && h.utime <= heading_utime_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     }
-    if (r.reason != Reject::kNone) {
+    if (rej != Reject::kNone) {
         ++counters_.heading_rejected;
-        return r;
+        return Input::refused(reject_str(rej));
     }
     const double sd = std::max(h.std_rad > 0.0 ? h.std_rad : p_.heading_noise_std_rad,
                                p_.heading_noise_floor_rad);
@@ -292,41 +360,41 @@ InputResult NavCore::add_heading(const HeadingSample &h) {
     counters_.heading_period_s = heading_period_.period_s();
     counters_.heading_rate_contradicts_config = heading_period_.period_s() > p_.heading_timeout_s;
     ++counters_.heading_accepted;
-    r.accepted = true;
-    return r;
+    return Input::ok();
 }
 
-InputResult NavCore::add_depth(const DepthSample &d) {
-    InputResult r;
+Input NavCore::add_depth(const DepthSample &d) {
+    Reject rej = Reject::kNone;
     if (!std::isfinite(d.depth_m) || !std::isfinite(d.std_m)) {
-        r.reason = Reject::kNonFinite;
+        rej = Reject::kNonFinite;
     } else if (!utime_plausible(d.utime) || d.depth_m < -100.0 || d.depth_m > 12000.0) {
-        r.reason = Reject::kAbsurdValue;
+        rej = Reject::kAbsurdValue;
     } else if (depth_utime_ > 0 && d.utime <= depth_utime_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     }
-    if (r.reason != Reject::kNone) {
+    if (rej != Reject::kNone) {
         ++counters_.depth_rejected;
-        return r;
+        return Input::refused(reject_str(rej));
     }
     depth_utime_ = d.utime;
     depth_m_ = d.depth_m;
     ++counters_.depth_accepted;
-    r.accepted = true;
-    return r;
+    return Input::ok();
 }
 
-InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
-    InputResult r;
+// The DVL checks. Not const: a lone ping after a long gap is remembered, so
+// that the next one (the DVL resumed) is taken.
+Reject NavCore::check_dvl(const DvlSample &d) {
+    Reject rej = Reject::kNone;
     if (d.valid && (!std::isfinite(d.forward_mps) || !std::isfinite(d.starboard_mps) ||
                     !std::isfinite(d.fom_mps))) {
-        r.reason = Reject::kNonFinite;
+        rej = Reject::kNonFinite;
     } else if (!utime_plausible(d.utime) ||
                (d.valid && (std::hypot(d.forward_mps, d.starboard_mps) > p_.max_speed_mps ||
                             d.fom_mps > 1.0))) {
-        r.reason = Reject::kAbsurdValue;
+        rej = Reject::kAbsurdValue;
     } else if (have_dvl_ && d.utime <= last_dvl_utime_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     } else if (have_dvl_ && dt_s(last_dvl_utime_, d.utime) > p_.max_dvl_gap_s) {
         // a lone jump is refused; if the next ping follows this one, the DVL resumed
         if (gap_candidate_ && d.utime > gap_candidate_utime_ &&
@@ -335,14 +403,19 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
         } else {
             gap_candidate_ = true;
             gap_candidate_utime_ = d.utime;
-            r.reason = Reject::kTimeGap;
+            rej = Reject::kTimeGap;
         }
     } else if (initialised_ && d.utime < t_us_) {
-        r.reason = Reject::kTimeBackwards;
+        rej = Reject::kTimeBackwards;
     }
-    if (r.reason != Reject::kNone) {
+    return rej;
+}
+
+Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
+    const Reject rej = check_dvl(d);
+    if (rej != Reject::kNone) {
         ++counters_.dvl_rejected;
-        return r;
+        return Input::refused(reject_str(rej));
     }
     gap_candidate_ = false;
     have_dvl_ = true;
@@ -359,9 +432,8 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
             last_valid_dvl_utime_ = d.utime;
             dvl_var_ = sd * sd;
         }
-        r.reason = initialised_ ? Reject::kNoHeading : Reject::kNotInitialised;
-        ++counters_.dvl_ignored;
-        return r;
+        ++counters_.dvl_ignored; // taken: held for the first prediction
+        return Input::ok();
     }
     const bool fresh = d.valid && dt_s(t_us_, d.utime) <= dvl_timeout_s();
     predict(d.utime, fresh, sd * sd);
@@ -376,27 +448,36 @@ InputResult NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
         u_stb_ = d.starboard_mps;
         dvl_var_ = sd * sd;
         last_valid_dvl_utime_ = d.utime;
+        note_current(heading_rad_ - heading_error(x_, heading_rad_));
         ++counters_.dvl_accepted;
     } else {
-        r.dropout = true;
         ++counters_.dvl_dropouts;
     }
-    r.accepted = true;
     maybe_emit_nav(sink);
-    return r;
+    return Input::ok();
 }
 
-void NavCore::add_vehicle(const VehicleSample &v) {
-    ++counters_.vehicle_msgs;
+Input NavCore::add_vehicle(const VehicleSample &v) {
     if (v.mode != VehicleMode::kSurfaced && v.mode != VehicleMode::kOnTrack &&
-        v.mode != VehicleMode::kIdle)
-        return;
+        v.mode != VehicleMode::kIdle) {
+        ++counters_.vehicle_rejected;
+        return Input::refused("unknown vehicle mode");
+    }
+    if (!utime_plausible(v.utime)) {
+        ++counters_.vehicle_rejected;
+        return Input::refused(reject_str(Reject::kAbsurdValue));
+    }
+    ++counters_.vehicle_msgs;
     if (v.mode == VehicleMode::kSurfaced &&
         (!have_mode_ || mode_ != VehicleMode::kSurfaced || v.event == VehicleEvent::kSurfaced))
         surfaced_utime_ = v.utime;
     mode_ = v.mode;
     have_mode_ = true;
     vehicle_depth_m_ = std::isfinite(v.depth_m) ? v.depth_m : 0.0;
+    // a helm that never reports a speed (0) leaves the dropout model on the held velocity
+    helm_speed_mps_ = std::isfinite(v.speed_mps) && v.speed_mps > 0.0 ? v.speed_mps : 0.0;
+    helm_speed_known_ = helm_speed_known_ || helm_speed_mps_ > 0.0;
+    return Input::ok();
 }
 
 Reject NavCore::check_gps(const GpsSample &g, double *zx, double *zy) const {
@@ -416,7 +497,7 @@ Reject NavCore::check_gps(const GpsSample &g, double *zx, double *zy) const {
     return Reject::kNone;
 }
 
-GpsResult NavCore::add_gps(const GpsSample &g, NavSink *sink) {
+Input NavCore::add_gps(const GpsSample &g, NavSink *sink) {
     GpsResult r;
     double zx = 0.0, zy = 0.0;
     r.reason = check_gps(g, &zx, &zy);
@@ -430,7 +511,7 @@ GpsResult NavCore::add_gps(const GpsSample &g, NavSink *sink) {
             if (sink != nullptr)
                 sink->on_fix(g, r);
         }
-        return r;
+        return Input::refused(reject_str(r.reason));
     }
     const double sd =
         std::max(g.h_std_m > 0.0 ? g.h_std_m : p_.gps_noise_std_m, p_.gps_noise_floor_m);
@@ -443,7 +524,7 @@ GpsResult NavCore::add_gps(const GpsSample &g, NavSink *sink) {
     if (sink != nullptr)
         sink->on_fix(g, r);
     maybe_emit_nav(sink);
-    return r;
+    return Input::ok(); // taken: accepted, pending, gated or reset, as on_fix says
 }
 
 bool NavCore::agree(const PendingFix &a, const PendingFix &b) const {

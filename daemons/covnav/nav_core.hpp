@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cov/common/core_status.hpp"
 #include "cov/common/geo.hpp"
 #include "cov/common/samples.hpp"
 #include "covnav/nis_monitor.hpp"
@@ -78,14 +79,19 @@ struct NavParams {
     double period_timeout_factor = 2.5;  ///< timeouts are at least this many observed periods
     double dropout_vel_std_mps = 0.2;    ///< velocity error during dropouts, m/s (correlated)
     double surface_drift_std_mps = 0.25; ///< DVL velocity error at the surface (correlated), m/s
-    bool dvl_at_surface = false;         ///< trust DVL pings while at the surface
-    double max_speed_mps = 5.0;          ///< faster DVL measurement is refused, m/s
-    double max_dvl_gap_s = 60.0;         ///< a longer gap between DVL pings is refused, s
-    double nav_rate_hz = 5.0;            ///< NAV output rate (in message time), Hz
-    double trajectory_rate_hz = 5.0;     ///< sample rate of NAV_TRAJECTORY, Hz
-    double window_merge_s = 30.0;   ///< a fix within this of the previous extends its window, s
-    double aided_timeout_s = 30.0;  ///< status AIDED for this long after a fix, s
-    int64_t window_capacity = 8192; ///< filter steps kept for smoothing (longer dives: merged)
+    /// 1-sigma of the vehicle's through-water speed relative to the helm's
+    /// commanded speed, applied to a speed or heading change during a dropout
+    double helm_speed_rel_std = 0.2;
+    /// change of the water current during a dropout (random walk), m/s/sqrt(s)
+    double current_rw_mps_per_sqrt_s = 0.01;
+    bool dvl_at_surface = false;     ///< trust DVL pings while at the surface
+    double max_speed_mps = 5.0;      ///< faster DVL measurement is refused, m/s
+    double max_dvl_gap_s = 60.0;     ///< a longer gap between DVL pings is refused, s
+    double nav_rate_hz = 5.0;        ///< NAV output rate (in message time), Hz
+    double trajectory_rate_hz = 5.0; ///< sample rate of NAV_TRAJECTORY, Hz
+    double window_merge_s = 30.0;    ///< a fix within this of the previous extends its window, s
+    double aided_timeout_s = 30.0;   ///< status AIDED for this long after a fix, s
+    int64_t window_capacity = 8192;  ///< filter steps kept for smoothing (longer dives: merged)
     double min_dive_s = 60.0;     ///< a window this long or longer is a dive for the NIS monitor, s
     int nis_window = 10;          ///< surfacings the NIS monitor remembers
     double nis_confidence = 0.8;  ///< level of its upper confidence bound
@@ -98,7 +104,7 @@ struct NavParams {
     int init_fixes = 3;
 };
 
-/** Throws std::invalid_argument naming the first bad field. */
+/** Throws cov::ConfigError naming the first bad field. */
 void validate(const NavParams &p);
 
 /** Why an input was refused. */
@@ -116,11 +122,10 @@ enum class Reject : int8_t {
 };
 const char *reject_str(Reject r);
 
-/** Outcome of one input. */
+/** The filter's verdict on a GPS fix (the base of GpsResult). */
 struct InputResult {
     bool accepted = false; ///< used by the filter
     Reject reason = Reject::kNone;
-    bool dropout = false; ///< DVL: invalid (or surface) ping, predicted with inflated uncertainty
 };
 
 /** What became of a GPS fix (the navigation report's "outcome"). */
@@ -203,6 +208,7 @@ struct NavCounters {
     int64_t gps_init_pending = 0;  ///< fixes held as candidates until init_fixes agree
     int64_t depth_accepted = 0, depth_rejected = 0;
     int64_t vehicle_msgs = 0, windows_published = 0;
+    int64_t vehicle_rejected = 0;   ///< unknown mode or implausible stamp
     int64_t window_merges = 0;      ///< dives longer than the window: steps merged (never dropped)
     int64_t resets = 0;             ///< re-initialisations on GPS after a lock-out
     int64_t surfacings = 0;         ///< fixes fed to the NIS monitor
@@ -233,20 +239,25 @@ class PeriodMonitor {
 
 class NavCore {
   public:
-    /** Throws std::invalid_argument on bad parameters (start-up only). */
+    /** Throws cov::ConfigError on bad parameters (start-up only). Nothing else throws.
+     *  Every add_*() returns a cov::Input (core_status.hpp): a refused input is
+     *  counted and leaves the state unchanged; its reason is a static string. */
     NavCore(const NavParams &p, const GeoOrigin &origin);
 
-    /** One DVL ping: predicts to its time. Emits NAV to `sink` (may be NULL) when due. */
-    InputResult add_dvl(const DvlSample &s, NavSink *sink);
+    /** One DVL ping: predicts to its time. Emits NAV to `sink` (may be NULL) when due.
+     *  Before initialisation (or the first heading) a ping is taken and held. */
+    Input add_dvl(const DvlSample &s, NavSink *sink);
     /** One compass heading: stored for the next prediction. */
-    InputResult add_heading(const HeadingSample &s);
+    Input add_heading(const HeadingSample &s);
     /** One GPS fix: init_fixes agreeing fixes initialise; later fixes are gated; an
-     *  accepted fix closes (or extends) the window and emits its smoothed trajectory. */
-    GpsResult add_gps(const GpsSample &s, NavSink *sink);
+     *  accepted fix closes (or extends) the window and emits its smoothed trajectory.
+     *  Refused: malformed, stale or taken while dived (the last also goes to on_fix).
+     *  Taken fixes report their outcome (accepted, pending, gated, reset) in on_fix. */
+    Input add_gps(const GpsSample &s, NavSink *sink);
     /** Vehicle state: decides dived / surfaced (see the header comment). */
-    void add_vehicle(const VehicleSample &s);
+    Input add_vehicle(const VehicleSample &s);
     /** Depth below the surface. */
-    InputResult add_depth(const DepthSample &s);
+    Input add_depth(const DepthSample &s);
 
     bool initialised() const { return initialised_; }
     NavEstimate estimate() const;
@@ -268,6 +279,16 @@ class NavCore {
         double x_m, y_m, var_m2;
     };
 
+    /** World velocity integrated over one step, and its part per unit DVL scale. */
+    struct StepVelocity {
+        double ve = 0.0, vn = 0.0; ///< m/s
+        double re = 0.0, rn = 0.0; ///< d(ve, vn)/d(scale), m/s
+    };
+    StepVelocity step_velocity(bool dvl_valid, double psi) const;
+    double dropout_var_rate(double base_std_mps, double psi, bool dvl_valid, double t_s) const;
+    double correlated_var(bool surface, double dt, double var_rate);
+    void note_current(double psi);
+    bool at_surface(int64_t utime) const;
     void predict(int64_t utime, bool dvl_valid, double dvl_var);
     void push_step(int64_t utime, const StateMat &F, const StateVec &x_pred,
                    const StateMat &P_pred);
@@ -279,6 +300,7 @@ class NavCore {
     double dvl_timeout_s() const;
     bool agree(const PendingFix &a, const PendingFix &b) const;
     Reject check_gps(const GpsSample &g, double *zx, double *zy) const;
+    Reject check_dvl(const DvlSample &d);
     GpsResult init_on(const GpsSample &g, double zx, double zy, double var, NavSink *sink);
     void initialise(int64_t utime, double zx, double zy, double var);
     GpsResult update(const GpsSample &g, double zx, double zy, double var, NavSink *sink);
@@ -301,8 +323,16 @@ class NavCore {
     int64_t last_dvl_utime_ = 0;
     bool have_dvl_ = false;
     double u_fwd_ = 0.0, u_stb_ = 0.0; // last valid body velocity, m/s
-    double dvl_var_ = 0.0;             // its noise variance per component, (m/s)^2
-    bool gap_candidate_ = false;       // a ping after a long gap was seen
+    // at the last valid ping (world frame): DVL ground velocity / scale, the
+    // helm's through-water velocity and the current they imply, m/s
+    double ground_e_unscaled_ = 0.0, ground_n_unscaled_ = 0.0;
+    double through_water_e_mps_ = 0.0, through_water_n_mps_ = 0.0;
+    double current_e_mps_ = 0.0, current_n_mps_ = 0.0;
+    double last_ping_vel_var_ = 0.0; // its velocity error variance per axis, (m/s)^2
+    double helm_speed_mps_ = 0.0;    // VEHICLE speed_mps, commanded through water
+    bool helm_speed_known_ = false;  // the helm has reported a speed > 0
+    double dvl_var_ = 0.0;           // its noise variance per component, (m/s)^2
+    bool gap_candidate_ = false;     // a ping after a long gap was seen
     int64_t gap_candidate_utime_ = 0;
     int64_t last_valid_dvl_utime_ = 0;
     double dropout_s_ = 0.0;    // current dropout duration, s
