@@ -43,7 +43,12 @@ add_dependencies(cov_lcmtypes_c cov_lcmtypes_gen)
 target_include_directories(cov_lcmtypes_c PUBLIC $<BUILD_INTERFACE:${GEN_C_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lcmtypes>)
 target_link_libraries(cov_lcmtypes_c PUBLIC lcm::lcm)
-target_compile_options(cov_lcmtypes_c PRIVATE -w)
+# LCM 1.3.1's lcm_coretypes.h decodes a double by writing it through an int64_t*
+# (__double_decode_array), which breaks C's aliasing rules: with strict aliasing
+# GCC -O3 may keep a double's value from before the decode (covrender read every
+# TRUTH position as 0). Every target that decodes LCM messages is built without
+# that assumption, the generated C library included.
+target_compile_options(cov_lcmtypes_c PRIVATE -w PUBLIC -fno-strict-aliasing)
 add_library(cov::lcmtypes_c ALIAS cov_lcmtypes_c)
 
 # C++ bindings: header only.
@@ -52,6 +57,7 @@ add_dependencies(cov_lcmtypes_cpp cov_lcmtypes_gen)
 target_include_directories(cov_lcmtypes_cpp SYSTEM INTERFACE $<BUILD_INTERFACE:${GEN_CPP_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lcmtypes>)
 target_link_libraries(cov_lcmtypes_cpp INTERFACE lcm::lcm)
+target_compile_options(cov_lcmtypes_cpp INTERFACE -fno-strict-aliasing)
 add_library(cov::lcmtypes_cpp ALIAS cov_lcmtypes_cpp)
 
 set(COV_LCM_FILES ${COV_LCM_FILES} PARENT_SCOPE)
