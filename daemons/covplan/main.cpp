@@ -170,16 +170,12 @@ int main(int argc, char **argv) {
         return args.code;
     cov::PlanConfig pc;
     cov::SequencerConfig sc;
+    std::unique_ptr<cov::PlanCore> core;
     try {
         pc = load_config(o, &sc);
+        core = cov::PlanCore::create(pc);
     } catch (const std::exception &e) {
         std::fprintf(stderr, "covplan: %s\n", e.what());
-        return 2;
-    }
-    std::string err;
-    auto core = cov::PlanCore::create(pc, &err);
-    if (!core) {
-        std::fprintf(stderr, "covplan: %s\n", err.c_str());
         return 2;
     }
     lcm::LCM lcm(o.lcm_url);

@@ -78,14 +78,8 @@ PlanCore::PlanCore(const PlanConfig &cfg)
 
 PlanCore::~PlanCore() = default;
 
-std::unique_ptr<PlanCore> PlanCore::create(const PlanConfig &cfg, std::string *err) {
-    try {
-        return std::make_unique<PlanCore>(cfg);
-    } catch (const ConfigError &e) {
-        if (err)
-            *err = e.what();
-        return nullptr;
-    }
+std::unique_ptr<PlanCore> PlanCore::create(const PlanConfig &cfg) {
+    return std::make_unique<PlanCore>(cfg);
 }
 
 double PlanCore::overlap_spacing_m() const {

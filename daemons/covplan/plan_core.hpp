@@ -47,7 +47,7 @@ class PlanCore {
     explicit PlanCore(const PlanConfig &cfg);
     /// For callers without exceptions: nullptr and *err (the ConfigError's
     /// message) on a bad config.
-    static std::unique_ptr<PlanCore> create(const PlanConfig &cfg, std::string *err);
+    static std::unique_ptr<PlanCore> create(const PlanConfig &cfg); ///< throws ConfigError
     ~PlanCore();
     PlanCore(const PlanCore &) = delete;
     PlanCore &operator=(const PlanCore &) = delete;

@@ -77,8 +77,7 @@ void BM_PlannerDecision(benchmark::State &state) {
     int timed = 0, criteria_n = 0;
     for (auto _ : state) {
         state.PauseTiming();
-        std::string err;
-        auto plan = cov::PlanCore::create(w.pc, &err);
+        auto plan = cov::PlanCore::create(w.pc);
         cov_grid_t *g = nullptr;
         cov_grid_create(&w.cfg, &g);
         double vx = 0, vy = -20;

@@ -5,9 +5,9 @@
 #include <random>
 #include <set>
 
+#include "cov/wire/tile_codec.hpp"
 #include "map_publisher.hpp"
 #include "part_fixture.hpp"
-#include "cov/wire/tile_codec.hpp"
 
 using namespace covtest;
 

@@ -76,8 +76,7 @@ inline std::vector<Step> run_scenario(cov::PlannerKind kind, double drift_m, int
     cov_grid_t *g = nullptr;
     cov_lookmodel_t *lm = nullptr;
     std::vector<Step> out;
-    std::string err;
-    auto plan = cov::PlanCore::create(p, &err);
+    auto plan = cov::PlanCore::create(p);
     if (plan && cov_curve_preset(p.curve.c_str(), &curve) == COV_OK &&
         scenario_map(p, curve, &g, &lm)) {
         double vy = -p.run_in_m;

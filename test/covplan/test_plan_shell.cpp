@@ -76,9 +76,8 @@ cov::PlanConfig plan_config(cov::PlannerKind kind) {
 }
 
 std::unique_ptr<cov::PlanCore> make_plan(cov::PlannerKind kind) {
-    std::string err;
-    auto p = cov::PlanCore::create(plan_config(kind), &err);
-    EXPECT_TRUE(p) << err;
+    auto p = cov::PlanCore::create(plan_config(kind));
+    EXPECT_TRUE(p);
     return p;
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "cov/common/core_status.hpp"
 #include "plan_core.hpp"
 
 namespace {
@@ -68,9 +69,8 @@ TEST(PlanCore, BenefitMatchesBruteForce) {
     Maps m;
     make_maps(&m, p);
     fly(&m, 20, true, -10, 90, 1.5);
-    std::string err;
-    auto plan = cov::PlanCore::create(p, &err);
-    ASSERT_TRUE(plan) << err;
+    auto plan = cov::PlanCore::create(p);
+    ASSERT_TRUE(plan);
     for (double d : {10.25, 37.75, 60.25}) {
         double B = 0, area = 0, n = 0;
         ASSERT_TRUE(plan->evaluate(m.g, d, true, &B, &area, &n));
@@ -112,9 +112,8 @@ TEST(PlanCore, EverySweepTrackMeetsTheNoGapConstraint) {
     cov::PlanConfig p = config();
     Maps m;
     make_maps(&m, p);
-    std::string err;
-    auto plan = cov::PlanCore::create(p, &err);
-    ASSERT_TRUE(plan) << err;
+    auto plan = cov::PlanCore::create(p);
+    ASSERT_TRUE(plan);
     double vy = -p.run_in_m;
     int sweeps = 0;
     for (int k = 0; k < 12; k++) {
@@ -144,8 +143,7 @@ TEST(PlanCore, AGapLeftByDriftIsRevisited) {
     cov::PlanConfig p = config();
     Maps m;
     make_maps(&m, p);
-    std::string err;
-    auto plan = cov::PlanCore::create(p, &err);
+    auto plan = cov::PlanCore::create(p);
     ASSERT_TRUE(plan);
     cov::PlanDecision d0 = plan->decide(m.g, 0, -p.run_in_m);
     ASSERT_FALSE(d0.done);
@@ -169,8 +167,7 @@ TEST(PlanCore, StopsExactlyWhenCriterion17Holds) {
     p.workspace_xy_m = {0, 0, 10, 0, 10, 10, 0, 10}; // 400 cells
     Maps m;
     make_maps(&m, p);
-    std::string err;
-    auto plan = cov::PlanCore::create(p, &err);
+    auto plan = cov::PlanCore::create(p);
     ASSERT_TRUE(plan);
     const cov_grid_config_t *gc = cov_grid_config(m.g);
     const int K = gc->levels.k;
@@ -207,8 +204,7 @@ TEST(PlanCore, LawnmowerSpacingMeetsTheObjectiveWhenFollowedExactly) {
     p.planner = cov::PlannerKind::kLawnmower;
     Maps m;
     make_maps(&m, p);
-    std::string err;
-    auto plan = cov::PlanCore::create(p, &err);
+    auto plan = cov::PlanCore::create(p);
     ASSERT_TRUE(plan);
     EXPECT_GT(plan->lawnmower_spacing_m(), plan->overlap_spacing_m());
     int n = 0;
@@ -228,11 +224,17 @@ TEST(PlanCore, LawnmowerSpacingMeetsTheObjectiveWhenFollowedExactly) {
 TEST(PlanCore, BadConfigIsRefusedWithTheKeyNamed) {
     cov::PlanConfig p = config();
     p.confidence = 1.5;
-    std::string err;
-    EXPECT_FALSE(cov::PlanCore::create(p, &err));
-    EXPECT_NE(err.find("confidence"), std::string::npos);
+    // THEN construction throws ConfigError naming the key, then the curve
+    auto message_of = [](const cov::PlanConfig &c) {
+        try {
+            cov::PlanCore::create(c);
+        } catch (const cov::ConfigError &e) {
+            return std::string(e.what());
+        }
+        return std::string("(accepted)");
+    };
+    EXPECT_NE(message_of(p).find("confidence"), std::string::npos) << message_of(p);
     p = config();
     p.curve = "no-such-seabed";
-    EXPECT_FALSE(cov::PlanCore::create(p, &err));
-    EXPECT_NE(err.find("no-such-seabed"), std::string::npos);
+    EXPECT_NE(message_of(p).find("no-such-seabed"), std::string::npos) << message_of(p);
 }

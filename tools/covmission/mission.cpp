@@ -418,15 +418,12 @@ void Mission::create_cores() {
         throw std::runtime_error("drop fractions must be in [0, 1)");
     I.sim.reset(new sim::Sim(cfg_.sim));
     I.nav.reset(new nav::NavCore(cfg_.nav, cfg_.origin));
-    std::string err;
     I.est = MapCore::create(cfg_.map, {});
     MapConfig eval = cfg_.map;
     eval.publish_period_s = 1e9; // evaluation maps publish nothing of use
     I.bel = MapCore::create(eval, {});
     I.act = MapCore::create(eval, {});
-    I.plan = PlanCore::create(cfg_.plan, &err);
-    if (!I.plan)
-        throw std::runtime_error(err);
+    I.plan = PlanCore::create(cfg_.plan);
     if (!cfg_.log_path.empty()) {
         I.log.reset(lcm_eventlog_create(cfg_.log_path.c_str(), "w"));
         if (!I.log)

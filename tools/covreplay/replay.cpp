@@ -547,13 +547,11 @@ std::unique_ptr<Replayer> Replayer::create(const ReplayConfig &cfg, std::string 
     }
     try {
         I.est = MapCore::create(cfg.map, cfg.curves);
+        I.plan = PlanCore::create(cfg.plan);
     } catch (const ConfigError &e) {
         *err = e.what();
         return nullptr;
     }
-    I.plan = PlanCore::create(cfg.plan, err);
-    if (!I.plan)
-        return nullptr;
     try {
         I.seq.reset(new MissionSequencer(cfg.sequencer, cfg.plan));
     } catch (const std::exception &e) {
