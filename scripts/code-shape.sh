@@ -27,8 +27,16 @@ done
 
 echo
 echo "## Longest functions (lines, file(line): function)"
-list=$(find libcov daemons tools \( -name '*.c' -o -name '*.cpp' \) -print0 | xargs -0 pmccabe 2>/dev/null |
-  awk '{print $5, $6, $7}' | sort -n -r)
+# pmccabe does not parse C++17 nested namespaces (namespace a::b {): read a copy of
+# each file with them joined into one name (the braces stay balanced).
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+find libcov daemons tools \( -name '*.c' -o -name '*.cpp' \) | while read -r f; do
+  mkdir -p "$tmp/$(dirname "$f")"
+  sed -E 's/namespace ([A-Za-z_][A-Za-z0-9_]*)::([A-Za-z_][A-Za-z0-9_:]*) *\{/namespace \1__\2 {/' "$f" > "$tmp/$f"
+done
+list=$(cd "$tmp" && find libcov daemons tools \( -name '*.c' -o -name '*.cpp' \) -print0 |
+  xargs -0 pmccabe 2>/dev/null | awk '{print $5, $6, $7}' | sed 's/__/::/g' | sort -n -r)
 echo "$list" | head -n "$top"
 echo
 echo "functions over 60 lines: $(echo "$list" | awk '$1 > 60' | wc -l) of $(echo "$list" | wc -l)"
