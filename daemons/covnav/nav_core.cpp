@@ -13,9 +13,10 @@ using Mat2 = Eigen::Matrix2d;
 using Vec2 = Eigen::Vector2d;
 using Gain = Eigen::Matrix<double, kStateDim, 2>;
 
-void require(bool ok, const char *field) {
+void require(bool ok, const char *field, const char *member, double value) {
     if (!ok)
-        throw ConfigError(std::string("nav: invalid value of ") + field);
+        throw ConfigError(std::string("nav: invalid value of ") + field + " (" + member + " = " +
+                          std::to_string(value) + ")");
 }
 
 /// The local frame, or ConfigError naming the bad origin.
@@ -81,53 +82,107 @@ const char *fix_outcome_str(FixOutcome o) {
     return "?";
 }
 
-void validate(const NavParams &p) {
-    require(p.dvl_noise_std_mps > 0.0 && p.dvl_noise_std_mps < 1.0, "dvl_noise_std_mps");
-    require(p.dvl_noise_floor_mps >= 0.0 && p.dvl_noise_floor_mps < 1.0, "dvl_noise_floor_mps");
-    require(p.heading_noise_std_rad > 0.0 && p.heading_noise_std_rad < 1.0, "heading_noise_std");
+namespace {
+void validate_sensors(const NavParams &p) {
+    require(p.dvl_noise_std_mps > 0.0 && p.dvl_noise_std_mps < 1.0, "dvl_noise_std_mps",
+            "dvl_noise_std_mps", static_cast<double>(p.dvl_noise_std_mps));
+    require(p.dvl_noise_floor_mps >= 0.0 && p.dvl_noise_floor_mps < 1.0, "dvl_noise_floor_mps",
+            "dvl_noise_floor_mps", static_cast<double>(p.dvl_noise_floor_mps));
+    require(p.heading_noise_std_rad > 0.0 && p.heading_noise_std_rad < 1.0, "heading_noise_std",
+            "heading_noise_std_rad", static_cast<double>(p.heading_noise_std_rad));
     require(p.heading_noise_floor_rad >= 0.0 && p.heading_noise_floor_rad < 1.0,
-            "heading_noise_floor");
-    require(p.heading_timeout_s > 0.0 && p.heading_timeout_s <= 60.0, "heading_timeout_s");
-    require(p.stale_heading_std_rad > 0.0 && p.stale_heading_std_rad <= kPi, "stale_heading_std");
-    require(p.gps_noise_std_m > 0.0 && p.gps_noise_std_m < 1000.0, "gps_noise_std_m");
-    require(p.gps_noise_floor_m >= 0.0 && p.gps_noise_floor_m < 1000.0, "gps_noise_floor_m");
-    require(p.gps_gate_chi2 > 0.0 && p.gps_gate_chi2 < 1e6, "gps_gate_chi2");
-    require(p.gps_max_lag_s >= 0.0 && p.gps_max_lag_s <= 10.0, "gps_max_lag_s");
-    require(p.gps_max_depth_m >= 0.0 && p.gps_max_depth_m <= 100.0, "gps_max_depth_m");
-    require(p.depth_timeout_s > 0.0 && p.depth_timeout_s <= 3600.0, "depth_timeout_s");
-    require(p.init_bias_std_rad > 0.0 && p.init_bias_std_rad <= kPi, "init_bias_std");
+            "heading_noise_floor", "heading_noise_floor_rad",
+            static_cast<double>(p.heading_noise_floor_rad));
+    require(p.heading_timeout_s > 0.0 && p.heading_timeout_s <= 60.0, "heading_timeout_s",
+            "heading_timeout_s", static_cast<double>(p.heading_timeout_s));
+    require(p.stale_heading_std_rad > 0.0 && p.stale_heading_std_rad <= kPi, "stale_heading_std",
+            "stale_heading_std_rad", static_cast<double>(p.stale_heading_std_rad));
+    require(p.gps_noise_std_m > 0.0 && p.gps_noise_std_m < 1000.0, "gps_noise_std_m",
+            "gps_noise_std_m", static_cast<double>(p.gps_noise_std_m));
+    require(p.gps_noise_floor_m >= 0.0 && p.gps_noise_floor_m < 1000.0, "gps_noise_floor_m",
+            "gps_noise_floor_m", static_cast<double>(p.gps_noise_floor_m));
+    require(p.gps_gate_chi2 > 0.0 && p.gps_gate_chi2 < 1e6, "gps_gate_chi2", "gps_gate_chi2",
+            static_cast<double>(p.gps_gate_chi2));
+    require(p.gps_max_lag_s >= 0.0 && p.gps_max_lag_s <= 10.0, "gps_max_lag_s", "gps_max_lag_s",
+            static_cast<double>(p.gps_max_lag_s));
+    require(p.gps_max_depth_m >= 0.0 && p.gps_max_depth_m <= 100.0, "gps_max_depth_m",
+            "gps_max_depth_m", static_cast<double>(p.gps_max_depth_m));
+    require(p.depth_timeout_s > 0.0 && p.depth_timeout_s <= 3600.0, "depth_timeout_s",
+            "depth_timeout_s", static_cast<double>(p.depth_timeout_s));
+}
+
+void validate_model(const NavParams &p) {
+    require(p.init_bias_std_rad > 0.0 && p.init_bias_std_rad <= kPi, "init_bias_std",
+            "init_bias_std_rad", static_cast<double>(p.init_bias_std_rad));
     require(p.init_deviation_std_rad >= 0.0 && p.init_deviation_std_rad <= 0.5 * kPi,
-            "init_deviation_std");
-    require(p.init_scale_std > 0.0 && p.init_scale_std < 0.5, "init_scale_std");
-    require(p.misalignment_std_rad >= 0.0 && p.misalignment_std_rad <= 0.5, "misalignment_std");
-    require(p.bias_rw_rad_per_sqrt_s > 0.0 && p.bias_rw_rad_per_sqrt_s < 0.1, "bias_rw");
+            "init_deviation_std", "init_deviation_std_rad",
+            static_cast<double>(p.init_deviation_std_rad));
+    require(p.init_scale_std > 0.0 && p.init_scale_std < 0.5, "init_scale_std", "init_scale_std",
+            static_cast<double>(p.init_scale_std));
+    require(p.misalignment_std_rad >= 0.0 && p.misalignment_std_rad <= 0.5, "misalignment_std",
+            "misalignment_std_rad", static_cast<double>(p.misalignment_std_rad));
+    require(p.bias_rw_rad_per_sqrt_s > 0.0 && p.bias_rw_rad_per_sqrt_s < 0.1, "bias_rw",
+            "bias_rw_rad_per_sqrt_s", static_cast<double>(p.bias_rw_rad_per_sqrt_s));
     require(p.deviation_rw_rad_per_sqrt_s >= 0.0 && p.deviation_rw_rad_per_sqrt_s < 0.1,
-            "deviation_rw");
-    require(p.scale_rw_per_sqrt_s > 0.0 && p.scale_rw_per_sqrt_s < 0.1, "scale_rw");
-    require(p.pos_rw_m_per_sqrt_s > 0.0 && p.pos_rw_m_per_sqrt_s < 10.0, "pos_rw");
-    require(p.dvl_timeout_s > 0.0 && p.dvl_timeout_s <= 60.0, "dvl_timeout_s");
+            "deviation_rw", "deviation_rw_rad_per_sqrt_s",
+            static_cast<double>(p.deviation_rw_rad_per_sqrt_s));
+    require(p.scale_rw_per_sqrt_s > 0.0 && p.scale_rw_per_sqrt_s < 0.1, "scale_rw",
+            "scale_rw_per_sqrt_s", static_cast<double>(p.scale_rw_per_sqrt_s));
+    require(p.pos_rw_m_per_sqrt_s > 0.0 && p.pos_rw_m_per_sqrt_s < 10.0, "pos_rw",
+            "pos_rw_m_per_sqrt_s", static_cast<double>(p.pos_rw_m_per_sqrt_s));
+    require(p.dvl_timeout_s > 0.0 && p.dvl_timeout_s <= 60.0, "dvl_timeout_s", "dvl_timeout_s",
+            static_cast<double>(p.dvl_timeout_s));
     require(p.period_timeout_factor >= 1.0 && p.period_timeout_factor <= 20.0,
-            "period_timeout_factor");
-    require(p.dropout_vel_std_mps > 0.0 && p.dropout_vel_std_mps < 10.0, "dropout_vel_std_mps");
+            "period_timeout_factor", "period_timeout_factor",
+            static_cast<double>(p.period_timeout_factor));
+    require(p.dropout_vel_std_mps > 0.0 && p.dropout_vel_std_mps < 10.0, "dropout_vel_std_mps",
+            "dropout_vel_std_mps", static_cast<double>(p.dropout_vel_std_mps));
     require(p.surface_drift_std_mps > 0.0 && p.surface_drift_std_mps < 10.0,
-            "surface_drift_std_mps");
-    require(p.helm_speed_rel_std >= 0.0 && p.helm_speed_rel_std <= 2.0, "helm_speed_rel_std");
+            "surface_drift_std_mps", "surface_drift_std_mps",
+            static_cast<double>(p.surface_drift_std_mps));
+    require(p.helm_speed_rel_std >= 0.0 && p.helm_speed_rel_std <= 2.0, "helm_speed_rel_std",
+            "helm_speed_rel_std", static_cast<double>(p.helm_speed_rel_std));
     require(p.current_rw_mps_per_sqrt_s >= 0.0 && p.current_rw_mps_per_sqrt_s < 1.0,
-            "current_rw_mps_per_sqrt_s");
-    require(p.max_speed_mps > 0.0 && p.max_speed_mps <= 50.0, "max_speed_mps");
-    require(p.max_dvl_gap_s > p.dvl_timeout_s && p.max_dvl_gap_s <= 3600.0, "max_dvl_gap_s");
-    require(p.nav_rate_hz > 0.0 && p.nav_rate_hz <= 1000.0, "nav_rate_hz");
-    require(p.trajectory_rate_hz > 0.0 && p.trajectory_rate_hz <= 1000.0, "trajectory_rate_hz");
-    require(p.window_merge_s >= 0.0 && p.window_merge_s <= 3600.0, "window_merge_s");
-    require(p.aided_timeout_s >= 0.0, "aided_timeout_s");
-    require(p.window_capacity >= 16 && p.window_capacity <= (1 << 22), "window_capacity");
-    require(p.min_dive_s >= 0.0 && p.min_dive_s <= 86400.0, "min_dive_s");
-    require(p.nis_window >= 1 && p.nis_window <= 1000, "nis_window");
-    require(p.nis_confidence > 0.0 && p.nis_confidence < 1.0, "nis_confidence");
-    require(p.nis_prior_count >= 0.0 && p.nis_prior_count <= 1000.0, "nis_prior_count");
-    require(p.max_inflation >= 1.0 && p.max_inflation <= 1e4, "max_inflation");
-    require(p.reset_fixes >= 2 && p.reset_fixes <= 100, "reset_fixes");
-    require(p.init_fixes >= 1 && p.init_fixes <= 20, "init_fixes");
+            "current_rw_mps_per_sqrt_s", "current_rw_mps_per_sqrt_s",
+            static_cast<double>(p.current_rw_mps_per_sqrt_s));
+    require(p.max_speed_mps > 0.0 && p.max_speed_mps <= 50.0, "max_speed_mps", "max_speed_mps",
+            static_cast<double>(p.max_speed_mps));
+    require(p.max_dvl_gap_s > p.dvl_timeout_s && p.max_dvl_gap_s <= 3600.0, "max_dvl_gap_s",
+            "max_dvl_gap_s", static_cast<double>(p.max_dvl_gap_s));
+}
+
+void validate_output_and_monitor(const NavParams &p) {
+    require(p.nav_rate_hz > 0.0 && p.nav_rate_hz <= 1000.0, "nav_rate_hz", "nav_rate_hz",
+            static_cast<double>(p.nav_rate_hz));
+    require(p.trajectory_rate_hz > 0.0 && p.trajectory_rate_hz <= 1000.0, "trajectory_rate_hz",
+            "trajectory_rate_hz", static_cast<double>(p.trajectory_rate_hz));
+    require(p.window_merge_s >= 0.0 && p.window_merge_s <= 3600.0, "window_merge_s",
+            "window_merge_s", static_cast<double>(p.window_merge_s));
+    require(p.aided_timeout_s >= 0.0, "aided_timeout_s", "aided_timeout_s",
+            static_cast<double>(p.aided_timeout_s));
+    require(p.window_capacity >= 16 && p.window_capacity <= (1 << 22), "window_capacity",
+            "window_capacity", static_cast<double>(p.window_capacity));
+    require(p.min_dive_s >= 0.0 && p.min_dive_s <= 86400.0, "min_dive_s", "min_dive_s",
+            static_cast<double>(p.min_dive_s));
+    require(p.nis_window >= 1 && p.nis_window <= 1000, "nis_window", "nis_window",
+            static_cast<double>(p.nis_window));
+    require(p.nis_confidence > 0.0 && p.nis_confidence < 1.0, "nis_confidence", "nis_confidence",
+            static_cast<double>(p.nis_confidence));
+    require(p.nis_prior_count >= 0.0 && p.nis_prior_count <= 1000.0, "nis_prior_count",
+            "nis_prior_count", static_cast<double>(p.nis_prior_count));
+    require(p.max_inflation >= 1.0 && p.max_inflation <= 1e4, "max_inflation", "max_inflation",
+            static_cast<double>(p.max_inflation));
+    require(p.reset_fixes >= 2 && p.reset_fixes <= 100, "reset_fixes", "reset_fixes",
+            static_cast<double>(p.reset_fixes));
+    require(p.init_fixes >= 1 && p.init_fixes <= 20, "init_fixes", "init_fixes",
+            static_cast<double>(p.init_fixes));
+}
+} // namespace
+
+void validate(const NavParams &p) {
+    validate_sensors(p);
+    validate_model(p);
+    validate_output_and_monitor(p);
 }
 
 void PeriodMonitor::add(int64_t utime) {
