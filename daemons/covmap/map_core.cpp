@@ -3,6 +3,7 @@
 #include "map_core.hpp"
 
 #include "cov/common/samples.hpp"
+#include "cov/wire/lcm_convert.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,16 +32,10 @@ bool cov2_ok(const double c[4], double max_std_m) {
     return c[0] <= max_std_m * max_std_m && c[3] <= max_std_m * max_std_m;
 }
 
-cov_pose_sample_t to_pose(int64_t utime, double x_m, double y_m, double heading_rad,
-                          const double pos_cov[4]) {
-    cov_pose_sample_t s{};
-    s.utime = utime;
-    s.x_m = x_m;
-    s.y_m = y_m;
-    s.heading_rad = wrap_pi(heading_rad);
-    s.cov_xx_m2 = pos_cov[0];
-    s.cov_xy_m2 = 0.5 * (pos_cov[1] + pos_cov[2]);
-    s.cov_yy_m2 = pos_cov[3];
+// covmap wraps the heading into (-pi, pi]; the conversion is cov_wire's.
+template <typename Msg> cov_pose_sample_t to_pose(const Msg &m) {
+    cov_pose_sample_t s = to_pose_sample(m);
+    s.heading_rad = wrap_pi(s.heading_rad);
     return s;
 }
 
@@ -124,7 +119,7 @@ Input MapCore::on_nav(const nav_t &m, MapSink *sink) {
         return reject(rej, "NAV window_id negative");
     ++counters_.nav_accepted;
     last_utime_ = std::max(last_utime_, m.utime);
-    const cov_pose_sample_t s = to_pose(m.utime, m.x_m, m.y_m, m.heading_rad, m.pos_cov);
+    const cov_pose_sample_t s = to_pose(m);
     if (Leg *grown = tracker_.on_nav(s, m.window_id, folder_.last_window()))
         apply_live(*grown, false);
     if (publisher_.due(m.utime)) {
@@ -157,7 +152,7 @@ Input MapCore::on_trajectory(const nav_trajectory_t &m, MapSink *sink) {
             return reject(rej, "NAV_TRAJECTORY sample invalid",
                           "NAV_TRAJECTORY sample " + std::to_string(i) +
                               " invalid (non-finite, covariance not PSD, or time order)");
-        tr.push_back(to_pose(p.utime, p.x_m, p.y_m, p.heading_rad, p.pos_cov));
+        tr.push_back(to_pose(p));
     }
     ++counters_.trajectory_accepted;
     last_utime_ = std::max(last_utime_, m.utime);
