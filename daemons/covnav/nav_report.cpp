@@ -1,5 +1,7 @@
 #include "covnav/nav_report.hpp"
 
+#include "cov/common/json_number.hpp"
+
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -7,14 +9,6 @@
 namespace cov::nav {
 
 namespace {
-
-std::string num(double v) {
-    if (!std::isfinite(v))
-        return "null";
-    char b[40];
-    std::snprintf(b, sizeof b, "%.9g", v);
-    return b;
-}
 
 bool in_band(double v) {
     return v >= kChi2Dof2Lo && v <= kChi2Dof2Hi;
@@ -80,12 +74,13 @@ std::string totals_json(const NavReportTotals &t) {
     o += ", \"pending_init\": " + std::to_string(t.pending);
     o += ", \"surfacings\": " + std::to_string(t.surfacings);
     o += ", \"surfacings_in_band\": " + std::to_string(t.surfacings_in_band);
-    o += ", \"mean_surfacing_nis\": " + num(t.mean_surfacing_nis);
+    o += ", \"mean_surfacing_nis\": " + json_number(t.mean_surfacing_nis);
     o += ", \"windows\": " + std::to_string(t.windows);
     o += ", \"windows_in_band\": " + std::to_string(t.windows_in_band);
-    o += ", \"mean_window_nees\": " + num(t.mean_window_nees);
-    o += ", \"final_inflation\": " + num(t.final_inflation);
-    o += ", \"band_2dof_95\": [" + num(kChi2Dof2Lo) + ", " + num(kChi2Dof2Hi) + "]}";
+    o += ", \"mean_window_nees\": " + json_number(t.mean_window_nees);
+    o += ", \"final_inflation\": " + json_number(t.final_inflation);
+    o +=
+        ", \"band_2dof_95\": [" + json_number(kChi2Dof2Lo) + ", " + json_number(kChi2Dof2Hi) + "]}";
     return o;
 }
 
@@ -96,16 +91,20 @@ std::string NavReport::json() const {
         char b[160];
         std::snprintf(b, sizeof b, "    {\"utime\": %" PRId64, f.utime);
         o += b;
-        o += ", \"lat_deg\": " + num(f.lat_deg) + ", \"lon_deg\": " + num(f.lon_deg);
-        o += ", \"x_m\": " + num(f.x_m) + ", \"y_m\": " + num(f.y_m);
+        o +=
+            ", \"lat_deg\": " + json_number(f.lat_deg) + ", \"lon_deg\": " + json_number(f.lon_deg);
+        o += ", \"x_m\": " + json_number(f.x_m) + ", \"y_m\": " + json_number(f.y_m);
         o += std::string(", \"outcome\": \"") + fix_outcome_str(f.outcome) + "\"";
         o += std::string(", \"reason\": \"") + reject_str(f.reason) + "\"";
         o += ", \"surfacing\": " + std::string(f.surfacing ? "true" : "false");
-        o += ", \"nis\": " + num(f.nis) + ", \"test_ratio\": " + num(f.test_ratio);
-        o += ", \"innovation_m\": [" + num(f.innov_e_m) + ", " + num(f.innov_n_m) + "]";
-        o += ", \"predicted_cov_m2\": [" + num(f.pred_cov[0]) + ", " + num(f.pred_cov[1]) + ", " +
-             num(f.pred_cov[2]) + ", " + num(f.pred_cov[3]) + "]";
-        o += ", \"fix_var_m2\": " + num(f.r_m2) + ", \"inflation\": " + num(f.inflation) + "}";
+        o += ", \"nis\": " + json_number(f.nis) + ", \"test_ratio\": " + json_number(f.test_ratio);
+        o += ", \"innovation_m\": [" + json_number(f.innov_e_m) + ", " + json_number(f.innov_n_m) +
+             "]";
+        o += ", \"predicted_cov_m2\": [" + json_number(f.pred_cov[0]) + ", " +
+             json_number(f.pred_cov[1]) + ", " + json_number(f.pred_cov[2]) + ", " +
+             json_number(f.pred_cov[3]) + "]";
+        o += ", \"fix_var_m2\": " + json_number(f.r_m2) +
+             ", \"inflation\": " + json_number(f.inflation) + "}";
         o += i + 1 < fixes_.size() ? ",\n" : "\n";
     }
     o += "  ],\n  \"windows\": [\n";
@@ -118,7 +117,8 @@ std::string NavReport::json() const {
                       ", \"end_utime\": %" PRId64 ", \"samples\": %d",
                       w.window_id, w.start_utime, w.end_utime, w.samples);
         o += b;
-        o += ", \"nees_mid\": " + num(w.mid) + ", \"nees_mean\": " + num(w.mean) + "}";
+        o += ", \"nees_mid\": " + json_number(w.mid) + ", \"nees_mean\": " + json_number(w.mean) +
+             "}";
         o += ++i < windows_.size() ? ",\n" : "\n";
     }
     o += "  ]\n}\n";

@@ -11,6 +11,7 @@
 #include <deque>
 #include <sstream>
 
+#include "cov/common/json_number.hpp"
 #include "cov/mission_t.hpp"
 #include "cov/nav_status_t.hpp"
 #include "cov/wire/lcm_convert.hpp"
@@ -636,13 +637,6 @@ std::string jstr(const std::string &s) {
     }
     return o + "\"";
 }
-std::string jnum(double v) {
-    if (!std::isfinite(v))
-        return "null";
-    char b[40];
-    std::snprintf(b, sizeof b, "%.9g", v);
-    return b;
-}
 std::string hex32(uint32_t v) {
     char b[16];
     std::snprintf(b, sizeof b, "%08x", v);
@@ -694,9 +688,10 @@ std::string summary_json(const ReplayResult &r) {
     for (const auto &kv : r.outputs)
         o << (i++ ? ", " : "") << jstr(kv.first) << ": " << kv.second;
     o << "},\n  \"output_events\": " << r.output_events << ",\n  \"start_utime\": " << r.start_utime
-      << ",\n  \"end_utime\": " << r.end_utime << ",\n  \"log_span_s\": " << jnum(r.log_span_s)
-      << ",\n  \"wall_time_s\": " << jnum(r.wall_time_s)
-      << ",\n  \"realtime_factor\": " << jnum(r.realtime_factor)
+      << ",\n  \"end_utime\": " << r.end_utime
+      << ",\n  \"log_span_s\": " << json_number(r.log_span_s)
+      << ",\n  \"wall_time_s\": " << json_number(r.wall_time_s)
+      << ",\n  \"realtime_factor\": " << json_number(r.realtime_factor)
       << ",\n  \"planner\": {\"mode\": " << jstr(r.open_loop ? "open-loop" : "closed-loop")
       << ", \"planner\": " << jstr(r.planner) << ", \"stop_rule\": " << jstr(r.stop_rule)
       << ", \"seabed\": " << jstr(r.seabed) << ", \"decisions\": " << r.decisions
@@ -704,10 +699,10 @@ std::string summary_json(const ReplayResult &r) {
       << ", \"end_reason\": " << jstr(r.end_reason) << "},\n"
       << "  \"criteria\": {\"cells\": " << r.criteria.cells
       << ", \"cells_seen\": " << r.criteria.cells_seen
-      << ", \"mean_confidence_17\": " << jnum(r.criteria.mean)
-      << ", \"frac16\": " << jnum(r.criteria.frac16) << ", \"met16\": " << jb(r.criteria.met16)
-      << ", \"met17\": " << jb(r.criteria.met17)
-      << ", \"confident_mean\": " << jnum(r.confident_mean) << "},\n"
+      << ", \"mean_confidence_17\": " << json_number(r.criteria.mean)
+      << ", \"frac16\": " << json_number(r.criteria.frac16)
+      << ", \"met16\": " << jb(r.criteria.met16) << ", \"met17\": " << jb(r.criteria.met17)
+      << ", \"confident_mean\": " << json_number(r.confident_mean) << "},\n"
       << "  \"map_crc32\": " << jstr(hex32(r.map_crc)) << ",\n"
       << "  \"map_counters\": {\"nav_accepted\": " << r.map_counters.nav_accepted
       << ", \"nav_rejected\": " << r.map_counters.nav_rejected
@@ -771,11 +766,11 @@ std::string golden_text(const ReplayResult &r) {
     kv("mission_done", r.mission_done ? "true" : "false");
     kv("criteria.cells", std::to_string(r.criteria.cells));
     kv("criteria.cells_seen", std::to_string(r.criteria.cells_seen));
-    kv("criteria.mean_confidence_17", jnum(r.criteria.mean));
-    kv("criteria.frac16", jnum(r.criteria.frac16));
+    kv("criteria.mean_confidence_17", json_number(r.criteria.mean));
+    kv("criteria.frac16", json_number(r.criteria.frac16));
     kv("criteria.met16", r.criteria.met16 ? "true" : "false");
     kv("criteria.met17", r.criteria.met17 ? "true" : "false");
-    kv("confident_mean", jnum(r.confident_mean));
+    kv("confident_mean", json_number(r.confident_mean));
     kv("map_crc32", hex32(r.map_crc));
     kv("check.identical", r.identical ? "true" : "false");
     return o.str();
