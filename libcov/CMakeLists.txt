@@ -9,7 +9,8 @@ add_library(libcov
   src/criteria.c
   src/info.c
   src/ref.c
-  src/polygon.c)
+  src/polygon.c
+  src/legs.c)
 add_library(cov::core ALIAS libcov)
 set_target_properties(libcov PROPERTIES OUTPUT_NAME cov
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -139,6 +139,17 @@ double cov_workspace_area_m2(const cov_workspace_t *ws) {
     return a;
 }
 
+size_t cov_workspace_ring_count(const cov_workspace_t *ws) {
+    return ws->n_rings;
+}
+
+const double *cov_workspace_ring(const cov_workspace_t *ws, size_t i, size_t *n) {
+    const int ok = i < ws->n_rings;
+    if (n)
+        *n = ok ? ws->ring[i].n : 0;
+    return ok ? ws->ring[i].xy : NULL;
+}
+
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);

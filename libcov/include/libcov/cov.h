@@ -10,6 +10,7 @@
  *   grid.h      sparse tiled grid
  *   pass.h      one look per cell per pass along a leg
  *   polygon.h   workspace polygon and its rasterisation
+ *   legs.h      survey lines clipped to the workspace, its long axis
  *   criteria.h  mission criteria (16), (17)
  *   info.h      confidence, entropy, expected entropy reduction (22-30)
  *   ref.h       double-precision reference path
@@ -26,6 +27,7 @@
 #include "libcov/grid.h"
 #include "libcov/hist.h"
 #include "libcov/info.h"
+#include "libcov/legs.h"
 #include "libcov/look.h"
 #include "libcov/pass.h"
 #include "libcov/polygon.h"

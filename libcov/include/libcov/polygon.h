@@ -41,6 +41,13 @@ void cov_workspace_bounds(const cov_workspace_t *ws, double *xmin_m, double *ymi
                           double *ymax_m);
 /* Area of the outer ring minus the holes (m^2). */
 double cov_workspace_area_m2(const cov_workspace_t *ws);
+/* Number of rings: 1 (the outer ring) + the holes. Cannot fail. */
+size_t cov_workspace_ring_count(const cov_workspace_t *ws);
+/* Ring i (0 the outer ring, 1.. the holes in the order they were added) as
+ * x0,y0,x1,y1,... local metres, not closed, owned by ws (valid until it is
+ * destroyed); *n receives its vertex count (n may be NULL). NULL (and *n = 0)
+ * when i >= cov_workspace_ring_count(ws). */
+const double *cov_workspace_ring(const cov_workspace_t *ws, size_t i, size_t *n);
 
 typedef struct cov_region cov_region_t;
 
