@@ -23,7 +23,17 @@ struct MapDaemonConfig {
 /// workspace_latlon, or workspace_file (a GeoJSON / KML / shapefile polygon
 /// with holes in WGS 84 lon/lat, relative to config_dir, read with OGR: see
 /// tools/covgis/workspace_file.hpp); workspace_file excludes [map] holes.
+/// [map] holes are keep-out rings in local metres, each inside the workspace
+/// and apart from the others (errors name the hole and the vertex);
+/// survey_heading_deg in [0, 360] fixes the legs' heading (see
+/// docs/planning-geometry.md).
 MapDaemonConfig load_map_config(const toml::table &root, const std::string &config_dir);
+
+/// The compass heading of the survey legs, rad in [0, 2 pi): [map]
+/// survey_heading_deg when given, otherwise the long axis (minimum-width
+/// direction, in [0, pi)) of the workspace (covmap's default workspace, the
+/// grid, when none is given). Throws ConfigError if the workspace is invalid.
+double survey_heading_rad(const MapConfig &m);
 
 /// Load the curves named in curve_files (CSV); throws ConfigError naming the
 /// file and line on a bad curve. The caller owns the returned curves.

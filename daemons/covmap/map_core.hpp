@@ -28,6 +28,7 @@
 #define COV_COVMAP_MAP_CORE_HPP
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -68,6 +69,10 @@ struct MapConfig {
     // workspace polygon (local metres, x0,y0,x1,y1,...) and keep-out holes
     std::vector<double> workspace_xy_m;
     std::vector<std::vector<double>> holes_xy_m;
+    // compass heading of the survey legs, deg; NaN: the workspace's long axis
+    // (for the planners: see survey_heading_rad() in map_config.hpp; covmap
+    // itself maps legs of any heading)
+    double survey_heading_deg = std::numeric_limits<double>::quiet_NaN();
     // objective
     cov_objective_t objective{0.9, 0.95, 0.95, 0.985};
     // leg detection

@@ -102,6 +102,67 @@ static int ring_crossings_left_of(const ring_t *r, double x, double y) {
     return c;
 }
 
+/* z of (b - a) x (c - a). */
+static double orient(const double *a, const double *b, const double *c) {
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/* 1 if segments pq and uv cross at a point interior to both. */
+static int segments_cross(const double *p, const double *q, const double *u, const double *v) {
+    const double o1 = orient(p, q, u), o2 = orient(p, q, v);
+    const double o3 = orient(u, v, p), o4 = orient(u, v, q);
+    return ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0)) &&
+           ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0));
+}
+
+/* First edge of ring a (its start vertex) crossing an edge of ring b, or a->n. */
+static size_t first_crossing(const ring_t *a, const ring_t *b) {
+    for (size_t i = 0; i < a->n; i++) {
+        const double *p = &a->xy[2 * i], *q = &a->xy[2 * ((i + 1) % a->n)];
+        for (size_t j = 0; j < b->n; j++)
+            if (segments_cross(p, q, &b->xy[2 * j], &b->xy[2 * ((j + 1) % b->n)]))
+                return i;
+    }
+    return a->n;
+}
+
+/* The first vertex of the candidate hole that is not inside ring 0 and
+ * outside rings 1.., or that starts an edge crossing one; h->n if none. */
+static size_t hole_conflict(const cov_workspace_t *ws, const ring_t *h) {
+    for (size_t i = 0; i < h->n; i++) {
+        const double x = h->xy[2 * i], y = h->xy[2 * i + 1];
+        if (!ring_crossings_left_of(&ws->ring[0], x, y))
+            return i;
+        for (size_t r = 1; r < ws->n_rings; r++)
+            if (ring_crossings_left_of(&ws->ring[r], x, y))
+                return i;
+    }
+    size_t first = h->n;
+    for (size_t r = 0; r < ws->n_rings; r++) {
+        const size_t c = first_crossing(h, &ws->ring[r]);
+        first = c < first ? c : first;
+        /* an existing hole wholly inside the candidate */
+        if (r > 0 && ring_crossings_left_of(h, ws->ring[r].xy[0], ws->ring[r].xy[1]))
+            first = 0;
+    }
+    return first;
+}
+
+cov_status_t cov_workspace_check_hole(const cov_workspace_t *ws, const double *xy_m, size_t n,
+                                      size_t *bad_vertex) {
+    ring_t h;
+    if (!ws)
+        return COV_EINVAL;
+    cov_status_t st = ring_make(xy_m, n, &h);
+    if (st != COV_OK)
+        return st;
+    const size_t bad = hole_conflict(ws, &h);
+    free(h.xy);
+    if (bad_vertex)
+        *bad_vertex = bad;
+    return bad < n ? COV_ERANGE : COV_OK;
+}
+
 int cov_workspace_contains(const cov_workspace_t *ws, double x_m, double y_m) {
     if (!isfinite(x_m) || !isfinite(y_m))
         return 0;

@@ -2,7 +2,7 @@ if(NOT TARGET cov_map)
   return()
 endif()
 foreach(t test_map_core test_mirror test_checkpoint test_map_shell test_lcm_precheck test_checkpoint_disk
-        test_leg_tracker test_window_folder test_map_publisher)
+        test_leg_tracker test_window_folder test_map_publisher test_map_config)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE cov_map GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE

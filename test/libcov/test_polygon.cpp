@@ -175,3 +175,40 @@ TEST(Region, FarAwayWorkspaceIsEmpty) {
 }
 
 } // namespace
+
+namespace {
+
+// GIVEN a 100 m x 50 m workspace with one hole WHEN candidate holes are checked
+// THEN one inside is accepted; one poking out of the outer ring, one overlapping
+// the hole, one around it and one outside are refused, naming the vertex.
+TEST(Workspace, CheckHoleRefusesHolesThatAreNotKeepOut) {
+    Workspace w = ws_from({0, 0, 100, 0, 100, 50, 0, 50});
+    const std::vector<double> h1 = {40, 20, 60, 20, 60, 30, 40, 30};
+    ASSERT_EQ(cov_workspace_add_hole(w.get(), h1.data(), 4), COV_OK);
+    size_t bad = 99;
+    const std::vector<double> ok = {10, 10, 20, 10, 20, 20};
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), ok.data(), 3, &bad), COV_OK);
+    EXPECT_EQ(bad, 3u) << "no offending vertex: n";
+    const std::vector<double> out = {90, 10, 110, 10, 95, 20}; // vertex 1 beyond x = 100
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), out.data(), 3, &bad), COV_ERANGE);
+    EXPECT_EQ(bad, 1u);
+    const std::vector<double> overlap = {30, 22, 45, 22, 30, 28}; // vertex 1 in the hole
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), overlap.data(), 3, &bad), COV_ERANGE);
+    EXPECT_EQ(bad, 1u);
+    // every vertex outside the hole, but edges 0 and 2 cross it
+    const std::vector<double> across = {50, 10, 55, 40, 45, 40};
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), across.data(), 3, &bad), COV_ERANGE);
+    EXPECT_EQ(bad, 0u);
+    const std::vector<double> around = {30, 15, 70, 15, 70, 35, 30, 35};
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), around.data(), 4, &bad), COV_ERANGE);
+    EXPECT_EQ(bad, 0u);
+    const std::vector<double> away = {200, 0, 210, 0, 210, 10};
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), away.data(), 3, &bad), COV_ERANGE);
+    EXPECT_EQ(bad, 0u);
+    const std::vector<double> flat = {10, 10, 20, 10, 30, 10};
+    EXPECT_EQ(cov_workspace_check_hole(w.get(), flat.data(), 3, &bad), COV_EINVAL);
+    // AND the workspace is unchanged: still one hole
+    EXPECT_EQ(cov_workspace_ring_count(w.get()), 2u);
+}
+
+} // namespace

@@ -33,6 +33,17 @@ cov_status_t cov_workspace_create(const double *xy_m, size_t n, cov_workspace_t 
  * COV_ENOMEM. On failure the workspace is unchanged. */
 cov_status_t cov_workspace_add_hole(cov_workspace_t *ws, const double *xy_m, size_t n);
 void cov_workspace_destroy(cov_workspace_t *ws); /* NULL is a no-op */
+/* Check that a ring (same form as add_hole) is a keep-out hole of ws and
+ * nothing else: every vertex inside the outer ring and outside every hole
+ * already added, no existing hole inside it, and none of its edges crossing an
+ * edge of ws (touching at a point or along an edge is not a crossing). The
+ * even-odd rule would otherwise turn the part of a hole outside the outer
+ * ring, or the overlap of two holes, into workspace. *bad_vertex (may be
+ * NULL) receives the first offending vertex of the ring: the vertex outside,
+ * or the start of the crossing edge. COV_OK; COV_ERANGE (not a hole of ws);
+ * COV_EINVAL as add_hole. Changes nothing. */
+cov_status_t cov_workspace_check_hole(const cov_workspace_t *ws, const double *xy_m, size_t n,
+                                      size_t *bad_vertex);
 
 /* 1 if (x, y) is inside the outer ring and outside every hole. */
 int cov_workspace_contains(const cov_workspace_t *ws, double x_m, double y_m);
