@@ -47,17 +47,26 @@ std::vector<double> read_points(TomlTable &t, const char *key, const toml::node 
     return out;
 }
 
+// The workspace's outer ring: the configured one, or covmap's default (the grid).
+std::vector<double> workspace_or_grid(const MapConfig &m) {
+    if (!m.workspace_xy_m.empty())
+        return m.workspace_xy_m;
+    const double x0 = m.origin_x_m, y0 = m.origin_y_m;
+    const double x1 = x0 + m.width_m, y1 = y0 + m.height_m;
+    return {x0, y0, x1, y0, x1, y1, x0, y1};
+}
+
 // [map] holes = [[[x, y], ...], ...]: keep-out rings (local metres), each
 // checked against the workspace and the holes before it (cov_workspace_check_hole).
 void read_holes(TomlTable &t, const toml::node &h, MapConfig *m) {
     const toml::array *arr = h.as_array();
     if (!arr)
         t.error("holes", "expected an array of polygons [[[x, y], ...], ...]");
-    WorkspacePtr ws;
+    const std::vector<double> outer = workspace_or_grid(*m);
     cov_workspace_t *w = nullptr;
-    if (!m->workspace_xy_m.empty() &&
-        cov_workspace_create(m->workspace_xy_m.data(), m->workspace_xy_m.size() / 2, &w) == COV_OK)
-        ws.reset(w); // (no workspace: covmap's default, the grid, is checked at creation)
+    WorkspacePtr ws; // (an invalid workspace is refused at the core's creation)
+    if (cov_workspace_create(outer.data(), outer.size() / 2, &w) == COV_OK)
+        ws.reset(w);
     for (size_t i = 0; i < arr->size(); i++) {
         const std::string ring = "hole " + std::to_string(i) + " ";
         std::vector<double> xy = read_points(t, "holes", &(*arr)[i], ring);
@@ -189,12 +198,7 @@ double survey_heading_rad(const MapConfig &m) {
     constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
     if (std::isfinite(m.survey_heading_deg))
         return std::fmod(m.survey_heading_deg, 360.0) * kDegToRad;
-    std::vector<double> xy = m.workspace_xy_m;
-    if (xy.empty()) { // covmap's default workspace: the grid
-        const double x0 = m.origin_x_m, y0 = m.origin_y_m;
-        const double x1 = x0 + m.width_m, y1 = y0 + m.height_m;
-        xy = {x0, y0, x1, y0, x1, y1, x0, y1};
-    }
+    const std::vector<double> xy = workspace_or_grid(m);
     cov_workspace_t *w = nullptr;
     if (xy.size() % 2 || cov_workspace_create(xy.data(), xy.size() / 2, &w) != COV_OK)
         throw ConfigError("[map] workspace polygon invalid (needs >= 3 finite vertices, "

@@ -55,6 +55,9 @@ TEST(MapConfig, BadHolesNameTheHoleAndTheVertex) {
         {"[" + ok + ", [[5, 5], [40, 5], [40, 40], [5, 40]]]", "hole 1 vertex 0"}, // around it
         {"7", "expected an array of polygons"},
     };
+    // AND without a workspace a hole is checked against covmap's default, the grid
+    const std::string beyond = error_of("holes = [[[340, 10], [360, 10], [345, 20]]]\n");
+    EXPECT_NE(beyond.find("hole 0 vertex 1"), std::string::npos) << beyond;
     for (const Case &k : cases) {
         const std::string e = error_of(std::string(kBox) + "holes = " + k.holes + "\n");
         EXPECT_NE(e.find("[map] holes"), std::string::npos) << k.holes << " -> " << e;
