@@ -49,6 +49,11 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     c.max_tracks = static_cast<int>(mt);
     c.eval_row_step = static_cast<int>(rs);
     t.number("overlap_drift_m", &c.overlap_drift_m, 0, 1000);
+    std::string order = lawnmower_order_name(c.lawnmower_order);
+    t.string("lawnmower_order", &order);
+    if (!parse_lawnmower_order(order, &c.lawnmower_order))
+        t.error("lawnmower_order", "'" + order + "' is not sequential or interlaced");
+    t.number("turn_radius_m", &c.turn_radius_m, 0.1, 10000);
     (void)read_sequencer(t);
     t.finish();
     return c;

@@ -59,4 +59,18 @@ bool parse_stop_rule(const std::string &s, StopRule *r) {
     return true;
 }
 
+const char *lawnmower_order_name(LawnmowerOrder o) {
+    return o == LawnmowerOrder::kSequential ? "sequential" : "interlaced";
+}
+
+bool parse_lawnmower_order(const std::string &s, LawnmowerOrder *o) {
+    if (s == "sequential")
+        *o = LawnmowerOrder::kSequential;
+    else if (s == "interlaced")
+        *o = LawnmowerOrder::kInterlaced;
+    else
+        return false;
+    return true;
+}
+
 } // namespace cov

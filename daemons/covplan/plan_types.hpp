@@ -12,6 +12,8 @@ namespace cov {
 
 enum class PlannerKind { kAdaptive, kLawnmower, kOverlap };
 enum class StopRule { kExpectation, kConfident };
+/// The baselines' order of legs (planner_lawnmower.hpp).
+enum class LawnmowerOrder { kSequential, kInterlaced };
 
 const char *planner_name(PlannerKind k);
 /// false (and *k unchanged) if s is not a planner name.
@@ -20,6 +22,8 @@ bool parse_planner(const std::string &s, PlannerKind *k);
 PlannerKind planner_from_name(const std::string &s);
 const char *stop_rule_name(StopRule r);
 bool parse_stop_rule(const std::string &s, StopRule *r);
+const char *lawnmower_order_name(LawnmowerOrder o);
+bool parse_lawnmower_order(const std::string &s, LawnmowerOrder *o);
 
 struct PlanConfig {
     PlannerKind planner = PlannerKind::kAdaptive;
@@ -36,7 +40,9 @@ struct PlanConfig {
     double gap_min_width_m = 5.0;       ///< narrower gaps are left to the cleanup
     int max_tracks = 40;                ///< hard stop
     double overlap_drift_m = 6.0;       ///< overlap baseline: worst expected drift per side
-    int eval_row_step = 4;              ///< rows skipped when predicting (speed)
+    LawnmowerOrder lawnmower_order = LawnmowerOrder::kSequential; ///< the baselines' leg order
+    double turn_radius_m = 14.3; ///< the vehicle's minimum turn radius (1.5 m/s at 6 deg/s)
+    int eval_row_step = 4;       ///< rows skipped when predicting (speed)
 };
 
 struct PlanDecision {
