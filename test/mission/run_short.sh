@@ -20,5 +20,10 @@ assert c["actual"] >= 0.985, "objective not met in truth"
 for k in ("planner", "seed", "complete", "tracks", "path_length_m", "mission_time_s",
           "wall_time_s", "criterion16", "max_track_deviation_m", "max_nav_error_m", "planner_ms"):
     assert k in s, "summary.json lacks " + k
+# the path report: survey + transit = path, efficiency = path / the reference
+p, sv, tr = s["path_length_m"], s["survey_m"], s["transit_m"]
+assert 0 < sv < p and 0 < tr < p, "survey_m %g / transit_m %g outside (0, %g)" % (sv, tr, p)
+assert abs(sv + tr - p) < 1e-3, "survey_m + transit_m = %g != path_length_m %g" % (sv + tr, p)
+assert abs(s["efficiency"] - p / s["ideal_lawnmower_m"]) < 1e-5, "efficiency != path / ideal"
 print("OK")
 PY

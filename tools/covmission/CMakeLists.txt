@@ -2,7 +2,7 @@
 if(NOT TARGET cov_map OR NOT TARGET cov_plan OR NOT TARGET cov_nav OR NOT TARGET cov_sim)
   return()
 endif()
-add_library(cov_mission STATIC mission.cpp)
+add_library(cov_mission STATIC mission.cpp path_report.cpp)
 target_include_directories(cov_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_mission PUBLIC cov_map cov_plan cov_nav cov::wire cov_sim
                       cov::lcmtypes_cpp lcm::lcm)

@@ -91,6 +91,10 @@ std::string run_json(const cov::MissionResult &r, const std::string &ind) {
       << ind << "\"end_reason\": " << jstr(r.end_reason) << ",\n"
       << ind << "\"tracks\": " << r.tracks << ",\n"
       << ind << "\"path_length_m\": " << jnum(r.path_length_m) << ",\n"
+      << ind << "\"survey_m\": " << jnum(r.survey_m) << ",\n"
+      << ind << "\"transit_m\": " << jnum(r.transit_m) << ",\n"
+      << ind << "\"ideal_lawnmower_m\": " << jnum(r.ideal_lawnmower_m) << ",\n"
+      << ind << "\"efficiency\": " << jnum(r.efficiency) << ",\n"
       << ind << "\"mission_time_s\": " << jnum(r.mission_time_s) << ",\n"
       << ind << "\"wall_time_s\": " << jnum(r.wall_time_s) << ",\n"
       << ind << "\"coverage\": {\"desired\": " << jnum(r.cov_desired)
@@ -166,6 +170,8 @@ const cov::cli::Program kProgram{
     "clock measurements: they are the only fields that differ between two runs of a seed.\n"
     "summary.json \"loss\": messages dropped, gaps the mirror detected, repair requests,\n"
     "tiles repaired, and whether every decision was taken on an exact mirror;\n"
+    "survey_m / transit_m: the true path on legs / the rest; efficiency: path_length_m\n"
+    "over ideal_lawnmower_m, the ideal-spacing lawnmower's Dubins path (docs/planning-dubins.md);\n"
     "\"honesty16\": per cell, the share where the estimate claims P(W >= w_thresh) >= p2\n"
     "and the actual map does not.\n"
     "\n"
@@ -178,7 +184,7 @@ const cov::cli::Program kProgram{
 
 struct Options {
     std::vector<std::string> planners{"adaptive"};
-    std::string stop_rule, seabed, config, out = "out/mission";
+    std::string stop_rule, seabed, config, out = "out/mission", lawnmower_order;
     unsigned long long seed = 1;
     int runs = 1, jobs = 1;
     double drop_nav = 0, drop_tiles = 0;
@@ -214,6 +220,10 @@ std::vector<cov::cli::Option> option_table(Options *o) {
          planner_list(&o->planners)},
         {"stop-rule", 0, "R", "expectation (criterion 17) | confident (default from [plan])",
          cli::text(&o->stop_rule)},
+        {"lawnmower-order", 0, "O",
+         "sequential | interlaced: the lawnmower and overlap baselines'\n"
+         "order of legs (default from [plan] lawnmower_order)",
+         cli::text(&o->lawnmower_order)},
         {"seed", 0, "N", "first seed (default 1)", cli::integer(&o->seed, 0, 1ULL << 40)},
         {"runs", 0, "N",
          "N seeded missions per planner (default 1); summary.json then\n"
@@ -283,6 +293,10 @@ cov::MissionConfig load_config(const Options &o) {
     mc.sequencer = cov::load_sequencer_config(root);
     if (!o.stop_rule.empty() && !cov::parse_stop_rule(o.stop_rule, &mc.plan.stop_rule))
         throw cov::ConfigError("--stop-rule '" + o.stop_rule + "' is not expectation or confident");
+    if (!o.lawnmower_order.empty() &&
+        !cov::parse_lawnmower_order(o.lawnmower_order, &mc.plan.lawnmower_order))
+        throw cov::ConfigError("--lawnmower-order '" + o.lawnmower_order +
+                               "' is not sequential or interlaced");
     {
         cov::TomlTable t(root, "mission");
         t.number("max_mission_s", &mc.max_mission_s, 60, 7 * 86400);
@@ -457,6 +471,7 @@ struct Aggregate {
     double pm = 0, pmax = 0, actual_min = 1, exact_runs = 0, gaps = 0, repaired = 0;
     double surf = 0, surf_in = 0, nis_sum = 0, win = 0, win_in = 0, nees_sum = 0, resets = 0;
     double over_max = -1;
+    double survey = 0, transit = 0, eff = 0, eff_max = 0;
 
     void add(const cov::MissionResult &r, double w_avg) {
         n++;
@@ -464,6 +479,10 @@ struct Aggregate {
         honest += r.cov_estimated <= r.cov_actual + 0.005;
         tracks += r.tracks;
         len += r.path_length_m;
+        survey += r.survey_m;
+        transit += r.transit_m;
+        eff += r.efficiency;
+        eff_max = std::max(eff_max, r.efficiency);
         est += r.cov_estimated;
         act += r.cov_actual;
         complete += r.complete;
@@ -499,9 +518,12 @@ std::string aggregate_json(const Aggregate &a) {
        << ", \"complete_rate\": " << jnum(a.complete / n)
        << ", \"mean_tracks\": " << jnum(a.tracks / n)
        << ", \"mean_path_length_m\": " << jnum(a.len / n)
-       << ", \"mean_estimated\": " << jnum(a.est / n) << ", \"mean_actual\": " << jnum(a.act / n)
-       << ", \"min_actual\": " << jnum(a.actual_min) << ", \"planner_ms_mean\": " << jnum(a.pm / n)
-       << ", \"planner_ms_max\": " << jnum(a.pmax)
+       << ", \"mean_survey_m\": " << jnum(a.survey / n)
+       << ", \"mean_transit_m\": " << jnum(a.transit / n)
+       << ", \"mean_efficiency\": " << jnum(a.eff / n)
+       << ", \"max_efficiency\": " << jnum(a.eff_max) << ", \"mean_estimated\": " << jnum(a.est / n)
+       << ", \"mean_actual\": " << jnum(a.act / n) << ", \"min_actual\": " << jnum(a.actual_min)
+       << ", \"planner_ms_mean\": " << jnum(a.pm / n) << ", \"planner_ms_max\": " << jnum(a.pmax)
        << ", \"runs_all_decisions_exact\": " << a.exact_runs
        << ", \"mean_gaps_detected\": " << jnum(a.gaps / n)
        << ", \"mean_tiles_repaired\": " << jnum(a.repaired / n)
@@ -524,6 +546,9 @@ void print_aggregate(const std::string &p, const Aggregate &a) {
                 "window NEES mean %.2f, %.1f %% in band; %.0f resets; max est-act %+.4f\n",
                 p.c_str(), a.surf, a.nis_mean(), 100 * a.nis_in(), a.nees_mean(), 100 * a.nees_in(),
                 a.resets, a.over_max);
+    std::printf("%-10s path: survey %.0f m, transit %.0f m; efficiency (path / ideal "
+                "lawnmower) mean %.3f, max %.3f\n",
+                p.c_str(), a.survey / n, a.transit / n, a.eff / n, a.eff_max);
 }
 
 void write_many_summary(const Options &o, const std::vector<Job> &jobs, double w_avg) {

@@ -16,6 +16,7 @@
 #include "cov/wire/lcm_convert.hpp"
 #include "cov/wire/mirror.hpp"
 #include "cov/wire/nav_convert.hpp"
+#include "path_report.hpp"
 
 namespace cov {
 namespace {
@@ -242,8 +243,12 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
         truth_hist.push_back({s.utime, s.x_m, s.y_m});
         while (truth_hist.size() > 2 && dt_s(truth_hist.front().utime, s.utime) > kTruthKeepS)
             truth_hist.pop_front();
-        if (have_truth)
-            res.path_length_m += std::hypot(s.x_m - last_tx, s.y_m - last_ty);
+        if (have_truth) {
+            const double step_m = std::hypot(s.x_m - last_tx, s.y_m - last_ty);
+            res.path_length_m += step_m;
+            if (on_track)
+                res.survey_m += step_m;
+        }
         have_truth = true;
         last_tx = s.x_m;
         last_ty = s.y_m;
@@ -429,6 +434,10 @@ void Mission::create_cores() {
         if (!I.log)
             throw std::runtime_error("cannot create LCM log " + cfg_.log_path);
     }
+    // geometric, known before the flight: a bad radius is a set-up failure
+    I.res.ideal_lawnmower_m =
+        ideal_lawnmower_path_m(cfg_.plan, I.plan->lawnmower_spacing_m(), cfg_.sim.start_x_m,
+                               cfg_.sim.start_y_m, vehicle_turn_radius_m(cfg_.sim));
     I.res.planner = planner_name(cfg_.plan.planner);
     I.res.stop_rule = stop_rule_name(cfg_.plan.stop_rule);
     I.res.seed = cfg_.sim.seed;
@@ -567,6 +576,12 @@ void Mission::evaluate() {
     I.res.planner_ms_mean = I.decision_ms.empty() ? 0 : sum / I.decision_ms.size();
 }
 
+void Mission::report_path() {
+    MissionResult &r = impl_->res;
+    r.transit_m = r.path_length_m - r.survey_m;
+    r.efficiency = r.path_length_m / r.ideal_lawnmower_m;
+}
+
 MissionResult Mission::run() {
     Impl &I = *impl_;
     const auto wall0 = std::chrono::steady_clock::now();
@@ -580,6 +595,7 @@ MissionResult Mission::run() {
     I.res.nav = I.report.totals();
     build_desired();
     evaluate();
+    report_path();
     I.log.reset(); // closed: the log is complete on disk
     tracks_ = I.res.track_list;
     I.res.wall_time_s =

@@ -88,6 +88,10 @@ struct MissionResult {
     std::string end_reason;
     int tracks = 0;
     double path_length_m = 0, mission_time_s = 0, wall_time_s = 0;
+    // the path report (path_report.hpp): the true path while on a leg (from
+    // the capture of its start to its end: VEHICLE mode ON_TRACK), the rest,
+    // the ideal-spacing lawnmower's Dubins path, path_length_m / that
+    double survey_m = 0, transit_m = 0, ideal_lawnmower_m = 0, efficiency = 0;
     double cov_desired = 0, cov_believed = 0, cov_estimated = 0, cov_actual = 0; // (17) means
     double c16_estimated = 0, c16_actual = 0;                                    // (16) fractions
     double confident_estimated = 0; // confident lower bound of the final map
@@ -108,7 +112,8 @@ class Mission {
   public:
     explicit Mission(const MissionConfig &cfg);
     ~Mission();
-    /// Run to completion. Throws std::runtime_error on a set-up failure.
+    /// Run to completion. Throws std::runtime_error (cov::ConfigError for the
+    /// path report's reference, path_report.hpp) on a set-up failure.
     MissionResult run();
 
     // the maps after run() (owned by the mission)
@@ -141,6 +146,7 @@ class Mission {
     void build_desired();         ///< the DESIRED map from the commanded tracks
     void evaluate();              ///< criteria and per-cell honesty of the maps
     void evaluate_honesty();
+    void report_path(); ///< survey / transit / efficiency (path_report.hpp)
     std::unique_ptr<Impl> impl_;
     MissionConfig cfg_;
     GridPtr desired_;

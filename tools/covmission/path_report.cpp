@@ -1,0 +1,40 @@
+// path_report.cpp - see path_report.hpp.
+#include "path_report.hpp"
+
+#include <string>
+
+#include "cov/common/core_status.hpp"
+#include "libcov/handles.hpp"
+#include "planner_lawnmower.hpp"
+
+namespace cov {
+
+double vehicle_turn_radius_m(const sim::SimParams &sim) {
+    if (!(sim.speed_mps > 0) || !(sim.max_turn_rate_rad_s > 0))
+        return 0;
+    return sim.speed_mps / sim.max_turn_rate_rad_s;
+}
+
+double ideal_lawnmower_path_m(const PlanConfig &plan, double spacing_m, double launch_x_m,
+                              double launch_y_m, double radius_m) {
+    if (!(radius_m > 0))
+        throw ConfigError("turn radius " + std::to_string(radius_m) +
+                          " m: must be > 0 ([sim] speed_mps / max_turn_rate_rad_s)");
+    cov_workspace_t *w = nullptr;
+    const std::vector<double> &xy = plan.workspace_xy_m;
+    if (xy.size() < 6 || xy.size() % 2 != 0 ||
+        cov_workspace_create(xy.data(), xy.size() / 2, &w) != COV_OK || !(spacing_m > 0))
+        throw ConfigError("[plan] workspace of " + std::to_string(xy.size()) +
+                          " coordinates and spacing " + std::to_string(spacing_m) +
+                          " m: not a valid polygon, or a spacing not > 0");
+    const WorkspacePtr ws(w);
+    double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
+    cov_workspace_bounds(ws.get(), &xmin, &ymin, &xmax, &ymax);
+    const LegGeometry legs(xmin, ymin, xmax, ymax, plan.run_in_m);
+    const std::vector<double> offsets = lawnmower_offsets(xmin, xmax, spacing_m);
+    double path_m = 0;
+    (void)cheapest_lawnmower_order(legs, offsets, launch_x_m, launch_y_m, radius_m, &path_m);
+    return path_m;
+}
+
+} // namespace cov
