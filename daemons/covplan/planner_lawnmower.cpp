@@ -33,30 +33,6 @@ double lawnmower_mean(const cov_curve_t *c, double s, const cov_levels_t &lv) {
     return sum / n;
 }
 
-} // namespace
-
-double ideal_lawnmower_spacing_m(const cov_curve_t *curve, const cov_objective_t &objective) {
-    const double reach = cov_curve_reach_m(curve);
-    const double must[] = {objective.w_thresh, objective.w_avg, cov_curve_peak(curve)};
-    cov_levels_t lv;
-    cov_levels_default(COV_K_DEFAULT, must, 3, &lv);
-    for (double s = 2.0 * reach; s >= 0.5; s -= 0.1)
-        if (lawnmower_mean(curve, s, lv) >= objective.w_avg + 0.006) // margin: workspace edges
-            return s;
-    return 0;
-}
-
-std::vector<double> lawnmower_offsets(double xmin_m, double xmax_m, double spacing_m) {
-    const int n =
-        std::max(1, static_cast<int>(std::ceil((xmax_m - xmin_m) / spacing_m - 1e-9))) + 1;
-    std::vector<double> out;
-    for (int i = 0; i < n; i++)
-        out.push_back(std::min(xmin_m + i * spacing_m, xmax_m));
-    return out;
-}
-
-namespace {
-
 // Stride m from first class c0: the legs i = c (mod m) for c = c0, c0 + 1, ...
 // (mod m), the first class eastward, the next westward, and so on.
 std::vector<int> strided(int n, int m, int c0) {
@@ -81,6 +57,26 @@ std::vector<int> mirrored(std::vector<int> o) {
 }
 
 } // namespace
+
+double ideal_lawnmower_spacing_m(const cov_curve_t *curve, const cov_objective_t &objective) {
+    const double reach = cov_curve_reach_m(curve);
+    const double must[] = {objective.w_thresh, objective.w_avg, cov_curve_peak(curve)};
+    cov_levels_t lv;
+    cov_levels_default(COV_K_DEFAULT, must, 3, &lv);
+    for (double s = 2.0 * reach; s >= 0.5; s -= 0.1)
+        if (lawnmower_mean(curve, s, lv) >= objective.w_avg + 0.006) // margin: workspace edges
+            return s;
+    return 0;
+}
+
+std::vector<double> lawnmower_offsets(double xmin_m, double xmax_m, double spacing_m) {
+    const int n =
+        std::max(1, static_cast<int>(std::ceil((xmax_m - xmin_m) / spacing_m - 1e-9))) + 1;
+    std::vector<double> out;
+    for (int i = 0; i < n; i++)
+        out.push_back(std::min(xmin_m + i * spacing_m, xmax_m));
+    return out;
+}
 
 std::vector<std::vector<int>> lawnmower_orders(int n, int max_stride) {
     std::vector<std::vector<int>> out{strided(n, 1, 0), mirrored(strided(n, 1, 0))};
