@@ -59,18 +59,21 @@ bool parse_stop_rule(const std::string &s, StopRule *r) {
     return true;
 }
 
+namespace {
+const char *const kOrders[] = {"sequential", "interlaced"}; // indexed by LawnmowerOrder
+} // namespace
+
 const char *lawnmower_order_name(LawnmowerOrder o) {
-    return o == LawnmowerOrder::kSequential ? "sequential" : "interlaced";
+    return kOrders[static_cast<int>(o)];
 }
 
 bool parse_lawnmower_order(const std::string &s, LawnmowerOrder *o) {
-    if (s == "sequential")
-        *o = LawnmowerOrder::kSequential;
-    else if (s == "interlaced")
-        *o = LawnmowerOrder::kInterlaced;
-    else
-        return false;
-    return true;
+    for (int i = 0; i < 2; i++)
+        if (s == kOrders[i]) {
+            *o = static_cast<LawnmowerOrder>(i);
+            return true;
+        }
+    return false;
 }
 
 } // namespace cov

@@ -10,6 +10,7 @@ target_link_libraries(test_dubins PRIVATE cov_plan GTest::gtest_main)
 gtest_discover_tests(test_dubins TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
 
 add_executable(test_lawnmower_order test_lawnmower_order.cpp)
+target_include_directories(test_lawnmower_order PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../covplan)
 target_link_libraries(test_lawnmower_order PRIVATE cov_plan cov_plan_config GTest::gtest_main)
 gtest_discover_tests(test_lawnmower_order TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
 

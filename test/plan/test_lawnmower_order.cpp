@@ -12,6 +12,7 @@
 #include "cov/common/toml_table.hpp"
 #include "plan_config.hpp"
 #include "plan_core.hpp"
+#include "plan_scenario.hpp"
 #include "planner_lawnmower.hpp"
 
 namespace {
@@ -42,40 +43,23 @@ int loops(const std::vector<int> &o, double spacing_m) {
     return turns_closer_than(o, static_cast<int>(std::ceil(2 * kRadius / spacing_m)));
 }
 
-struct Grid {
-    cov_grid_t *g = nullptr;
-    ~Grid() { cov_grid_destroy(g); }
-};
-
-// A grid over the workspace (+40 m), levels as covmap makes them.
-void make_grid(Grid *m, const cov::PlanConfig &p) {
-    cov_curve_t *c = nullptr;
-    ASSERT_EQ(cov_curve_preset(p.curve.c_str(), &c), COV_OK);
-    const double must[] = {p.objective.w_thresh, p.objective.w_avg, cov_curve_peak(c)};
-    cov_curve_destroy(c);
-    cov_grid_config_t gc{};
-    gc.origin_x_m = -40;
-    gc.origin_y_m = -40;
-    gc.cell_m = 1.0;
-    gc.width_cells = 380;
-    gc.height_cells = 280;
-    ASSERT_EQ(cov_levels_default(16, must, 3, &gc.levels), COV_OK);
-    ASSERT_EQ(cov_grid_create(&gc, &m->g), COV_OK);
-}
-
 // Every leg PlanCore hands out until done, the vehicle moved to each leg's end.
 std::vector<cov::PlanDecision> fly_all(cov::LawnmowerOrder order, cov::PlannerKind kind) {
-    cov::PlanConfig p;
-    p.planner = kind;
-    p.workspace_xy_m = {0, 0, 300, 0, 300, 200, 0, 200};
+    cov::PlanConfig p = plan_test::scenario_config(kind); // 120 m x 80 m
     p.lawnmower_order = order;
-    Grid m;
-    make_grid(&m, p);
+    cov_curve_t *curve = nullptr;
+    cov_grid_t *g = nullptr;
+    cov_lookmodel_t *lm = nullptr;
+    EXPECT_EQ(cov_curve_preset(p.curve.c_str(), &curve), COV_OK);
+    const cov::CurvePtr c(curve);
+    EXPECT_TRUE(plan_test::scenario_map(p, curve, &g, &lm));
+    const cov::GridPtr grid(g);
+    const cov::LookModelPtr look(lm);
     cov::PlanCore core(p);
     std::vector<cov::PlanDecision> out;
-    double vx = 0, vy = 0; // covsim's default launch point
-    for (int i = 0; i < 100; i++) {
-        const cov::PlanDecision d = core.decide(m.g, vx, vy);
+    double vx = 0, vy = 0; // launched at the workspace's corner
+    for (int i = 0; i < 100 && g; i++) {
+        const cov::PlanDecision d = core.decide(g, vx, vy);
         if (d.done)
             break;
         out.push_back(d);
@@ -165,7 +149,7 @@ TEST(LawnmowerOrder, SequentialIsCheapestAtTwoRadiiOrMore) {
 TEST(LawnmowerOrder, SequentialHandsOutWestToEast) {
     const std::vector<cov::PlanDecision> d =
         fly_all(cov::LawnmowerOrder::kSequential, cov::PlannerKind::kLawnmower);
-    const std::vector<double> off = cov::lawnmower_offsets(0, 300, kSpacing);
+    const std::vector<double> off = cov::lawnmower_offsets(0, 120, kSpacing);
     ASSERT_EQ(d.size(), off.size());
     for (size_t i = 0; i < d.size(); i++) {
         EXPECT_NEAR(d[i].offset_m, off[i], 1e-3); // the host's spacing: 22.1 m in 0.1 m steps
@@ -181,7 +165,7 @@ TEST(LawnmowerOrder, SequentialHandsOutWestToEast) {
 TEST(LawnmowerOrder, InterlacedFliesEveryLegOnceSkippingOne) {
     for (cov::PlannerKind k : {cov::PlannerKind::kLawnmower, cov::PlannerKind::kOverlap}) {
         const std::vector<cov::PlanDecision> d = fly_all(cov::LawnmowerOrder::kInterlaced, k);
-        ASSERT_GE(d.size(), 15u);
+        ASSERT_GE(d.size(), 7u); // 120 m at 22.1 m (10.1 m for overlap), edge to edge
         std::vector<double> xs;
         std::vector<int> idx;
         for (const cov::PlanDecision &p : d) {
