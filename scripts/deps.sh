@@ -10,7 +10,7 @@ PKGS=(
   libgeographiclib-dev
   libtomlplusplus-dev
   libgdal-dev gdal-bin
-  zlib1g-dev
+  zlib1g-dev libzstd-dev liblz4-dev pkg-config
   libgtest-dev libbenchmark-dev
   python3
   clang-format pmccabe

@@ -9,10 +9,11 @@
 # No I/O, no clock and no LCM transport: covplan, covrender and the tools link this
 # instead of a daemon.
 find_package(ZLIB REQUIRED)
+find_package(zstd CONFIG REQUIRED) # libzstd-dev: the COVERAGE_TILE payload (format 2)
 add_library(cov_wire STATIC src/tile_codec.cpp src/mirror.cpp src/lcm_convert.cpp
             src/nav_convert.cpp)
 target_include_directories(cov_wire PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(cov_wire PUBLIC cov::core cov_common_core cov_nav cov::lcmtypes_cpp
-                      PRIVATE ZLIB::ZLIB)
+                      PRIVATE ZLIB::ZLIB zstd::libzstd_shared)
 add_library(cov::wire ALIAS cov_wire)

@@ -16,3 +16,19 @@ if(TARGET cov_plan)
   target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/daemons/covplan)
   add_test(NAME bench.plan_smoke COMMAND bench_plan --benchmark_filter=PlannerDecision/12)
 endif()
+
+# zlib vs zstd vs lz4 on a covmission log's COVERAGE_TILE payloads (docs/tile-codec.md).
+if(TARGET covmission)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+  find_package(zstd CONFIG REQUIRED)
+  find_package(ZLIB REQUIRED)
+  add_executable(bench_codec bench_codec.cpp)
+  target_link_libraries(bench_codec PRIVATE cov::wire cov_daemon_common benchmark::benchmark
+                        zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
+  target_compile_definitions(bench_codec PRIVATE COV_COVMISSION="$<TARGET_FILE:covmission>")
+  add_dependencies(bench_codec covmission)
+  add_test(NAME bench.codec_smoke
+           COMMAND bench_codec --config ${PROJECT_SOURCE_DIR}/test/mission/short.toml --stride 8
+                   --benchmark_min_time=0.01)
+endif()

@@ -1,6 +1,7 @@
 // COVERAGE_TILE mirror: exact copy bit for bit; a lost, refused or stale tile
 // is found from the COVERAGE_STATUS version table and repaired tile by tile
-// (or by a full batch); a tile of another format version is refused.
+// (or by a full batch); a tile of a format version this build does not read is
+// refused (the codec and its versions: test_tile_codec.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -177,7 +178,7 @@ TEST(Mirror, ADroppedTileIsDetectedAndAFullResyncRepairsIt) {
 }
 
 TEST(Mirror, CorruptCompressedPayloadIsRefused) {
-    // GIVEN a real compressed tile from covmap, with its zlib stream damaged
+    // GIVEN a real compressed tile from covmap, with its zstd frame damaged
     Survey sv = make_survey(24, 1);
     auto core = make_core();
     cov::MapCollector sink;
@@ -190,16 +191,17 @@ TEST(Mirror, CorruptCompressedPayloadIsRefused) {
     ASSERT_FALSE(tiles.empty());
     size_t zipped = 0;
     for (const auto &t : tiles)
-        zipped += t.encoding == cov::coverage_tile_t::ENCODING_ZLIB_LE16;
+        zipped += t.encoding == cov::coverage_tile_t::ENCODING_ZSTD_LE16;
     EXPECT_GT(zipped, 0u);
     cov::TileMirror mirror;
     auto bad = tiles.front();
-    ASSERT_EQ(bad.encoding, cov::coverage_tile_t::ENCODING_ZLIB_LE16);
+    ASSERT_EQ(bad.encoding, cov::coverage_tile_t::ENCODING_ZSTD_LE16);
     bad.data[bad.data.size() / 2] ^= 0xFF;
     // THEN it is refused, counted and said why
     EXPECT_EQ(mirror.apply(bad), cov::TileMirror::Result::kInvalid);
     EXPECT_EQ(mirror.invalid(), 1);
-    EXPECT_NE(mirror.last_error().find("zlib"), std::string::npos) << mirror.last_error();
+    EXPECT_NE(mirror.last_error().find("zstd payload corrupt"), std::string::npos)
+        << mirror.last_error();
     EXPECT_EQ(mirror.applied(), 0);
 }
 
@@ -232,7 +234,7 @@ bool same_tile(const cov_grid_t *a, const cov_grid_t *b, int32_t tx, int32_t ty)
 
 TEST(Mirror, ATileOfAnotherFormatVersionIsRefusedAndTheMirrorIsExactOrMissingNeverWrong) {
     // GIVEN every publication of a 2-leg survey, the second half of the tiles
-    // written in payload format 2 (a newer writer)
+    // written in payload format 3 (a newer writer)
     Survey sv = make_survey(38, 2);
     auto core = make_core();
     Stream st = record(*core, sv);
@@ -249,12 +251,12 @@ TEST(Mirror, ATileOfAnotherFormatVersionIsRefusedAndTheMirrorIsExactOrMissingNev
                 mirror.apply(t);
                 continue;
             }
-            t.format_version = 2;
-            // THEN each is refused, counted, and the refusal names both versions
+            t.format_version = 3;
+            // THEN each is refused, counted, and the refusal names the field and the versions
             EXPECT_EQ(mirror.apply(t), cov::TileMirror::Result::kInvalid);
             EXPECT_EQ(mirror.last_error(), "tile (" + std::to_string(t.tx) + ", " +
                                                std::to_string(t.ty) +
-                                               ") format 2, this build reads 1");
+                                               ") format_version 3, this build reads 1 and 2");
             refused.insert(int64_t{t.ty} * cov_grid_tiles_x(core->live()) + t.tx);
             refused_msgs++;
         }

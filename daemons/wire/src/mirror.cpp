@@ -163,6 +163,11 @@ TileMirror::Result TileMirror::apply(const coverage_tile_t &t) {
         invalid_++;
         return Result::kInvalid;
     }
+    if (!tile_encoding_supported(t, &last_error_)) {
+        encoding_refused_++;
+        invalid_++;
+        return Result::kInvalid;
+    }
     if (t.k < COV_K_MIN || t.k > COV_K_MAX || static_cast<size_t>(t.k) != t.levels.size() ||
         t.n_values != COV_TILE_CELLS * t.k || t.batch_index < 0 || t.batch_index >= t.batch_size ||
         t.seq < 0 || t.version < 0 || t.publication < 0)

@@ -4,10 +4,56 @@
 #include <cmath>
 
 #include <zlib.h>
+#include <zstd.h>
 
 #include <algorithm>
 
 namespace cov {
+
+namespace {
+
+// zstd level 1: on a seed-1 mission's 17,090 tiles, 1.27x zlib-1's ratio, 3.2x its
+// compress and 3.9x its inflate speed (docs/tile-codec.md).
+constexpr int kZstdLevel = 1;
+
+std::string tile_name(const coverage_tile_t &t) {
+    return "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) + ")";
+}
+
+const char *encoding_name(int encoding) {
+    switch (encoding) {
+    case coverage_tile_t::ENCODING_RAW_LE16:
+        return "raw";
+    case coverage_tile_t::ENCODING_ZLIB_LE16:
+        return "zlib";
+    case coverage_tile_t::ENCODING_ZSTD_LE16:
+        return "zstd";
+    default:
+        return "unknown";
+    }
+}
+
+// The compressed encoding a format defines (besides raw): zlib in 1, zstd in 2.
+int8_t compressed_encoding(int format_version) {
+    return format_version == 1 ? coverage_tile_t::ENCODING_ZLIB_LE16
+                               : coverage_tile_t::ENCODING_ZSTD_LE16;
+}
+
+bool inflate_zlib(const std::vector<uint8_t> &in, std::vector<uint8_t> *raw) {
+    uLongf len = static_cast<uLongf>(raw->size());
+    return uncompress(raw->data(), &len, in.data(), static_cast<uLong>(in.size())) == Z_OK &&
+           len == raw->size();
+}
+
+// Exactly raw->size() bytes, as the frame header says: a frame claiming another
+// size is refused before anything is inflated.
+bool inflate_zstd(const std::vector<uint8_t> &in, std::vector<uint8_t> *raw) {
+    if (ZSTD_getFrameContentSize(in.data(), in.size()) != raw->size())
+        return false;
+    return ZSTD_decompress(raw->data(), raw->size(), in.data(), in.size()) == raw->size();
+}
+
+} // namespace
 
 void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
     std::vector<uint8_t> raw(2 * n);
@@ -17,12 +63,11 @@ void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
     }
     t->format_version = coverage_tile_t::FORMAT_VERSION;
     t->n_values = static_cast<int32_t>(n);
-    uLongf cap = compressBound(static_cast<uLong>(raw.size()));
-    std::vector<uint8_t> z(cap);
-    if (compress2(z.data(), &cap, raw.data(), static_cast<uLong>(raw.size()), 1) == Z_OK &&
-        cap < raw.size()) {
-        z.resize(cap);
-        t->encoding = coverage_tile_t::ENCODING_ZLIB_LE16;
+    std::vector<uint8_t> z(ZSTD_compressBound(raw.size()));
+    const size_t len = ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), kZstdLevel);
+    if (!ZSTD_isError(len) && len < raw.size()) {
+        z.resize(len);
+        t->encoding = coverage_tile_t::ENCODING_ZSTD_LE16;
         t->data = std::move(z);
     } else {
         t->encoding = coverage_tile_t::ENCODING_RAW_LE16;
@@ -32,22 +77,38 @@ void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
 }
 
 bool tile_format_supported(const coverage_tile_t &t, std::string *err) {
-    if (t.format_version == coverage_tile_t::FORMAT_VERSION)
+    if (t.format_version >= kOldestFormatVersion &&
+        t.format_version <= coverage_tile_t::FORMAT_VERSION)
         return true;
     if (err)
-        *err = "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) + ") format " +
-               std::to_string(t.format_version) + ", this build reads " +
+        *err = tile_name(t) + " format_version " + std::to_string(t.format_version) +
+               ", this build reads " + std::to_string(kOldestFormatVersion) + " and " +
                std::to_string(coverage_tile_t::FORMAT_VERSION);
     return false;
 }
 
-bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, std::string *err) {
+bool tile_encoding_supported(const coverage_tile_t &t, std::string *err) {
     if (!tile_format_supported(t, err))
+        return false;
+    const int8_t z = compressed_encoding(t.format_version);
+    if (t.encoding == coverage_tile_t::ENCODING_RAW_LE16 || t.encoding == z)
+        return true;
+    if (err)
+        *err = tile_name(t) + " format_version " + std::to_string(t.format_version) +
+               ": encoding " + std::to_string(t.encoding) + " (" + encoding_name(t.encoding) +
+               ") is not one of that format's (0 raw, " + std::to_string(z) + " " +
+               encoding_name(z) + ")";
+    return false;
+}
+
+bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, std::string *err) {
+    if (!tile_encoding_supported(t, err))
         return false;
     if (t.n_values < 0 || t.n_values > (1 << 22) || t.n_bytes < 0 ||
         static_cast<size_t>(t.n_bytes) != t.data.size()) {
         if (err)
-            *err = "tile payload sizes inconsistent";
+            *err = tile_name(t) + ": payload sizes inconsistent (n_values " +
+                   std::to_string(t.n_values) + ", n_bytes " + std::to_string(t.n_bytes) + ")";
         return false;
     }
     const size_t n = static_cast<size_t>(t.n_values);
@@ -60,20 +121,15 @@ bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, s
             return false;
         }
         raw = t.data;
-    } else if (t.encoding == coverage_tile_t::ENCODING_ZLIB_LE16) {
+    } else {
         raw.resize(2 * n);
-        uLongf len = static_cast<uLongf>(raw.size());
-        if (uncompress(raw.data(), &len, t.data.data(), static_cast<uLong>(t.data.size())) !=
-                Z_OK ||
-            len != raw.size()) {
+        const bool zlib = t.encoding == coverage_tile_t::ENCODING_ZLIB_LE16;
+        if (!(zlib ? inflate_zlib(t.data, &raw) : inflate_zstd(t.data, &raw))) {
             if (err)
-                *err = "zlib tile payload corrupt or of the wrong size";
+                *err = tile_name(t) + ": " + encoding_name(t.encoding) +
+                       " payload corrupt or not of " + std::to_string(2 * n) + " bytes";
             return false;
         }
-    } else {
-        if (err)
-            *err = "unknown tile encoding " + std::to_string(t.encoding);
-        return false;
     }
     out->resize(n);
     for (size_t i = 0; i < n; i++)

@@ -15,11 +15,13 @@
 // arrived. Under random loss of tiles, requests and answers, a few rounds of
 // request and answer converge; a full batch never has to arrive complete.
 //
-// A tile of another payload format (coverage_tile_t.format_version other than
-// FORMAT_VERSION), or one that is inconsistent, is refused and counted; the
-// next table then names it missing. Tiles are applied while inexact (they are
-// exact), so the mirror is only ever missing tiles or holding older versions,
-// never wrong ones; an older version of a tile than the one held is ignored.
+// A tile of a payload format this build does not read (coverage_tile_t.
+// format_version outside kOldestFormatVersion..FORMAT_VERSION), of an encoding
+// its format does not define, or one that is inconsistent, is refused and
+// counted; the next table then names it missing. Tiles are applied while
+// inexact (they are exact), so the mirror is only ever missing tiles or
+// holding older versions, never wrong ones; an older version of a tile than
+// the one held is ignored.
 // The tile seq numbers only count loss events (gaps()); they steer nothing.
 #ifndef COV_WIRE_MIRROR_HPP
 #define COV_WIRE_MIRROR_HPP
@@ -94,7 +96,10 @@ class TileMirror {
     int64_t invalid() const { return invalid_; } ///< tile messages refused (any reason)
     int64_t format_refused() const {
         return format_refused_;
-    }                                        ///< of those, of another format version
+    } ///< of those, of a format version this build does not read
+    int64_t encoding_refused() const {
+        return encoding_refused_;
+    } ///< of those, of an encoding their format version does not define
     int64_t stale() const { return stale_; } ///< older versions / epochs ignored
     int64_t tiles_missing_detected() const {
         return detected_;
@@ -139,7 +144,8 @@ class TileMirror {
     int64_t newest_pub_ = -1; ///< newest publication of a tile received (this epoch)
     int64_t missing_n_ = 0;
     // counters
-    int64_t gaps_ = 0, applied_ = 0, invalid_ = 0, format_refused_ = 0, stale_ = 0;
+    int64_t gaps_ = 0, applied_ = 0, invalid_ = 0, format_refused_ = 0, encoding_refused_ = 0;
+    int64_t stale_ = 0;
     int64_t detected_ = 0, repaired_ = 0, cleared_ = 0;
     int64_t requests_ = 0, full_requests_ = 0, tables_invalid_ = 0;
 };

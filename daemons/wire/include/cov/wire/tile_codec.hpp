@@ -1,6 +1,8 @@
 // tile_codec.hpp - the COVERAGE_TILE payload: n_values uint16 histogram
-// values as little-endian bytes, zlib-compressed when that is smaller (a tile
-// of untouched or saturated cells shrinks from 32 KiB to a few hundred bytes).
+// values as little-endian bytes, zstd-compressed (payload format 2) when that
+// is smaller (a tile of untouched or saturated cells shrinks from 32 KiB to a
+// few dozen bytes). Tiles of format 1 (zlib) are still read; see
+// coverage_tile_t.lcm and docs/tile-codec.md.
 // Also the COVERAGE_STATUS tile table (per-tile versions, for the mirror's
 // per-tile repair), the grid geometry a tile carries (shared by the mirror and
 // covrender) and the largest map any of them accepts. The array-length
@@ -44,15 +46,26 @@ bool grid_config_from_tile(const coverage_tile_t &t, cov_grid_config_t *gc, std:
 /// Whether two grid geometries are the same (origin, cell, extent and every level).
 bool same_grid_geometry(const cov_grid_config_t &a, const cov_grid_config_t &b);
 
-/// Fill t.format_version, t.n_values, t.encoding, t.n_bytes, t.data from n values.
+/// The oldest payload format this build reads (1: raw or zlib).
+constexpr int8_t kOldestFormatVersion = 1;
+
+/// Fill t.format_version (FORMAT_VERSION), t.n_values, t.encoding (zstd, or raw
+/// when zstd is not smaller), t.n_bytes, t.data from n values. Deterministic
+/// for one libzstd version. Cannot fail.
 void encode_tile_values(const cov_q16_t *values, size_t n, coverage_tile_t *t);
-/// Whether this build reads t's payload format (t.format_version ==
-/// coverage_tile_t::FORMAT_VERSION). false and *err ("tile (3, 4) format 2,
-/// this build reads 1") otherwise; err may be NULL.
+/// Whether this build reads t's payload format (kOldestFormatVersion <=
+/// t.format_version <= coverage_tile_t::FORMAT_VERSION). false and *err
+/// ("tile (3, 4) format_version 3, this build reads 1 and 2") otherwise; err
+/// may be NULL.
 bool tile_format_supported(const coverage_tile_t &t, std::string *err);
+/// tile_format_supported() and t.encoding is one its format defines (raw, or
+/// zlib in format 1, zstd in format 2). false and *err ("tile (3, 4)
+/// format_version 2: encoding 1 (zlib) is not one of that format's (0 raw, 2
+/// zstd)") otherwise; err may be NULL.
+bool tile_encoding_supported(const coverage_tile_t &t, std::string *err);
 /// Decode t's payload into out (exactly t.n_values values). false and *err
-/// on another format version, a bad encoding, a size mismatch or a corrupt
-/// zlib stream.
+/// on a format version or encoding tile_encoding_supported() refuses, a size
+/// mismatch or a corrupt zlib or zstd payload.
 bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, std::string *err);
 
 /// One entry of the status tile table.
