@@ -7,6 +7,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <memory>
 
 namespace cov {
 
@@ -15,6 +16,21 @@ namespace {
 // zstd level 1: on a seed-1 mission's 17,090 tiles, 1.27x zlib-1's ratio, 3.2x its
 // compress and 3.9x its inflate speed (docs/tile-codec.md).
 constexpr int kZstdLevel = 1;
+
+// One compression and one decompression context per thread, reused: a fresh
+// context per tile (ZSTD_compress) costs as much as compressing the tile. They
+// carry no state from one tile to the next (each tile is one whole frame), so
+// the bytes do not depend on what the thread encoded before.
+ZSTD_CCtx *zstd_cctx() {
+    thread_local std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> c{ZSTD_createCCtx(),
+                                                                        ZSTD_freeCCtx};
+    return c.get();
+}
+ZSTD_DCtx *zstd_dctx() {
+    thread_local std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> d{ZSTD_createDCtx(),
+                                                                        ZSTD_freeDCtx};
+    return d.get();
+}
 
 std::string tile_name(const coverage_tile_t &t) {
     return "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) + ")";
@@ -50,7 +66,9 @@ bool inflate_zlib(const std::vector<uint8_t> &in, std::vector<uint8_t> *raw) {
 bool inflate_zstd(const std::vector<uint8_t> &in, std::vector<uint8_t> *raw) {
     if (ZSTD_getFrameContentSize(in.data(), in.size()) != raw->size())
         return false;
-    return ZSTD_decompress(raw->data(), raw->size(), in.data(), in.size()) == raw->size();
+    ZSTD_DCtx *d = zstd_dctx();
+    return d &&
+           ZSTD_decompressDCtx(d, raw->data(), raw->size(), in.data(), in.size()) == raw->size();
 }
 
 } // namespace
@@ -64,7 +82,10 @@ void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
     t->format_version = coverage_tile_t::FORMAT_VERSION;
     t->n_values = static_cast<int32_t>(n);
     std::vector<uint8_t> z(ZSTD_compressBound(raw.size()));
-    const size_t len = ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), kZstdLevel);
+    ZSTD_CCtx *c = zstd_cctx();
+    const size_t len =
+        c ? ZSTD_compressCCtx(c, z.data(), z.size(), raw.data(), raw.size(), kZstdLevel)
+          : ZSTD_compress(z.data(), z.size(), raw.data(), raw.size(), kZstdLevel);
     if (!ZSTD_isError(len) && len < raw.size()) {
         z.resize(len);
         t->encoding = coverage_tile_t::ENCODING_ZSTD_LE16;
