@@ -197,17 +197,15 @@ void BM_WireDecode(benchmark::State &state) {
                             static_cast<int64_t>(g_corpus.raw_bytes));
 }
 
+// The console output, and each run's raw bytes per CPU second into g_rate for the summary.
 class SummaryReporter : public benchmark::ConsoleReporter {
   public:
     void ReportRuns(const std::vector<Run> &runs) override {
         ConsoleReporter::ReportRuns(runs);
-        for (const auto &r : runs) {
-            if (r.run_type != Run::RT_Iteration || r.error_occurred)
-                continue;
-            auto bt = r.counters.find("bytes_per_second");
-            if (bt != r.counters.end())
-                g_rate[r.run_name.function_name] = bt->second.value;
-        }
+        for (const auto &r : runs)
+            if (r.run_type == Run::RT_Iteration && !r.error_occurred &&
+                r.counters.count("bytes_per_second"))
+                g_rate[r.run_name.function_name] = r.counters.at("bytes_per_second").value;
     }
 };
 
