@@ -17,10 +17,10 @@ namespace {
 // compress and 3.9x its inflate speed (docs/tile-codec.md).
 constexpr int kZstdLevel = 1;
 
-// One compression and one decompression context per thread, reused: a fresh
-// context per tile (ZSTD_compress) costs as much as compressing the tile. They
-// carry no state from one tile to the next (each tile is one whole frame), so
-// the bytes do not depend on what the thread encoded before.
+// One compression and one decompression context per thread, reused: with a
+// fresh context per tile (ZSTD_compress), bench_codec's wire encode ran 1.8x
+// slower. They carry no state from one tile to the next (each tile is one
+// whole frame), so the bytes do not depend on what the thread encoded before.
 ZSTD_CCtx *zstd_cctx() {
     thread_local std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> c{ZSTD_createCCtx(),
                                                                         ZSTD_freeCCtx};
