@@ -13,8 +13,8 @@ namespace cov {
 
 namespace {
 
-// zstd level 1: on a seed-1 mission's 17,090 tiles, 1.27x zlib-1's ratio, 3.2x its
-// compress and 3.9x its inflate speed (docs/tile-codec.md).
+// zstd level 1: on a seed-1 mission's 17,090 tiles, 1.27x zlib-1's ratio, 3.2-3.5x its
+// compress and 3.9-4.4x its inflate speed (docs/tile-codec.md).
 constexpr int kZstdLevel = 1;
 
 // One compression and one decompression context per thread, reused: with a
