@@ -28,7 +28,11 @@ if(TARGET covmission)
                         zstd::libzstd_shared PkgConfig::LZ4 ZLIB::ZLIB)
   target_compile_definitions(bench_codec PRIVATE COV_COVMISSION="$<TARGET_FILE:covmission>")
   add_dependencies(bench_codec covmission)
-  add_test(NAME bench.codec_smoke
-           COMMAND bench_codec --config ${PROJECT_SOURCE_DIR}/test/mission/short.toml --stride 8
-                   --benchmark_min_time=0.01)
+  # ~8 s in Release, most of it the short covmission run; not under ASan + UBSan,
+  # where that mission alone takes minutes (the mission.* tests run it there).
+  if(NOT COV_SANITIZE)
+    add_test(NAME bench.codec_smoke
+             COMMAND bench_codec --config ${PROJECT_SOURCE_DIR}/test/mission/short.toml
+                     --stride 8 --benchmark_min_time=0.01)
+  endif()
 endif()
