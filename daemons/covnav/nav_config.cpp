@@ -57,6 +57,8 @@ NavConfig load_nav_config(const toml::table &root) {
     t.number("surface_drift_std_mps", &p.surface_drift_std_mps, 1e-3, 5);
     t.number("helm_speed_rel_std", &p.helm_speed_rel_std, 0, 2);
     t.number("current_rw_mps_per_sqrt_s", &p.current_rw_mps_per_sqrt_s, 0, 0.5);
+    t.number("current_init_std_mps", &p.current_init_std_mps, 0, 5);
+    t.number("current_change_std_mps", &p.current_change_std_mps, 0, 5);
     t.boolean("dvl_at_surface", &p.dvl_at_surface);
     t.number("max_speed_mps", &p.max_speed_mps, 0.1, 50);
     t.number("max_dvl_gap_s", &p.max_dvl_gap_s, 0.1, 3600);

@@ -145,6 +145,11 @@ void validate_model(const NavParams &p) {
     require(p.current_rw_mps_per_sqrt_s >= 0.0 && p.current_rw_mps_per_sqrt_s < 1.0,
             "current_rw_mps_per_sqrt_s", "current_rw_mps_per_sqrt_s",
             static_cast<double>(p.current_rw_mps_per_sqrt_s));
+    require(p.current_init_std_mps > 0.0 && p.current_init_std_mps <= 5.0, "current_init_std_mps",
+            "current_init_std_mps", static_cast<double>(p.current_init_std_mps));
+    require(p.current_change_std_mps >= 0.0 && p.current_change_std_mps <= 5.0,
+            "current_change_std_mps", "current_change_std_mps",
+            static_cast<double>(p.current_change_std_mps));
     require(p.max_speed_mps > 0.0 && p.max_speed_mps <= 50.0, "max_speed_mps", "max_speed_mps",
             static_cast<double>(p.max_speed_mps));
     require(p.max_dvl_gap_s > p.dvl_timeout_s && p.max_dvl_gap_s <= 3600.0, "max_dvl_gap_s",
@@ -264,15 +269,12 @@ void NavCore::push_step(int64_t utime, const StateMat &F, const StateVec &x_pred
 NavCore::StepVelocity NavCore::step_velocity(bool dvl_valid, double psi) const {
     const double sp = std::sin(psi), cp = std::cos(psi);
     StepVelocity v;
-    if (!dvl_valid && helm_speed_known_) {
+    if (helm_model(dvl_valid)) {
         // Without bottom lock the vehicle moves at its through-water velocity
-        // (the helm's speed along the heading now) plus the water current,
-        // which is fixed in the world, not in the body: the last valid ping's
-        // ground velocity minus the through-water velocity then.
-        v.ve = helm_speed_mps_ * sp + current_e_mps_;
-        v.vn = helm_speed_mps_ * cp + current_n_mps_;
-        v.re = ground_e_unscaled_; // the current came from a scaled DVL velocity
-        v.rn = ground_n_unscaled_;
+        // (the helm's speed along the heading now) plus the water current, a
+        // state of the filter (kCurE, kCurN): fixed in the world, not in the body.
+        v.ve = helm_speed_mps_ * sp + x_(kCurE);
+        v.vn = helm_speed_mps_ * cp + x_(kCurN);
         return v;
     }
     // body velocity in the local frame: forward -> (sin, cos), starboard -> (cos, -sin)
@@ -283,34 +285,19 @@ NavCore::StepVelocity NavCore::step_velocity(bool dvl_valid, double psi) const {
     return v;
 }
 
-double NavCore::dropout_var_rate(double base_std_mps, double psi, bool dvl_valid,
-                                 double t_s) const {
-    if (dvl_valid || !helm_speed_known_)
-        return base_std_mps * base_std_mps; // nothing but the held velocity is known
-    // Helm model (step_velocity): its velocity error is the last ping's own
-    // error (frozen into the current), the current's change since (a random
-    // walk), and the error of the through-water velocity's change d since the
-    // last ping (the vehicle follows the helm's speed only to helm_speed_rel_std:
-    // slip, acceleration).
+// The error of the helm model's through-water part: the vehicle follows the
+// helm's speed only to helm_speed_rel_std (slip, acceleration), applied to the
+// change d of the through-water velocity since the last dived ping; an error
+// that persists (a speed the helm never reaches) is in the current state.
+double NavCore::helm_var_rate(double psi) const {
     const double de = helm_speed_mps_ * std::sin(psi) - through_water_e_mps_;
     const double dn = helm_speed_mps_ * std::cos(psi) - through_water_n_mps_;
-    const double q = p_.current_rw_mps_per_sqrt_s * p_.current_rw_mps_per_sqrt_s;
-    return last_ping_vel_var_ + q * t_s +
-           p_.helm_speed_rel_std * p_.helm_speed_rel_std * (de * de + dn * dn);
+    return p_.helm_speed_rel_std * p_.helm_speed_rel_std * (de * de + dn * dn);
 }
 
 void NavCore::note_current(double psi) {
-    const double sp = std::sin(psi), cp = std::cos(psi);
-    ground_e_unscaled_ = u_fwd_ * sp + u_stb_ * cp;
-    ground_n_unscaled_ = u_fwd_ * cp - u_stb_ * sp;
-    through_water_e_mps_ = helm_speed_mps_ * sp;
-    through_water_n_mps_ = helm_speed_mps_ * cp;
-    current_e_mps_ = x_(kScale) * ground_e_unscaled_ - through_water_e_mps_;
-    current_n_mps_ = x_(kScale) * ground_n_unscaled_ - through_water_n_mps_;
-    const double g2 =
-        x_(kScale) * x_(kScale) *
-        (ground_e_unscaled_ * ground_e_unscaled_ + ground_n_unscaled_ * ground_n_unscaled_);
-    last_ping_vel_var_ = x_(kScale) * x_(kScale) * dvl_var_ + heading_var_now(t_us_) * g2;
+    through_water_e_mps_ = helm_speed_mps_ * std::sin(psi);
+    through_water_n_mps_ = helm_speed_mps_ * std::cos(psi);
 }
 
 // Correlated velocity error since the start of the dropout (or surface drift):
@@ -331,6 +318,93 @@ bool NavCore::at_surface(int64_t utime) const {
             (depth_utime_ > 0 && dt_s(depth_utime_, utime) <= p_.depth_timeout_s));
 }
 
+// The helm model (step_velocity): the position follows the current state, and
+// the heading error rotates only the through-water part. At the surface the
+// heading teaches the calibration nothing, as for the DVL there.
+void NavCore::predict_helm(bool surface, double dt, double psi, double psi_var, StateMat *F,
+                           Mat2 *Qp) {
+    const double twe = helm_speed_mps_ * std::sin(psi), twn = helm_speed_mps_ * std::cos(psi);
+    (*F)(kX, kCurE) = dt;
+    (*F)(kY, kCurN) = dt;
+    if (!surface) {
+        const double h[3] = {1.0, std::cos(heading_rad_), std::sin(heading_rad_)};
+        for (int i = 0; i < 3; i++) {
+            (*F)(kX, kBias + i) = -twn * h[i] * dt;
+            (*F)(kY, kBias + i) = twe * h[i] * dt;
+        }
+    }
+    const Vec2 g(twn * dt, -twe * dt); // position sensitivity to heading noise
+    *Qp += psi_var * g * g.transpose();
+    *Qp += Mat2::Identity() * correlated_var(surface, dt, helm_var_rate(psi));
+}
+
+// The DVL's velocity (a valid ping, or the held one of a helm that never
+// reports a speed): calibration couplings when dived; at the surface the ping
+// moves the estimate with a correlated error since the last fix.
+void NavCore::predict_dvl(bool surface, bool dvl_valid, double dvl_var, double dt, double psi_var,
+                          const StepVelocity &v, StateMat *F, Mat2 *Qp) {
+    if (surface) {
+        const double sd = p_.surface_drift_std_mps;
+        *Qp += Mat2::Identity() * correlated_var(true, dt, sd * sd);
+        return;
+    }
+    // d(ve)/d(psi) = vn, d(vn)/d(psi) = -ve; d(psi)/d(b0, b1, b2) = -(1, cos, sin) psi_c
+    const double h[3] = {1.0, std::cos(heading_rad_), std::sin(heading_rad_)};
+    for (int i = 0; i < 3; i++) {
+        (*F)(kX, kBias + i) = -v.vn * h[i] * dt;
+        (*F)(kY, kBias + i) = v.ve * h[i] * dt;
+    }
+    (*F)(kX, kScale) = v.re * dt;
+    (*F)(kY, kScale) = v.rn * dt;
+    const Vec2 g(v.vn * dt, -v.ve * dt); // position sensitivity to heading error
+    *Qp += psi_var * g * g.transpose();
+    if (dvl_valid) {
+        const double s = x_(kScale);
+        *Qp += Mat2::Identity() * (s * s * dvl_var * dt * dt);
+        surface_step_ = false;
+        dropout_s_ = 0.0;
+    } else {
+        const double sd = p_.dropout_vel_std_mps;
+        *Qp += Mat2::Identity() * correlated_var(false, dt, sd * sd);
+    }
+}
+
+// The current state. A dived ping measures it (the DVL's ground velocity
+// minus the helm's through-water velocity): the transition replaces it by
+// that, with the ping's noise and its couplings to scale and heading error,
+// so that an error of the helm's speed that persists is carried, not averaged
+// away. Otherwise it is a random walk, widened by current_change_std_mps at
+// every dive and surfacing (the drift at the surface is not the current at
+// depth), and fixes estimate it through the helm model's position coupling.
+void NavCore::predict_current(bool surface, bool dvl_valid, double dvl_var, double dt, double psi,
+                              double psi_var, StateMat *F, StateVec *xp, StateMat *Q) {
+    const double q = p_.current_rw_mps_per_sqrt_s * p_.current_rw_mps_per_sqrt_s * dt;
+    (*Q)(kCurE, kCurE) = (*Q)(kCurN, kCurN) = q;
+    if (surface != current_phase_surface_) {
+        const double c = p_.current_change_std_mps;
+        (*Q)(kCurE, kCurE) += c * c;
+        (*Q)(kCurN, kCurN) += c * c;
+        current_phase_surface_ = surface;
+    }
+    if (surface || !dvl_valid || !helm_speed_known_ || !held_ping_dived_)
+        return;
+    const double sp = std::sin(psi), cp = std::cos(psi), s = x_(kScale);
+    const double re = u_fwd_ * sp + u_stb_ * cp, rn = u_fwd_ * cp - u_stb_ * sp;
+    const double ze = s * re - helm_speed_mps_ * sp, zn = s * rn - helm_speed_mps_ * cp;
+    (*xp)(kCurE) = ze;
+    (*xp)(kCurN) = zn;
+    (*F)(kCurE, kCurE) = (*F)(kCurN, kCurN) = 0.0;
+    (*F)(kCurE, kScale) = re;
+    (*F)(kCurN, kScale) = rn;
+    const double h[3] = {1.0, std::cos(heading_rad_), std::sin(heading_rad_)};
+    for (int i = 0; i < 3; i++) { // dz/dpsi = (zn, -ze), dpsi/db_i = -h_i
+        (*F)(kCurE, kBias + i) = -zn * h[i];
+        (*F)(kCurN, kBias + i) = ze * h[i];
+    }
+    const double r = s * s * dvl_var + psi_var * (ze * ze + zn * zn);
+    (*Q)(kCurE, kCurE) = (*Q)(kCurN, kCurN) = r;
+}
+
 void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     const double dt = dt_s(t_us_, utime);
     if (dt <= 0.0)
@@ -343,43 +417,20 @@ void NavCore::predict(int64_t utime, bool dvl_valid, double dvl_var) {
     Mat2 Qp = Mat2::Identity() * (p_.pos_rw_m_per_sqrt_s * p_.pos_rw_m_per_sqrt_s * dt);
     const double psi_var = heading_var_now(utime);
     const double psi = heading_rad_ - heading_error(x_, heading_rad_);
-    const double s = x_(kScale);
     const StepVelocity v = step_velocity(dvl_valid, psi);
     xp(kX) += v.ve * dt;
     xp(kY) += v.vn * dt;
-    if (surface) {
-        // The DVL moves the estimate but teaches the calibration nothing (no
-        // coupling to heading error or scale), with a correlated error since the last fix.
-        const double rate =
-            dropout_var_rate(p_.surface_drift_std_mps, psi, dvl_valid, dropout_s_ + dt);
-        Qp += Mat2::Identity() * correlated_var(true, dt, rate);
-    } else {
-        // d(ve)/d(psi) = vn, d(vn)/d(psi) = -ve; d(psi)/d(b0, b1, b2) = -(1, cos, sin) psi_c
-        const double h[3] = {1.0, std::cos(heading_rad_), std::sin(heading_rad_)};
-        for (int i = 0; i < 3; i++) {
-            F(kX, kBias + i) = -v.vn * h[i] * dt;
-            F(kY, kBias + i) = v.ve * h[i] * dt;
-        }
-        F(kX, kScale) = v.re * dt;
-        F(kY, kScale) = v.rn * dt;
-        const Vec2 g(v.vn * dt, -v.ve * dt); // position sensitivity to heading error
-        Qp += psi_var * g * g.transpose();
-        if (dvl_valid) {
-            Qp += Mat2::Identity() * (s * s * dvl_var * dt * dt);
-            surface_step_ = false;
-            dropout_s_ = 0.0;
-        } else {
-            const double rate =
-                dropout_var_rate(p_.dropout_vel_std_mps, psi, dvl_valid, dropout_s_ + dt);
-            Qp += Mat2::Identity() * correlated_var(false, dt, rate);
-        }
-    }
+    if (helm_model(dvl_valid))
+        predict_helm(surface, dt, psi, psi_var, &F, &Qp);
+    else
+        predict_dvl(surface, dvl_valid, dvl_var, dt, psi_var, v, &F, &Qp);
     StateMat Q = StateMat::Zero();
     Q.block<2, 2>(kX, kX) = Qp;
     Q(kBias, kBias) = p_.bias_rw_rad_per_sqrt_s * p_.bias_rw_rad_per_sqrt_s * dt;
     Q(kDevCos, kDevCos) = Q(kDevSin, kDevSin) =
         p_.deviation_rw_rad_per_sqrt_s * p_.deviation_rw_rad_per_sqrt_s * dt;
     Q(kScale, kScale) = p_.scale_rw_per_sqrt_s * p_.scale_rw_per_sqrt_s * dt;
+    predict_current(surface, dvl_valid, dvl_var, dt, psi, psi_var, &F, &xp, &Q);
 
     StateMat Pp = F * P_ * F.transpose() + lambda * Q;
     symmetrize(&Pp);
@@ -503,7 +554,9 @@ Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
         u_stb_ = d.starboard_mps;
         dvl_var_ = sd * sd;
         last_valid_dvl_utime_ = d.utime;
-        note_current(heading_rad_ - heading_error(x_, heading_rad_));
+        held_ping_dived_ = !surface_step_;
+        if (held_ping_dived_)
+            note_current(heading_rad_ - heading_error(x_, heading_rad_));
         ++counters_.dvl_accepted;
     } else {
         ++counters_.dvl_dropouts;
@@ -637,6 +690,7 @@ void NavCore::initialise(int64_t utime, double zx, double zy, double var) {
     P_(kDevCos, kDevCos) = P_(kDevSin, kDevSin) =
         p_.init_deviation_std_rad * p_.init_deviation_std_rad;
     P_(kScale, kScale) = p_.init_scale_std * p_.init_scale_std;
+    P_(kCurE, kCurE) = P_(kCurN, kCurN) = p_.current_init_std_mps * p_.current_init_std_mps;
     t_us_ = utime;
     initialised_ = true;
     Step s;
@@ -749,6 +803,12 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
         dpsi = wrap_pi(heading_of(d_gps) - heading_of(d_est));
         dscale = d_gps.norm() / d_est.norm();
     }
+    // A DVL is not off by more than a few prior sigmas: a travel that the
+    // vehicle did not make (a leg flown on the helm model's speed with a
+    // wrong current) must not shrink the scale towards 0, which would freeze
+    // every later estimate; the rest of the jump stays in the variance.
+    const double dscale_raw = dscale, lim = 3.0 * p_.init_scale_std;
+    dscale = std::clamp(dscale, 1.0 - lim, 1.0 + lim);
     begin_window_if_due(prev_fix, t_us_);
     const double scale = std::max(1.0, nis_.factor() / window_factor_);
     emit_window(*r, jump.squaredNorm(), scale, sink);
@@ -762,10 +822,14 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     x_(kDevCos) = keep(kDevCos);
     x_(kDevSin) = keep(kDevSin);
     x_(kScale) = keep(kScale) * dscale;
+    x_(kCurE) = keep(kCurE); // the current is kept, as wide as it was or wider
+    x_(kCurN) = keep(kCurN);
+    P_(kCurE, kCurE) = std::max(P_(kCurE, kCurE), keepP(kCurE, kCurE));
+    P_(kCurN, kCurN) = std::max(P_(kCurN, kCurN), keepP(kCurN, kCurN));
     P_(kBias, kBias) += dpsi * dpsi;
     P_(kDevCos, kDevCos) = std::max(P_(kDevCos, kDevCos), keepP(kDevCos, kDevCos));
     P_(kDevSin, kDevSin) = std::max(P_(kDevSin, kDevSin), keepP(kDevSin, kDevSin));
-    P_(kScale, kScale) += (dscale - 1.0) * (dscale - 1.0);
+    P_(kScale, kScale) += (dscale_raw - 1.0) * (dscale_raw - 1.0);
     win_.at(0).x_pred = win_.at(0).x_filt = x_;
     win_.at(0).P_pred = win_.at(0).P_filt = P_;
     gated_fixes_.clear();

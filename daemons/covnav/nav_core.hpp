@@ -82,8 +82,13 @@ struct NavParams {
     /// 1-sigma of the vehicle's through-water speed relative to the helm's
     /// commanded speed, applied to a speed or heading change during a dropout
     double helm_speed_rel_std = 0.2;
-    /// change of the water current during a dropout (random walk), m/s/sqrt(s)
+    /// change of the water current (random walk), m/s/sqrt(s)
     double current_rw_mps_per_sqrt_s = 0.01;
+    /// 1-sigma of the current before the first dived ping, per axis, m/s
+    double current_init_std_mps = 0.5;
+    /// 1-sigma of the difference between the current at depth and the drift at
+    /// the surface (wind, shear), added at every dive and every surfacing, m/s
+    double current_change_std_mps = 0.25;
     bool dvl_at_surface = false;     ///< trust DVL pings while at the surface
     double max_speed_mps = 5.0;      ///< faster DVL measurement is refused, m/s
     double max_dvl_gap_s = 60.0;     ///< a longer gap between DVL pings is refused, s
@@ -285,9 +290,16 @@ class NavCore {
         double re = 0.0, rn = 0.0; ///< d(ve, vn)/d(scale), m/s
     };
     StepVelocity step_velocity(bool dvl_valid, double psi) const;
-    double dropout_var_rate(double base_std_mps, double psi, bool dvl_valid, double t_s) const;
+    double helm_var_rate(double psi) const;
     double correlated_var(bool surface, double dt, double var_rate);
     void note_current(double psi);
+    bool helm_model(bool dvl_valid) const { return !dvl_valid && helm_speed_known_; }
+    void predict_helm(bool surface, double dt, double psi, double psi_var, StateMat *F,
+                      Eigen::Matrix2d *Qp);
+    void predict_dvl(bool surface, bool dvl_valid, double dvl_var, double dt, double psi_var,
+                     const StepVelocity &v, StateMat *F, Eigen::Matrix2d *Qp);
+    void predict_current(bool surface, bool dvl_valid, double dvl_var, double dt, double psi,
+                         double psi_var, StateMat *F, StateVec *xp, StateMat *Q);
     bool at_surface(int64_t utime) const;
     void predict(int64_t utime, bool dvl_valid, double dvl_var);
     void push_step(int64_t utime, const StateMat &F, const StateVec &x_pred,
@@ -323,16 +335,14 @@ class NavCore {
     int64_t last_dvl_utime_ = 0;
     bool have_dvl_ = false;
     double u_fwd_ = 0.0, u_stb_ = 0.0; // last valid body velocity, m/s
-    // at the last valid ping (world frame): DVL ground velocity / scale, the
-    // helm's through-water velocity and the current they imply, m/s
-    double ground_e_unscaled_ = 0.0, ground_n_unscaled_ = 0.0;
+    // the helm's through-water velocity at the last valid dived ping (world frame), m/s
     double through_water_e_mps_ = 0.0, through_water_n_mps_ = 0.0;
-    double current_e_mps_ = 0.0, current_n_mps_ = 0.0;
-    double last_ping_vel_var_ = 0.0; // its velocity error variance per axis, (m/s)^2
-    double helm_speed_mps_ = 0.0;    // VEHICLE speed_mps, commanded through water
-    bool helm_speed_known_ = false;  // the helm has reported a speed > 0
-    double dvl_var_ = 0.0;           // its noise variance per component, (m/s)^2
-    bool gap_candidate_ = false;     // a ping after a long gap was seen
+    bool current_phase_surface_ = true; // the phase the current state was last predicted in
+    bool held_ping_dived_ = false;      // the held body velocity is from a dived ping
+    double helm_speed_mps_ = 0.0;       // VEHICLE speed_mps, commanded through water
+    bool helm_speed_known_ = false;     // the helm has reported a speed > 0
+    double dvl_var_ = 0.0;              // its noise variance per component, (m/s)^2
+    bool gap_candidate_ = false;        // a ping after a long gap was seen
     int64_t gap_candidate_utime_ = 0;
     int64_t last_valid_dvl_utime_ = 0;
     double dropout_s_ = 0.0;    // current dropout duration, s

@@ -26,7 +26,9 @@ enum StateIndex : int {
     kDevCos = 3,
     kDevSin = 4,
     kScale = 5,
-    kStateDim = 6
+    kCurE = 6, ///< the water current, east and north, m/s (see nav_core.hpp)
+    kCurN = 7,
+    kStateDim = 8
 };
 using StateVec = Eigen::Matrix<double, kStateDim, 1>;
 using StateMat = Eigen::Matrix<double, kStateDim, kStateDim>;

@@ -430,5 +430,39 @@ TEST(NavProfiles, DefaultSurfacingsAreConsistent) {
     expect_consistent(profile_stats("default", 6, 4));
 }
 
+TEST(NavProfiles, GliderSurfaceDriftWithoutBottomLockIsTrackedNotReset) {
+    // GIVEN the glider profile whose DVL reports bottom lock at every surfacing
+    // with velocities 30-70 deg off (as on the real log), long surface
+    // intervals with a surface transit, and legs that alternate north and
+    // south, so that the simulated current (its part to starboard of the
+    // track) changes by 0.24 m/s between a dive and the next surfacing
+    sim::SimParams sp;
+    ASSERT_TRUE(sim::profile_params("glider", &sp));
+    sp.seed = 610;
+    sp.dvl_surface_lock_prob = 1.0;
+    sp.surface_time_s = 600.0;
+    sp.surface_time_max_s = 900.0;
+    sp.gps_outlier_prob = 0.0;
+    auto tracks = sim::lawnmower_tracks(sp);
+    tracks.resize(3);
+    // WHEN the default filter runs, fed 1 Hz GPS through every surface interval
+    const RunResult r = run_scenario(sp, nav::NavParams{}, tracks);
+    // THEN the drift is learned from the fixes (the current is a state): no
+    // fix is lost to a reset, and the gate refuses fewer than 0.5 % of them
+    // (10 of 4491 here; with the current state frozen at its dived value,
+    // current_rw and current_change 0, 40: a drift treated as known piles up
+    // innovations against the filter's 0.5 m 1-sigma)
+    int accepted = 0, gated = 0;
+    for (const auto &f : r.fixes) {
+        accepted += f.second.outcome == nav::FixOutcome::kAccepted;
+        gated += f.second.outcome == nav::FixOutcome::kGated;
+    }
+    std::printf("glider surface drift: %d fixes accepted, %d gated, %d resets\n", accepted, gated,
+                static_cast<int>(r.counters.resets));
+    ASSERT_GT(accepted, 1000);
+    EXPECT_EQ(r.counters.resets, 0);
+    EXPECT_LT(gated, accepted / 200);
+}
+
 } // namespace
 } // namespace cov::test
