@@ -5,6 +5,7 @@ add_library(libcov
   src/hist.c
   src/look.c
   src/grid.c
+  src/tile_store.c
   src/pass.c
   src/criteria.c
   src/info.c
@@ -20,7 +21,7 @@ target_link_libraries(libcov PUBLIC m)
 
 # cov::io — the map file (checkpoint) format; libc + zlib (CRC-32).
 find_package(ZLIB REQUIRED)
-add_library(libcov_io src/io/mapfile.c)
+add_library(libcov_io src/io/mapfile.c src/io/tile_zlib.c)
 add_library(cov::io ALIAS libcov_io)
 set_target_properties(libcov_io PROPERTIES OUTPUT_NAME cov_io
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -90,6 +90,10 @@ MapDaemonConfig load_map_config(const toml::table &root, const std::string &conf
     t.number("publish_period_s", &m.publish_period_s, 0.01, 3600);
     t.number("max_time_jump_s", &m.max_time_jump_s, 1, 86400);
     t.number("max_position_std_m", &m.max_position_std_m, 1, 1e5);
+    t.number("cold_after_s", &m.cold_after_s, 0, 1e7);
+    int64_t cold_cache = m.cold_cache_tiles;
+    t.integer("cold_cache_tiles", &cold_cache, 0, 65536);
+    m.cold_cache_tiles = static_cast<int>(cold_cache);
     t.string("default_curve", &m.default_curve);
     t.string("checkpoint_path", &c.checkpoint_path);
     const toml::node *ws = t.node("workspace");

@@ -219,7 +219,7 @@ void MapCore::rebuild_live(bool all) {
     for (int32_t ty = 0; ty < TY; ty++)
         for (int32_t tx = 0; tx < TX; tx++)
             if (all || cov_grid_tile_generation(live, tx, ty) > live_sync_gen_ ||
-                (cov_grid_tile(live, tx, ty) && !cov_grid_tile(folder_.base(), tx, ty)))
+                (cov_grid_tile_allocated(live, tx, ty) && !cov_grid_tile_allocated(folder_.base(), tx, ty)))
                 slots.push_back(static_cast<size_t>(ty) * static_cast<size_t>(TX) +
                                 static_cast<size_t>(tx));
     if (!all) {
@@ -234,7 +234,21 @@ void MapCore::rebuild_live(bool all) {
         apply_live(leg, true);
 }
 
+// The grids' cold tiles compressed, every eighth of cold_after_s of message
+// time (a scan of the tile directory each time; a tile goes cold at most that
+// late). ENOMEM leaves tiles hot: more memory, same map.
+void MapCore::cool(int64_t utime) {
+    const int64_t every_us = static_cast<int64_t>(cfg_.cold_after_s * 1e6 / 8.0);
+    if (cfg_.cold_after_s <= 0 || utime - last_cool_utime_ < every_us)
+        return;
+    last_cool_utime_ = utime;
+    cov_grid_cool(live_.get(), utime, nullptr);
+    folder_.cool(utime);
+    publisher_.cool(utime);
+}
+
 void MapCore::publish(int64_t utime, MapSink &sink) {
+    cool(utime);
     MapState st;
     st.base = folder_.base();
     st.undo_bytes = folder_.undo_bytes();

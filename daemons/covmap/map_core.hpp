@@ -78,6 +78,10 @@ struct MapConfig {
     // input sanity
     double max_time_jump_s = 3600.0; ///< a message further ahead is refused
     double max_position_std_m = 1000.0;
+    // cold tiles (docs/cold-tiles.md): a tile not written for cold_after_s of
+    // message time is kept zlib-compressed in memory (0: never)
+    double cold_after_s = 300.0;
+    int cold_cache_tiles = 0; ///< inflated cold tiles kept per grid; 0: a grid side + 16
     std::string default_curve = "cobble-10m"; ///< until a SONAR message names one
 };
 
@@ -167,6 +171,7 @@ class MapCore {
     void rebuild_live(bool all);
     void share_from_base(const std::vector<size_t> &slots);
     void publish(int64_t utime, MapSink &sink);
+    void cool(int64_t utime);
 
     MapConfig cfg_;
     MapCounters counters_;
@@ -177,8 +182,9 @@ class MapCore {
     LegTracker tracker_;
     WindowFolder folder_;
     MapPublisher publisher_;
-    uint64_t live_sync_gen_ = 0; ///< live_'s generation when it last equalled base + legs
-    int64_t last_utime_ = 0;     ///< latest accepted message time
+    uint64_t live_sync_gen_ = 0;  ///< live_'s generation when it last equalled base + legs
+    int64_t last_utime_ = 0;      ///< latest accepted message time
+    int64_t last_cool_utime_ = 0; ///< message time of the latest cov_grid_cool
     /// an open leg's headings stay within straight_tol_deg <= 75 deg of its
     /// axis, so the pass's band never hits its 0.25 cosine floor and a suffix
     /// of the leg gives the whole leg's looks (apply_leg)

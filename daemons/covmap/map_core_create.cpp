@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "libcov/tile_zlib.h"
+
 namespace cov {
 
 struct MapCore::Parts {
@@ -76,6 +78,11 @@ cov_grid_config_t grid_config(const MapConfig &cfg, const cov_levels_t &levels) 
     gc.width_cells = static_cast<int32_t>(std::ceil(cfg.width_m / cfg.cell_m - 1e-9));
     gc.height_cells = static_cast<int32_t>(std::ceil(cfg.height_m / cfg.cell_m - 1e-9));
     gc.levels = levels;
+    if (cfg.cold_after_s > 0) {
+        gc.cold_codec = cov_tile_codec_zlib();
+        gc.cold_after_us = static_cast<int64_t>(cfg.cold_after_s * 1e6);
+        gc.cold_cache_tiles = cfg.cold_cache_tiles;
+    }
     const int64_t tiles = map_tiles(gc.width_cells, gc.height_cells);
     if (tiles > kMaxMapTiles)
         throw ConfigError("[map] width_m x height_m = " + std::to_string(cfg.width_m) + " m x " +

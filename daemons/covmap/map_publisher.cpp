@@ -71,7 +71,7 @@ std::vector<MapPublisher::Send> MapPublisher::select_tiles(const cov_grid_t *liv
             const bool changed = written && differs_from_published(live, tx, ty);
             if (written && cov_grid_tile_share(pub_.get(), live, tx, ty) != COV_OK)
                 status_error_ = "map tile share failed";
-            if (full ? cov_grid_tile(live, tx, ty) != nullptr
+            if (full ? cov_grid_tile_allocated(live, tx, ty)
                      : (changed || (asked && version_[i] > 0))) {
                 send.push_back({tx, ty, changed});
                 if (!full && !changed)
@@ -103,7 +103,7 @@ void MapPublisher::set_versions(const cov_grid_t *live, const std::vector<Send> 
         return;
     for (int32_t ty = 0; ty < tiles_y_; ty++)
         for (int32_t tx = 0; tx < tiles_x_; tx++)
-            if (!cov_grid_tile(live, tx, ty))
+            if (!cov_grid_tile_allocated(live, tx, ty))
                 version_[slot(tx, ty)] = 0;
 }
 

@@ -65,6 +65,8 @@ class MapPublisher {
     int64_t publication() const { return publication_; }
     int64_t tile_version(int32_t tx, int32_t ty) const;
     const cov_grid_t *published() const { return pub_.get(); }
+    /// Compress the published copy's cold tiles (cov_grid_cool); false on ENOMEM.
+    bool cool(int64_t utime) { return cov_grid_cool(pub_.get(), utime, nullptr) == COV_OK; }
     /// Tests: the cached criteria equal `full` (a full evaluation of live) and
     /// every tile unwritten since the last publication is the published one.
     bool check(const cov_grid_t *live, const cov_criteria_t &full, std::string *why) const;

@@ -54,6 +54,8 @@ class WindowFolder {
     bool restore(const cov_grid_t *base, int64_t last_window_id);
 
     const cov_grid_t *base() const { return base_.get(); }
+    /// Compress the base's cold tiles (cov_grid_cool); false on ENOMEM.
+    bool cool(int64_t utime) { return cov_grid_cool(base_.get(), utime, nullptr) == COV_OK; }
     int64_t last_window() const { return last_window_; }
     int64_t windows_folded() const { return windows_folded_; }
     /// tiles the last fold (and its undo) wrote, sorted

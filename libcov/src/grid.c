@@ -7,70 +7,68 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "tile_store.h"
+
 struct cov_grid {
     cov_grid_config_t cfg;
     int32_t tiles_x, tiles_y;
     size_t tile_values; /* COV_TILE_CELLS * K */
-    cov_q16_t **tile;   /* tiles_x * tiles_y slots, NULL = unallocated; each
-                           points into a tile buffer (below), maybe shared */
+    tile_buf_t **tile;  /* tiles_x * tiles_y slots, NULL = unallocated; a
+                           buffer may be shared with other grids (tile_store.h) */
     uint64_t *stamp;    /* generation of each tile's last change */
     uint64_t generation;
     size_t allocated;
     cov_grid_write_hook_t hook; /* before every tile change (NULL: none) */
     void *hook_ctx;
+    /* cold tiles (cfg.cold_codec set; else all NULL / 0) */
+    int64_t *written_us; /* message time of each tile's last change */
+    int64_t now_us;      /* the clock: the latest cov_grid_cool */
+    tile_cache_t *cache; /* inflated copies of cold tiles, for reads */
+    void *scratch;       /* compression output, cap bytes (allocated at the first cool) */
+    size_t scratch_cap;
 };
 
-/* ---- tile buffers: reference counted, copied on write -----------------------
- * A buffer is a header (its reference count) followed by the tile's values;
- * grids hold pointers to the values. cov_grid_tile_share, cov_grid_assign and
- * cov_grid_clone make grids point to the same buffer; every write path
- * (cov_grid_tile_mut and the functions built on it, cov_grid_tile_restore)
- * first gives the writing grid a buffer of its own (unshare), so sharing is
- * never visible in a grid's values or stamps. Not atomic: grids that share
- * tiles belong to one thread. */
-typedef struct {
-    size_t refs;
-    size_t pad; /* keeps the values 16-byte aligned */
-} tile_hdr_t;
+/* Sharing: cov_grid_tile_share, cov_grid_assign and cov_grid_clone make grids
+ * point to the same buffer; every write path (cov_grid_tile_mut and the
+ * functions built on it, cov_grid_tile_restore) first gives the writing grid a
+ * hot buffer of its own (make_own), so sharing is never visible in a grid's
+ * values or stamps. */
 
-static tile_hdr_t *hdr_of(cov_q16_t *t) {
-    return (tile_hdr_t *)(void *)((char *)t - sizeof(tile_hdr_t));
-}
-
-static cov_q16_t *buf_new(size_t values) {
-    tile_hdr_t *h = malloc(sizeof *h + values * sizeof(cov_q16_t));
-    if (!h)
-        return NULL;
-    h->refs = 1;
-    h->pad = 0;
-    return (cov_q16_t *)(void *)(h + 1);
-}
-
-static void buf_release(cov_q16_t *t) {
-    if (!t)
+/* Slot s now holds b (a reference the caller hands over, or NULL). */
+static void set_slot(cov_grid_t *g, size_t s, tile_buf_t *b) {
+    if (g->tile[s] == b)
         return;
-    tile_hdr_t *h = hdr_of(t);
-    if (--h->refs == 0)
-        free(h);
+    tc_forget(g->cache, s);
+    if (g->tile[s] && !b)
+        g->allocated--;
+    if (!g->tile[s] && b)
+        g->allocated++;
+    tb_release(g->tile[s]);
+    g->tile[s] = b;
 }
 
-static cov_q16_t *buf_ref(cov_q16_t *t) {
-    hdr_of(t)->refs++;
-    return t;
+/* The values of slot s for reading (NULL: unallocated). */
+static const cov_q16_t *read_slot(const cov_grid_t *g, size_t s) {
+    tile_buf_t *b = g->tile[s];
+    if (!b)
+        return NULL;
+    return tb_cold(b) ? tc_get(g->cache, s, b) : tb_values(b);
 }
 
-/* Give slot s a buffer of its own (copy of the shared one). 0 on ENOMEM
- * (then nothing changed). */
-static int unshare(cov_grid_t *g, size_t s) {
-    cov_q16_t *t = g->tile[s];
-    if (!t || hdr_of(t)->refs == 1)
+/* Give slot s a hot buffer of its own (a copy of a shared one, or its cold
+ * one inflated). 0 on ENOMEM (then nothing changed). */
+static int make_own(cov_grid_t *g, size_t s) {
+    tile_buf_t *b = g->tile[s];
+    if (!b || (b->refs == 1 && !tb_cold(b)))
         return 1;
-    cov_q16_t *c = buf_new(g->tile_values);
+    if (b->refs == 1) { /* cold, ours alone */
+        tc_forget(g->cache, s);
+        return tb_thaw(b, g->tile_values, g->cfg.cold_codec) == 0;
+    }
+    tile_buf_t *c = tb_new(g->tile_values, read_slot(g, s));
     if (!c)
         return 0;
-    memcpy(c, t, g->tile_values * sizeof *c);
-    buf_release(t);
-    g->tile[s] = c;
+    set_slot(g, s, c);
     return 1;
 }
 
@@ -84,7 +82,24 @@ void cov_grid_set_write_hook(cov_grid_t *g, cov_grid_write_hook_t hook, void *ct
 static void before_write(cov_grid_t *g, size_t s) {
     if (g->hook)
         g->hook(g->hook_ctx, (int32_t)(s % (size_t)g->tiles_x), (int32_t)(s / (size_t)g->tiles_x),
-                g->tile[s]);
+                read_slot(g, s));
+}
+
+/* Slot s changed now: its stamp and its date. */
+static void stamp_slot(cov_grid_t *g, size_t s, uint64_t stamp) {
+    g->stamp[s] = stamp;
+    if (g->written_us)
+        g->written_us[s] = g->now_us;
+}
+
+static tile_buf_t *adopt(const cov_grid_t *dst, const cov_grid_t *src, tile_buf_t *b);
+
+static int cold_ok(const cov_grid_config_t *c) {
+    const cov_tile_codec_t *z = c->cold_codec;
+    if (!z)
+        return 1;
+    return z->bound && z->compress && z->inflate && c->cold_after_us > 0 &&
+           c->cold_cache_tiles >= 0 && c->cold_cache_tiles <= 65536;
 }
 
 static int config_ok(const cov_grid_config_t *c) {
@@ -93,7 +108,23 @@ static int config_ok(const cov_grid_config_t *c) {
            c->cell_m > 0.0 && c->width_cells >= 1 &&
            c->width_cells <= COV_GRID_MAX_CELLS_PER_SIDE && c->height_cells >= 1 &&
            c->height_cells <= COV_GRID_MAX_CELLS_PER_SIDE &&
-           cov_levels_make(c->levels.k, c->levels.w, &lv) == COV_OK;
+           cov_levels_make(c->levels.k, c->levels.w, &lv) == COV_OK && cold_ok(c);
+}
+
+static size_t n_slots(const cov_grid_t *g) {
+    return (size_t)g->tiles_x * (size_t)g->tiles_y;
+}
+
+/* The cold-tile state of a grid whose config has a codec. 0 on ENOMEM. */
+static int create_cold(cov_grid_t *g) {
+    if (!g->cfg.cold_codec)
+        return 1;
+    /* default: a row or a column of tiles (a raster sweep inflates each tile once) + 16 */
+    const int32_t side = g->tiles_x > g->tiles_y ? g->tiles_x : g->tiles_y;
+    const int32_t n = g->cfg.cold_cache_tiles ? g->cfg.cold_cache_tiles : side + 16;
+    g->written_us = calloc(n_slots(g), sizeof *g->written_us);
+    g->cache = tc_create(n_slots(g), (size_t)n, g->tile_values, g->cfg.cold_codec);
+    return g->written_us && g->cache;
 }
 
 cov_status_t cov_grid_create(const cov_grid_config_t *cfg, cov_grid_t **out) {
@@ -106,10 +137,9 @@ cov_status_t cov_grid_create(const cov_grid_config_t *cfg, cov_grid_t **out) {
     g->tiles_x = (cfg->width_cells + COV_TILE_SIDE - 1) / COV_TILE_SIDE;
     g->tiles_y = (cfg->height_cells + COV_TILE_SIDE - 1) / COV_TILE_SIDE;
     g->tile_values = (size_t)COV_TILE_CELLS * (size_t)cfg->levels.k;
-    size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
-    g->tile = calloc(slots, sizeof *g->tile);
-    g->stamp = calloc(slots, sizeof *g->stamp);
-    if (!g->tile || !g->stamp) {
+    g->tile = calloc(n_slots(g), sizeof *g->tile);
+    g->stamp = calloc(n_slots(g), sizeof *g->stamp);
+    if (!g->tile || !g->stamp || !create_cold(g)) {
         cov_grid_destroy(g);
         return COV_ENOMEM;
     }
@@ -120,13 +150,14 @@ cov_status_t cov_grid_create(const cov_grid_config_t *cfg, cov_grid_t **out) {
 void cov_grid_destroy(cov_grid_t *g) {
     if (!g)
         return;
-    if (g->tile) {
-        size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
-        for (size_t i = 0; i < slots; i++)
-            buf_release(g->tile[i]);
-    }
+    if (g->tile)
+        for (size_t i = 0; i < n_slots(g); i++)
+            tb_release(g->tile[i]);
     free(g->tile);
     free(g->stamp);
+    free(g->written_us);
+    tc_destroy(g->cache);
+    free(g->scratch);
     free(g);
 }
 
@@ -147,22 +178,23 @@ cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src) {
         return COV_EINVAL;
     if (dst == src)
         return COV_OK;
-    size_t slots = (size_t)src->tiles_x * (size_t)src->tiles_y;
-    for (size_t i = 0; i < slots; i++) { /* share src's buffers: no copy until a write */
-        if (dst->tile[i] != src->tile[i]) {
-            if (dst->tile[i] && !src->tile[i])
-                dst->allocated--;
-            if (!dst->tile[i] && src->tile[i])
-                dst->allocated++;
-            buf_release(dst->tile[i]);
-            dst->tile[i] = src->tile[i] ? buf_ref(src->tile[i]) : NULL;
+    for (size_t i = 0; i < n_slots(src); i++) { /* share src's buffers: no copy until a write */
+        tile_buf_t *b = src->tile[i];
+        if (dst->tile[i] != b) {
+            tile_buf_t *c = b ? adopt(dst, src, b) : NULL;
+            if (b && !c)
+                return COV_ENOMEM;
+            set_slot(dst, i, c);
         }
         dst->stamp[i] = src->stamp[i];
+        if (dst->written_us)
+            dst->written_us[i] = src->written_us ? src->written_us[i] : dst->now_us;
     }
     dst->generation = src->generation;
+    if (src->now_us > dst->now_us)
+        dst->now_us = src->now_us;
     return COV_OK;
 }
-
 cov_status_t cov_grid_clone(const cov_grid_t *src, cov_grid_t **out) {
     if (!src || !out)
         return COV_EINVAL;
@@ -191,11 +223,10 @@ static int tile_all_ones(const cov_q16_t *t, size_t n) {
 int cov_grid_equal(const cov_grid_t *a, const cov_grid_t *b) {
     if (!a || !b || !same_geometry(a, b))
         return 0;
-    size_t slots = (size_t)a->tiles_x * (size_t)a->tiles_y;
-    for (size_t i = 0; i < slots; i++) {
-        const cov_q16_t *x = a->tile[i], *y = b->tile[i];
-        if (x == y)
+    for (size_t i = 0; i < n_slots(a); i++) {
+        if (a->tile[i] == b->tile[i])
             continue; /* the same buffer (or both unallocated) */
+        const cov_q16_t *x = read_slot(a, i), *y = read_slot(b, i);
         if (x && y) {
             if (memcmp(x, y, a->tile_values * sizeof *x) != 0)
                 return 0;
@@ -228,14 +259,23 @@ uint64_t cov_grid_generation(const cov_grid_t *g) {
     return g->generation;
 }
 
-/* The grid's own heap bytes without its tiles: the struct and the directory. */
+/* The grid's own heap bytes without its tiles: the struct, the directory and
+ * the cold-tile state. */
 static size_t directory_bytes(const cov_grid_t *g) {
-    const size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
-    return sizeof *g + slots * (sizeof *g->tile + sizeof *g->stamp);
+    size_t b = sizeof *g + n_slots(g) * (sizeof *g->tile + sizeof *g->stamp);
+    if (g->written_us)
+        b += n_slots(g) * sizeof *g->written_us + tc_bytes(g->cache) + g->scratch_cap;
+    return b;
 }
 
 size_t cov_grid_memory_bytes(const cov_grid_t *g) {
-    return directory_bytes(g) + g->allocated * cov_grid_tile_bytes(g);
+    if (!g->cache) /* every tile hot */
+        return directory_bytes(g) + g->allocated * cov_grid_tile_bytes(g);
+    size_t bytes = directory_bytes(g);
+    for (size_t i = 0; i < n_slots(g); i++)
+        if (g->tile[i])
+            bytes += tb_data_bytes(g->tile[i], g->tile_values);
+    return bytes;
 }
 
 cov_status_t cov_grid_set_generation(cov_grid_t *g, uint64_t generation) {
@@ -272,18 +312,15 @@ static size_t slot(const cov_grid_t *g, int32_t tx, int32_t ty) {
     return (size_t)ty * (size_t)g->tiles_x + (size_t)tx;
 }
 
-/* Slot s allocated (all ones if it was not); its buffer may be shared. */
-static cov_q16_t *alloc_tile(cov_grid_t *g, size_t s) {
+/* Slot s allocated (all ones if it was not); its buffer may be shared or cold. */
+static int alloc_tile(cov_grid_t *g, size_t s) {
     if (!g->tile[s]) {
-        cov_q16_t *t = buf_new(g->tile_values);
-        if (!t)
-            return NULL;
-        for (size_t i = 0; i < g->tile_values; i++)
-            t[i] = COV_Q16_ONE;
-        g->tile[s] = t;
-        g->allocated++;
+        tile_buf_t *b = tb_new(g->tile_values, NULL);
+        if (!b)
+            return 0;
+        set_slot(g, s, b);
     }
-    return g->tile[s];
+    return 1;
 }
 
 cov_status_t cov_grid_tile_reserve(cov_grid_t *g, int32_t tx, int32_t ty) {
@@ -297,10 +334,14 @@ cov_status_t cov_grid_tile_reserve(cov_grid_t *g, int32_t tx, int32_t ty) {
     return alloc_tile(g, s) ? COV_OK : COV_ENOMEM;
 }
 
+int cov_grid_tile_allocated(const cov_grid_t *g, int32_t tx, int32_t ty) {
+    return g && tile_in_range(g, tx, ty) && g->tile[slot(g, tx, ty)] != NULL;
+}
+
 const cov_q16_t *cov_grid_tile(const cov_grid_t *g, int32_t tx, int32_t ty) {
     if (!g || !tile_in_range(g, tx, ty))
         return NULL;
-    return g->tile[slot(g, tx, ty)];
+    return read_slot(g, slot(g, tx, ty));
 }
 
 cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty) {
@@ -308,12 +349,23 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty) {
         return NULL;
     size_t s = slot(g, tx, ty);
     before_write(g, s);
-    if (!unshare(g, s))
+    if (!make_own(g, s) || !alloc_tile(g, s))
         return NULL;
-    cov_q16_t *t = alloc_tile(g, s);
-    if (t)
-        g->stamp[s] = ++g->generation;
-    return t;
+    stamp_slot(g, s, ++g->generation);
+    return tb_values(g->tile[s]);
+}
+
+/* src's buffer b for slot s of dst: shared, or, for a grid that keeps no
+ * cold tiles, a hot copy of a cold one. NULL on ENOMEM. */
+static tile_buf_t *adopt(const cov_grid_t *dst, const cov_grid_t *src, tile_buf_t *b) {
+    if (dst->cache || !tb_cold(b))
+        return tb_ref(b);
+    tile_buf_t *c = tb_new(src->tile_values, NULL);
+    if (c && tb_inflate_to(b, tb_values(c), src->tile_values, src->cfg.cold_codec) != 0) {
+        tb_release(c);
+        return NULL;
+    }
+    return c;
 }
 
 cov_status_t cov_grid_tile_share(cov_grid_t *dst, const cov_grid_t *src, int32_t tx, int32_t ty) {
@@ -324,17 +376,17 @@ cov_status_t cov_grid_tile_share(cov_grid_t *dst, const cov_grid_t *src, int32_t
     if (dst == src)
         return COV_OK;
     size_t s = slot(dst, tx, ty);
-    cov_q16_t *t = src->tile[s];
+    tile_buf_t *t = src->tile[s];
     if (!t)
         return cov_grid_tile_drop(dst, tx, ty);
     before_write(dst, s);
     if (dst->tile[s] != t) {
-        if (!dst->tile[s])
-            dst->allocated++;
-        buf_release(dst->tile[s]);
-        dst->tile[s] = buf_ref(t);
+        tile_buf_t *b = adopt(dst, src, t);
+        if (!b)
+            return COV_ENOMEM;
+        set_slot(dst, s, b);
     }
-    dst->stamp[s] = ++dst->generation;
+    stamp_slot(dst, s, ++dst->generation);
     return COV_OK;
 }
 
@@ -347,18 +399,17 @@ size_t cov_grid_memory_bytes_of(const cov_grid_t *const *grids, size_t n) {
             return 0;
         bytes += directory_bytes(grids[j]);
     }
-    const size_t slots = (size_t)grids[0]->tiles_x * (size_t)grids[0]->tiles_y;
-    const size_t tb = cov_grid_tile_bytes(grids[0]);
-    for (size_t i = 0; i < slots; i++)
+    const size_t values = grids[0]->tile_values;
+    for (size_t i = 0; i < n_slots(grids[0]); i++)
         for (size_t j = 0; j < n; j++) {
-            const cov_q16_t *t = grids[j]->tile[i];
+            const tile_buf_t *t = grids[j]->tile[i];
             if (!t)
                 continue;
             size_t prev = 0;
             while (prev < j && grids[prev]->tile[i] != t)
                 prev++;
             if (prev == j)
-                bytes += tb; /* first grid holding this buffer */
+                bytes += tb_data_bytes(t, values); /* first grid holding this buffer */
         }
     return bytes;
 }
@@ -366,8 +417,8 @@ size_t cov_grid_memory_bytes_of(const cov_grid_t *const *grids, size_t n) {
 size_t cov_grid_tiles_shared_with(const cov_grid_t *a, const cov_grid_t *b) {
     if (!a || !b || !same_geometry(a, b))
         return 0;
-    size_t n = 0, slots = (size_t)a->tiles_x * (size_t)a->tiles_y;
-    for (size_t i = 0; i < slots; i++)
+    size_t n = 0;
+    for (size_t i = 0; i < n_slots(a); i++)
         if (a->tile[i] && a->tile[i] == b->tile[i])
             n++;
     return n;
@@ -393,10 +444,8 @@ cov_status_t cov_grid_tile_drop(cov_grid_t *g, int32_t tx, int32_t ty) {
     size_t s = slot(g, tx, ty);
     if (g->tile[s]) {
         before_write(g, s);
-        buf_release(g->tile[s]);
-        g->tile[s] = NULL;
-        g->allocated--;
-        g->stamp[s] = ++g->generation;
+        set_slot(g, s, NULL);
+        stamp_slot(g, s, ++g->generation);
     }
     return COV_OK;
 }
@@ -409,13 +458,10 @@ cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const 
         return COV_ERANGE;
     size_t s = slot(g, tx, ty);
     before_write(g, s);
-    if (!unshare(g, s))
+    if (!make_own(g, s) || !alloc_tile(g, s))
         return COV_ENOMEM;
-    cov_q16_t *t = alloc_tile(g, s);
-    if (!t)
-        return COV_ENOMEM;
-    memcpy(t, data, g->tile_values * sizeof *t);
-    g->stamp[s] = stamp;
+    memcpy(tb_values(g->tile[s]), data, g->tile_values * sizeof(cov_q16_t));
+    stamp_slot(g, s, stamp);
     if (stamp > g->generation)
         g->generation = stamp;
     return COV_OK;
@@ -427,29 +473,31 @@ uint64_t cov_grid_tile_generation(const cov_grid_t *g, int32_t tx, int32_t ty) {
     return g->stamp[slot(g, tx, ty)];
 }
 
-const cov_q16_t *cov_grid_cell(const cov_grid_t *g, int32_t ix, int32_t iy) {
-    if (!g || ix < 0 || iy < 0 || ix >= g->cfg.width_cells || iy >= g->cfg.height_cells)
-        return NULL;
-    const cov_q16_t *t = g->tile[slot(g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE)];
-    if (!t)
-        return NULL;
+static int cell_in_range(const cov_grid_t *g, int32_t ix, int32_t iy) {
+    return ix >= 0 && iy >= 0 && ix < g->cfg.width_cells && iy < g->cfg.height_cells;
+}
+
+static size_t cell_offset(const cov_grid_t *g, int32_t ix, int32_t iy) {
     size_t c = (size_t)(iy % COV_TILE_SIDE) * COV_TILE_SIDE + (size_t)(ix % COV_TILE_SIDE);
-    return t + c * (size_t)g->cfg.levels.k;
+    return c * (size_t)g->cfg.levels.k;
+}
+
+const cov_q16_t *cov_grid_cell(const cov_grid_t *g, int32_t ix, int32_t iy) {
+    if (!g || !cell_in_range(g, ix, iy))
+        return NULL;
+    const cov_q16_t *t = read_slot(g, slot(g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE));
+    return t ? t + cell_offset(g, ix, iy) : NULL;
 }
 
 cov_q16_t *cov_grid_cell_mut(cov_grid_t *g, int32_t ix, int32_t iy) {
-    if (!g || ix < 0 || iy < 0 || ix >= g->cfg.width_cells || iy >= g->cfg.height_cells)
+    if (!g || !cell_in_range(g, ix, iy))
         return NULL;
     cov_q16_t *t = cov_grid_tile_mut(g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE);
-    if (!t)
-        return NULL;
-    size_t c = (size_t)(iy % COV_TILE_SIDE) * COV_TILE_SIDE + (size_t)(ix % COV_TILE_SIDE);
-    return t + c * (size_t)g->cfg.levels.k;
+    return t ? t + cell_offset(g, ix, iy) : NULL;
 }
 
 int cov_grid_next_tile(const cov_grid_t *g, size_t *cursor, int32_t *tx, int32_t *ty) {
-    size_t slots = (size_t)g->tiles_x * (size_t)g->tiles_y;
-    for (size_t i = *cursor; i < slots; i++) {
+    for (size_t i = *cursor; i < n_slots(g); i++) {
         if (g->tile[i]) {
             *tx = (int32_t)(i % (size_t)g->tiles_x);
             *ty = (int32_t)(i / (size_t)g->tiles_x);
@@ -457,6 +505,51 @@ int cov_grid_next_tile(const cov_grid_t *g, size_t *cursor, int32_t *tx, int32_t
             return 1;
         }
     }
-    *cursor = slots;
+    *cursor = n_slots(g);
     return 0;
+}
+
+/* ---- cold tiles ------------------------------------------------------------ */
+
+cov_status_t cov_grid_cool(cov_grid_t *g, int64_t now_utime, size_t *cooled) {
+    if (cooled)
+        *cooled = 0;
+    if (!g || now_utime < g->now_us)
+        return COV_EINVAL;
+    g->now_us = now_utime;
+    if (!g->cache)
+        return COV_OK;
+    const cov_tile_codec_t *z = g->cfg.cold_codec;
+    if (!g->scratch) {
+        const size_t cap = z->bound(cov_grid_tile_bytes(g));
+        if (!(g->scratch = malloc(cap)))
+            return COV_ENOMEM;
+        g->scratch_cap = cap;
+    }
+    const int64_t cutoff = now_utime - g->cfg.cold_after_us;
+    for (size_t i = 0; i < n_slots(g); i++) {
+        tile_buf_t *b = g->tile[i];
+        if (!b || tb_cold(b) || g->written_us[i] >= cutoff)
+            continue;
+        const int r = tb_freeze(b, g->tile_values, z, g->scratch, g->scratch_cap);
+        if (r < 0)
+            return COV_ENOMEM;
+        if (r == 0)
+            g->written_us[i] = now_utime; /* does not shrink: try again after cold_after_us */
+        else if (cooled)
+            (*cooled)++;
+    }
+    return COV_OK;
+}
+
+size_t cov_grid_tiles_cold(const cov_grid_t *g) {
+    size_t n = 0;
+    for (size_t i = 0; g && i < n_slots(g); i++)
+        if (g->tile[i] && tb_cold(g->tile[i]))
+            n++;
+    return n;
+}
+
+uint64_t cov_grid_cold_inflations(const cov_grid_t *g) {
+    return g ? tc_misses(g->cache) : 0;
 }

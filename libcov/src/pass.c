@@ -339,7 +339,7 @@ static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double s
  * its pose is computed. The set of tiles reserved is unchanged. */
 static int reserve_skip(void *vctx, int32_t ix, int32_t iy) {
     apply_ctx_t *c = vctx;
-    return cov_grid_tile(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != NULL;
+    return cov_grid_tile_allocated(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE);
 }
 
 static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {

@@ -1,6 +1,6 @@
 # libcov unit tests: one executable per source file of libcov/src, each
 # GoogleTest case its own CTest entry (discovered before the test runs).
-set(_libcov_tests curve hist look grid pass polygon criteria info)
+set(_libcov_tests curve hist look grid tile_store pass polygon criteria info)
 
 foreach(name ${_libcov_tests})
   add_executable(test_libcov_${name} test_${name}.cpp)
@@ -14,3 +14,5 @@ foreach(name ${_libcov_tests})
     DISCOVERY_MODE PRE_TEST
     PROPERTIES LABELS libcov)
 endforeach()
+# the cold-tile tests compress with cov::io's zlib codec
+target_link_libraries(test_libcov_tile_store PRIVATE cov::io)

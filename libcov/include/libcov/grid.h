@@ -24,8 +24,22 @@
  * cov_grid_clone): it is copied when one of them writes the tile, so sharing
  * never shows in values or stamps, only in memory.
  *
- * A grid is not thread-safe: one writer, no concurrent readers; grids that
- * share tiles (a clone and its source) belong to one thread.
+ * Cold tiles (optional, cold_codec in the config): cov_grid_cool keeps every
+ * tile not written in the last cold_after_us of message time compressed in
+ * memory; a read of a cold tile inflates it into a small LRU cache of
+ * cold_cache_tiles tiles (per grid), a write makes it hot again. Values,
+ * stamps and iteration are the same as without compression.
+ *
+ * Lifetime of a read pointer (cov_grid_tile, cov_grid_cell and the hook's
+ * `old`): valid until the next call on g that is not const (a write, drop,
+ * share, assign, cov_grid_cool, destroy) or on a grid sharing its tiles, and,
+ * for a cold tile, until cold_cache_tiles other cold tiles of g have been
+ * read. Without a codec a pointer lives until its tile is written or
+ * dropped, as before. Hold one tile's pointer at a time per grid.
+ *
+ * A grid is not thread-safe: one writer, no concurrent readers (a read of a
+ * cold tile changes the cache); grids that share tiles (a clone and its
+ * source) belong to one thread.
  */
 #ifndef LIBCOV_GRID_H
 #define LIBCOV_GRID_H
@@ -35,6 +49,7 @@
 
 #include "libcov/hist.h"
 #include "libcov/status.h"
+#include "libcov/tile_codec.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,20 +66,30 @@ typedef struct {
     int32_t width_cells;  /* cells along x, 1 .. COV_GRID_MAX_CELLS_PER_SIDE */
     int32_t height_cells; /* cells along y, same range */
     cov_levels_t levels;  /* histogram levels (hist.h) */
+    /* Cold tiles; all zero (the default): every tile stays inflated. Not part
+     * of the geometry (cov_grid_assign etc. do not compare them); a clone
+     * has its source's. */
+    const cov_tile_codec_t *cold_codec; /* NULL: never compress; must outlive the grid */
+    int64_t cold_after_us;    /* with a codec, > 0: a tile is cold after this long unwritten */
+    int32_t cold_cache_tiles; /* with a codec: inflated cold tiles kept for reads, 1..65536
+                                 (at least 2 are); 0: the longer side in tiles + 16 */
 } cov_grid_config_t;
 
 typedef struct cov_grid cov_grid_t;
 
 /* Create an empty grid (no tile allocated). The config is validated and
  * copied. COV_OK, COV_EINVAL (names: non-finite origin, cell_m <= 0, extent out
- * of range, bad levels), COV_ENOMEM. */
+ * of range, bad levels; with a cold_codec: a NULL function in it,
+ * cold_after_us <= 0, cold_cache_tiles out of 0..65536), COV_ENOMEM. */
 cov_status_t cov_grid_create(const cov_grid_config_t *cfg, cov_grid_t **out);
 void cov_grid_destroy(cov_grid_t *g); /* NULL is a no-op */
 
 /* Copy of src into a new grid (its tiles shared until written). */
 cov_status_t cov_grid_clone(const cov_grid_t *src, cov_grid_t **out);
 /* Make dst equal to src, values and stamps (same geometry and levels
- * required, else COV_EINVAL); dst then shares src's tiles until written. */
+ * required, else COV_EINVAL); dst then shares src's tiles until written.
+ * COV_ENOMEM only if dst keeps no cold tiles and src has some (they are
+ * inflated for dst; then dst is partly assigned). */
 cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src);
 /* 1 if both grids have the same geometry, levels and cell values (an
  * unallocated tile equals an allocated all-ones tile). */
@@ -81,7 +106,8 @@ cov_status_t cov_grid_locate(const cov_grid_t *g, double x_m, double y_m, int32_
 void cov_grid_cell_center(const cov_grid_t *g, int32_t ix, int32_t iy, double *x_m, double *y_m);
 
 /* Read a cell: its K values, or NULL if its tile is unallocated (all ones) or
- * the index is out of range. */
+ * the index is out of range. A cold tile is read through the cache (lifetime
+ * of the pointer: top of this file). */
 const cov_q16_t *cov_grid_cell(const cov_grid_t *g, int32_t ix, int32_t iy);
 /* Write access: allocates the tile if needed and stamps it changed. NULL on
  * out-of-range index or allocation failure (then nothing changed). */
@@ -90,7 +116,9 @@ cov_q16_t *cov_grid_cell_mut(cov_grid_t *g, int32_t ix, int32_t iy);
 /* Allocate a tile without changing any value (its stamp is unchanged).
  * COV_OK, COV_ERANGE, COV_ENOMEM. */
 cov_status_t cov_grid_tile_reserve(cov_grid_t *g, int32_t tx, int32_t ty);
-/* A tile's data (layout above) or NULL if unallocated / out of range. */
+/* A tile's data (layout above) or NULL if unallocated / out of range. A cold
+ * tile is read through the cache (lifetime of the pointer: top of this file);
+ * to test allocation only, cov_grid_tile_allocated costs no inflation. */
 const cov_q16_t *cov_grid_tile(const cov_grid_t *g, int32_t tx, int32_t ty);
 /* Mutable tile data, allocating it; stamps it changed. NULL on failure. */
 cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
@@ -133,8 +161,24 @@ cov_status_t cov_grid_set_generation(cov_grid_t *g, uint64_t generation);
 int cov_grid_next_tile(const cov_grid_t *g, size_t *cursor, int32_t *tx, int32_t *ty);
 
 size_t cov_grid_tiles_allocated(const cov_grid_t *g);
-/* Heap bytes held by the grid (directory + tiles; a shared tile counts in
- * full in each grid that holds it). */
+/* 1 if tile (tx, ty) is allocated, 0 if not or out of range (never inflates). */
+int cov_grid_tile_allocated(const cov_grid_t *g, int32_t tx, int32_t ty);
+
+/* Advance the grid's message clock to now_utime (us; writes from here on are
+ * dated now_utime) and compress every hot tile not written since
+ * now_utime - cold_after_us (a tile it shares with other grids is compressed
+ * for them too). *cooled (NULL allowed): tiles compressed by this call. A
+ * tile that does not shrink stays hot, dated now_utime. Without a codec:
+ * COV_OK, nothing done. COV_OK, COV_EINVAL (g NULL, now_utime before the
+ * clock), COV_ENOMEM (the tiles compressed so far stay so; the rest hot). */
+cov_status_t cov_grid_cool(cov_grid_t *g, int64_t now_utime, size_t *cooled);
+/* Tiles of g held compressed now. */
+size_t cov_grid_tiles_cold(const cov_grid_t *g);
+/* Reads of a cold tile that missed the cache (each one inflation). */
+uint64_t cov_grid_cold_inflations(const cov_grid_t *g);
+/* Heap bytes held by the grid (directory + tiles, a cold tile counting its
+ * compressed bytes, + the read cache; a shared tile counts in full in each
+ * grid that holds it). */
 size_t cov_grid_memory_bytes(const cov_grid_t *g);
 /* Heap bytes the n grids (same geometry and levels, else 0) hold together,
  * a tile buffer they share counted once. */
