@@ -79,8 +79,10 @@ struct MapConfig {
     double max_time_jump_s = 3600.0; ///< a message further ahead is refused
     double max_position_std_m = 1000.0;
     // cold tiles (docs/cold-tiles.md): a tile not written for cold_after_s of
-    // message time is kept zlib-compressed in memory (0: never)
-    double cold_after_s = 300.0;
+    // message time is kept zlib-compressed in memory (0: never). Off by
+    // default: COVERAGE_STATUS memory_bytes, and so the regression logs and the
+    // default mission's log, would change (the maps would not).
+    double cold_after_s = 0.0;
     int cold_cache_tiles = 0; ///< inflated cold tiles kept per grid; 0: a grid side + 16
     std::string default_curve = "cobble-10m"; ///< until a SONAR message names one
 };

@@ -51,10 +51,10 @@ int MapPublisher::on_resync(const coverage_resync_t &r) {
 }
 
 bool MapPublisher::differs_from_published(const cov_grid_t *live, int32_t tx, int32_t ty) const {
+    if (cov_grid_tile_same(live, pub_.get(), tx, ty))
+        return false; // the same memory (or both nothing seen): no read, so no inflation
     const cov_q16_t *a = cov_grid_tile(live, tx, ty);
     const cov_q16_t *b = cov_grid_tile(pub_.get(), tx, ty);
-    if (a == b)
-        return false; // the same memory (or both nothing seen)
     return std::memcmp(a ? a : ones_.data(), b ? b : ones_.data(), cov_grid_tile_bytes(live)) != 0;
 }
 

@@ -63,7 +63,7 @@ static int make_own(cov_grid_t *g, size_t s) {
         return 1;
     if (b->refs == 1) { /* cold, ours alone */
         tc_forget(g->cache, s);
-        return tb_thaw(b, g->tile_values, g->cfg.cold_codec) == 0;
+        return tb_thaw(b, g->tile_values, g->cfg.cold_codec, tc_work(g->cache)) == 0;
     }
     tile_buf_t *c = tb_new(g->tile_values, read_slot(g, s));
     if (!c)
@@ -348,8 +348,10 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty) {
     if (!g || !tile_in_range(g, tx, ty))
         return NULL;
     size_t s = slot(g, tx, ty);
+    if (!make_own(g, s)) /* first: a cold tile is inflated once, for the hook and the write */
+        return NULL;
     before_write(g, s);
-    if (!make_own(g, s) || !alloc_tile(g, s))
+    if (!alloc_tile(g, s))
         return NULL;
     stamp_slot(g, s, ++g->generation);
     return tb_values(g->tile[s]);
@@ -361,7 +363,8 @@ static tile_buf_t *adopt(const cov_grid_t *dst, const cov_grid_t *src, tile_buf_
     if (dst->cache || !tb_cold(b))
         return tb_ref(b);
     tile_buf_t *c = tb_new(src->tile_values, NULL);
-    if (c && tb_inflate_to(b, tb_values(c), src->tile_values, src->cfg.cold_codec) != 0) {
+    if (c && tb_inflate_to(b, tb_values(c), src->tile_values, src->cfg.cold_codec,
+                           tc_work(src->cache)) != 0) {
         tb_release(c);
         return NULL;
     }
@@ -414,6 +417,12 @@ size_t cov_grid_memory_bytes_of(const cov_grid_t *const *grids, size_t n) {
     return bytes;
 }
 
+int cov_grid_tile_same(const cov_grid_t *a, const cov_grid_t *b, int32_t tx, int32_t ty) {
+    if (!a || !b || !same_geometry(a, b) || !tile_in_range(a, tx, ty))
+        return 0;
+    return a->tile[slot(a, tx, ty)] == b->tile[slot(b, tx, ty)];
+}
+
 size_t cov_grid_tiles_shared_with(const cov_grid_t *a, const cov_grid_t *b) {
     if (!a || !b || !same_geometry(a, b))
         return 0;
@@ -457,8 +466,10 @@ cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const 
     if (!tile_in_range(g, tx, ty))
         return COV_ERANGE;
     size_t s = slot(g, tx, ty);
+    if (!make_own(g, s))
+        return COV_ENOMEM;
     before_write(g, s);
-    if (!make_own(g, s) || !alloc_tile(g, s))
+    if (!alloc_tile(g, s))
         return COV_ENOMEM;
     memcpy(tb_values(g->tile[s]), data, g->tile_values * sizeof(cov_q16_t));
     stamp_slot(g, s, stamp);
@@ -531,7 +542,8 @@ cov_status_t cov_grid_cool(cov_grid_t *g, int64_t now_utime, size_t *cooled) {
         tile_buf_t *b = g->tile[i];
         if (!b || tb_cold(b) || g->written_us[i] >= cutoff)
             continue;
-        const int r = tb_freeze(b, g->tile_values, z, g->scratch, g->scratch_cap);
+        const int r =
+            tb_freeze(b, g->tile_values, z, g->scratch, g->scratch_cap, tc_work(g->cache));
         if (r < 0)
             return COV_ENOMEM;
         if (r == 0)

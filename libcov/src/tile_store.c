@@ -41,9 +41,10 @@ size_t tb_data_bytes(const tile_buf_t *b, size_t values) {
     return tb_cold(b) ? b->z_len : values * sizeof(cov_q16_t);
 }
 
-int tb_freeze(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *scratch, size_t cap) {
+int tb_freeze(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *scratch, size_t cap,
+              void *work) {
     const size_t raw = values * sizeof(cov_q16_t);
-    const size_t n = c->compress(b->data, raw, scratch, cap);
+    const size_t n = c->compress(b->data, raw, scratch, cap, work);
     if (n == 0 || n >= raw)
         return 0; /* keeping it hot costs no more memory than compressed */
     void *z = malloc(n);
@@ -56,15 +57,16 @@ int tb_freeze(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *scr
     return 1;
 }
 
-int tb_inflate_to(const tile_buf_t *b, cov_q16_t *dst, size_t values, const cov_tile_codec_t *c) {
-    return c->inflate(b->data, b->z_len, dst, values * sizeof *dst);
+int tb_inflate_to(const tile_buf_t *b, cov_q16_t *dst, size_t values, const cov_tile_codec_t *c,
+                  void *work) {
+    return c->inflate(b->data, b->z_len, dst, values * sizeof *dst, work);
 }
 
-int tb_thaw(tile_buf_t *b, size_t values, const cov_tile_codec_t *c) {
+int tb_thaw(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *work) {
     cov_q16_t *v = malloc(values * sizeof *v);
     if (!v)
         return -1;
-    if (tb_inflate_to(b, v, values, c) != 0) {
+    if (tb_inflate_to(b, v, values, c, work) != 0) {
         free(v);
         return -1;
     }
@@ -93,6 +95,7 @@ struct tile_cache {
     cache_entry_t *entry; /* capacity entries, n_entries of them with values */
     uint32_t *at;         /* per slot */
     size_t n_slots;
+    void *work; /* the codec's work space, values * 2 bytes */
 };
 
 static int add_entry(tile_cache_t *c) {
@@ -116,7 +119,8 @@ tile_cache_t *tc_create(size_t n_slots, size_t capacity, size_t values,
     c->n_slots = n_slots;
     c->entry = calloc(c->capacity, sizeof *c->entry);
     c->at = calloc(n_slots, sizeof *c->at);
-    if (!c->entry || !c->at || !add_entry(c) || !add_entry(c)) {
+    c->work = malloc(values * sizeof(cov_q16_t));
+    if (!c->entry || !c->at || !c->work || !add_entry(c) || !add_entry(c)) {
         tc_destroy(c);
         return NULL;
     }
@@ -131,6 +135,7 @@ void tc_destroy(tile_cache_t *c) {
             free(c->entry[i].values);
     free(c->entry);
     free(c->at);
+    free(c->work);
     free(c);
 }
 
@@ -168,7 +173,7 @@ const cov_q16_t *tc_get(tile_cache_t *c, size_t s, const tile_buf_t *b) {
     cache_entry_t *e = &c->entry[i];
     if (e->buf)
         c->at[e->slot] = 0;
-    if (tb_inflate_to(b, e->values, c->values, c->codec) != 0)
+    if (tb_inflate_to(b, e->values, c->values, c->codec, c->work) != 0)
         for (size_t k = 0; k < c->values; k++)
             e->values[k] = COV_Q16_ONE; /* corrupt memory: read as nothing seen, never as more */
     e->slot = s;
@@ -183,7 +188,11 @@ size_t tc_bytes(const tile_cache_t *c) {
     if (!c)
         return 0;
     return sizeof *c + c->capacity * sizeof *c->entry + c->n_slots * sizeof *c->at +
-           c->n_entries * c->values * sizeof(cov_q16_t);
+           (c->n_entries + 1) * c->values * sizeof(cov_q16_t);
+}
+
+void *tc_work(const tile_cache_t *c) {
+    return c->work;
 }
 
 uint64_t tc_misses(const tile_cache_t *c) {

@@ -37,15 +37,18 @@ static inline cov_q16_t *tb_values(tile_buf_t *b) {
 /* Heap bytes of the buffer's data (the values, or the compressed bytes). */
 size_t tb_data_bytes(const tile_buf_t *b, size_t values);
 
+/* `work`: the codec's work space, values * 2 bytes (tc_work). */
 /* Compress a hot buffer in place, through scratch (cap >= codec->bound of
  * the values' bytes). 1 compressed; 0 kept hot (it does not shrink); -1 out
  * of memory (kept hot). */
-int tb_freeze(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *scratch, size_t cap);
+int tb_freeze(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *scratch, size_t cap,
+              void *work);
 /* Inflate a cold buffer into dst (values values). 0, or -1 if its bytes are
  * corrupt (cannot happen unless memory was overwritten). */
-int tb_inflate_to(const tile_buf_t *b, cov_q16_t *dst, size_t values, const cov_tile_codec_t *c);
+int tb_inflate_to(const tile_buf_t *b, cov_q16_t *dst, size_t values, const cov_tile_codec_t *c,
+                  void *work);
 /* Make a cold buffer hot in place. 0, or -1 (out of memory; kept cold). */
-int tb_thaw(tile_buf_t *b, size_t values, const cov_tile_codec_t *c);
+int tb_thaw(tile_buf_t *b, size_t values, const cov_tile_codec_t *c, void *work);
 
 /* ---- the read cache: inflated copies of cold buffers, LRU, bounded ------- */
 typedef struct tile_cache tile_cache_t;
@@ -61,7 +64,9 @@ void tc_destroy(tile_cache_t *c); /* NULL is a no-op */
 const cov_q16_t *tc_get(tile_cache_t *c, size_t s, const tile_buf_t *b);
 /* Slot s no longer holds the buffer cached for it (if any). */
 void tc_forget(tile_cache_t *c, size_t s);
-/* Heap bytes of the cache (its entries and its index). */
+/* The codec's work space (values * 2 bytes), owned by the cache. */
+void *tc_work(const tile_cache_t *c);
+/* Heap bytes of the cache (its entries, its index and the work space). */
 size_t tc_bytes(const tile_cache_t *c);
 /* Inflations so far (reads that missed the cache). */
 uint64_t tc_misses(const tile_cache_t *c);

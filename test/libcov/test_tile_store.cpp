@@ -31,15 +31,17 @@ cov_grid_config_t plain_cfg() {
 }
 
 // Fuse seeded looks into a rectangle of cells of both grids: a strip as a pass
-// would write it (values that saturate towards small misses, so they compress).
+// would write it.
 void write_strip(cov_grid_t *a, cov_grid_t *b, std::mt19937 &rng, int32_t x0, int32_t w) {
     const int K = cov_grid_levels_k(a);
-    std::uniform_int_distribution<int> miss(2000, 60000);
+    const int salt = std::uniform_int_distribution<int>(0, 1000)(rng);
     const int32_t H = cov_grid_config(a)->height_cells;
     for (int32_t iy = 0; iy < H; iy++)
         for (int32_t ix = x0; ix < x0 + w; ix++) {
             cov_q16_t look[COV_K_MAX];
-            const cov_q16_t m = static_cast<cov_q16_t>(miss(rng) & ~0x3ff); // coarse: compressible
+            // alike over 8 x 8 cells, as a swath's looks are: compressible
+            const int block = (ix / 8) * 7919 + (iy / 8) * 104729 + salt;
+            const cov_q16_t m = static_cast<cov_q16_t>(2000 + (block % 58) * 1024);
             for (int k = 0; k < K; k++)
                 look[k] = static_cast<cov_q16_t>(m + (COV_Q16_ONE - m) * k / K);
             cov_hist_fuse(K, cov_grid_cell_mut(a, ix, iy), look);
@@ -138,6 +140,7 @@ TEST(ColdTiles, SharingAndHooks) {
     ASSERT_GT(cov_grid_tiles_cold(a.get()), 0u);
     Grid c = clone(a.get());
     EXPECT_EQ(cov_grid_tiles_shared_with(a.get(), c.get()), cov_grid_tiles_allocated(a.get()));
+    EXPECT_TRUE(cov_grid_tile_same(a.get(), c.get(), 1, 1)) << "shared, so equal without a read";
     Grid p = make_grid(plain_cfg());
     ASSERT_EQ(cov_grid_assign(p.get(), a.get()), COV_OK);
     EXPECT_EQ(cov_grid_tiles_shared_with(p.get(), a.get()), 0u) << "inflated for a plain grid";
@@ -161,6 +164,8 @@ TEST(ColdTiles, SharingAndHooks) {
     EXPECT_EQ(seen.old, before) << "the hook saw the cold tile's values";
     EXPECT_TRUE(same_cells(a.get(), b.get(), rng)) << "the source is unchanged";
     EXPECT_EQ(cov_grid_cell(c.get(), 40, 40)[0], 1);
+    EXPECT_FALSE(cov_grid_tile_same(a.get(), c.get(), 1, 1)) << "the write gave c its own tile";
+    EXPECT_TRUE(cov_grid_tile_same(a.get(), c.get(), 7, 5)) << "both unallocated";
 
     Grid d = make_grid(cold_cfg(3));
     ASSERT_EQ(cov_grid_tile_share(d.get(), a.get(), 2, 2), COV_OK);

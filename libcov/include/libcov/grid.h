@@ -130,6 +130,10 @@ cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_
  * as cov_grid_tile_drop when not, but without a copy: the tile's memory is
  * shared until either grid writes it. COV_OK, COV_EINVAL, COV_ERANGE. */
 cov_status_t cov_grid_tile_share(cov_grid_t *dst, const cov_grid_t *src, int32_t tx, int32_t ty);
+/* 1 if a and b hold tile (tx, ty) in the same (shared) memory or both leave
+ * it unallocated: then they are equal there, without a read (and without an
+ * inflation). 0 otherwise, or on different geometry or out of range. */
+int cov_grid_tile_same(const cov_grid_t *a, const cov_grid_t *b, int32_t tx, int32_t ty);
 /* Number of tiles a and b hold in the same (shared) memory. */
 size_t cov_grid_tiles_shared_with(const cov_grid_t *a, const cov_grid_t *b);
 /* A hook called before every change of a tile (allocation included):
