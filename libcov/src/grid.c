@@ -4,6 +4,7 @@
 #include "libcov/grid.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -261,8 +262,17 @@ uint64_t cov_grid_generation(const cov_grid_t *g) {
 
 /* The grid's own heap bytes without its tiles: the struct, the directory and
  * the cold-tile state. */
+/* A grid without a codec counts its struct without the cold-tile fields, so
+ * that its accounting (and COVERAGE_STATUS memory_bytes in the logs) is what
+ * it was before cold tiles existed. */
+#define COLD_FIELDS_BYTES                                                                          \
+    (sizeof(cov_grid_t) - offsetof(cov_grid_t, written_us) + sizeof(cov_grid_config_t) -           \
+     offsetof(cov_grid_config_t, cold_codec))
+
 static size_t directory_bytes(const cov_grid_t *g) {
     size_t b = sizeof *g + n_slots(g) * (sizeof *g->tile + sizeof *g->stamp);
+    if (!g->written_us)
+        b -= COLD_FIELDS_BYTES;
     if (g->written_us)
         b += n_slots(g) * sizeof *g->written_us + tc_bytes(g->cache) + g->scratch_cap;
     return b;

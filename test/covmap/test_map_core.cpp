@@ -578,3 +578,54 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) 
     EXPECT_GT(publications, 50u);
     EXPECT_GT(core->criteria().cells_seen, 5000u);
 }
+
+namespace {
+
+// The bytes of a message as LCM encodes it (equal messages, equal bytes).
+template <class T> std::vector<uint8_t> encoded(const T &m) {
+    std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
+    m.encode(b.data(), 0, static_cast<int>(b.size()));
+    return b;
+}
+
+} // namespace
+
+TEST(MapCore, ColdTilesLeaveTheMapAndEveryPublicationUnchanged) {
+    // GIVEN a 4-leg survey, a core without cold tiles and one whose tiles go
+    // cold after 5 s of message time, with a 2-tile read cache
+    Survey sv = make_survey(21, 4, 5.0, 0.12);
+    cov::MapConfig hot_cfg = small_config(), cold_cfg = small_config();
+    hot_cfg.publish_period_s = cold_cfg.publish_period_s = 2.0;
+    cold_cfg.cold_after_s = 5.0;
+    cold_cfg.cold_cache_tiles = 2;
+    auto hot = make_core(hot_cfg), cold = make_core(cold_cfg);
+    cov::MapCollector hot_sink, cold_sink;
+    size_t most_cold = 0, statuses = 0;
+    // WHEN both are fed the survey message by message
+    for (size_t i = 0; i < sv.events.size(); i++) {
+        ASSERT_TRUE(feed(*hot, sv.events[i], &hot_sink)) << i;
+        ASSERT_TRUE(feed(*cold, sv.events[i], &cold_sink)) << i;
+        auto a = hot_sink.take(), b = cold_sink.take();
+        // THEN every tile published is the same message, and every status
+        // but for its memory_bytes
+        ASSERT_EQ(a.tiles.size(), b.tiles.size()) << "message " << i;
+        for (size_t t = 0; t < a.tiles.size(); t++)
+            ASSERT_EQ(encoded(a.tiles[t]), encoded(b.tiles[t])) << "message " << i << " tile " << t;
+        ASSERT_EQ(a.has_status, b.has_status) << i;
+        if (a.has_status) {
+            statuses++;
+            b.status.memory_bytes = a.status.memory_bytes;
+            ASSERT_EQ(encoded(a.status), encoded(b.status)) << "status at message " << i;
+        }
+        most_cold = std::max(most_cold, cov_grid_tiles_cold(cold->base()));
+    }
+    // AND the maps are equal, the cold core's bookkeeping checks out, and
+    // tiles did go cold (so the test compared something)
+    EXPECT_TRUE(cov_grid_equal(hot->live(), cold->live()));
+    EXPECT_TRUE(cov_grid_equal(hot->base(), cold->base()));
+    std::string why;
+    EXPECT_TRUE(cold->self_check(&why)) << why;
+    EXPECT_GT(most_cold, 10u);
+    EXPECT_GT(statuses, 10u);
+    EXPECT_LT(cold->memory_bytes(), hot->memory_bytes());
+}
