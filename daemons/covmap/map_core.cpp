@@ -219,7 +219,8 @@ void MapCore::rebuild_live(bool all) {
     for (int32_t ty = 0; ty < TY; ty++)
         for (int32_t tx = 0; tx < TX; tx++)
             if (all || cov_grid_tile_generation(live, tx, ty) > live_sync_gen_ ||
-                (cov_grid_tile_allocated(live, tx, ty) && !cov_grid_tile_allocated(folder_.base(), tx, ty)))
+                (cov_grid_tile_allocated(live, tx, ty) &&
+                 !cov_grid_tile_allocated(folder_.base(), tx, ty)))
                 slots.push_back(static_cast<size_t>(ty) * static_cast<size_t>(TX) +
                                 static_cast<size_t>(tx));
     if (!all) {
