@@ -51,10 +51,10 @@ int MapPublisher::on_resync(const coverage_resync_t &r) {
 }
 
 bool MapPublisher::differs_from_published(const cov_grid_t *live, int32_t tx, int32_t ty) const {
+    if (cov_grid_tile_same(live, pub_.get(), tx, ty))
+        return false; // the same memory (or both nothing seen): no read, so no inflation
     const cov_q16_t *a = cov_grid_tile(live, tx, ty);
     const cov_q16_t *b = cov_grid_tile(pub_.get(), tx, ty);
-    if (a == b)
-        return false; // the same memory (or both nothing seen)
     return std::memcmp(a ? a : ones_.data(), b ? b : ones_.data(), cov_grid_tile_bytes(live)) != 0;
 }
 
@@ -71,7 +71,7 @@ std::vector<MapPublisher::Send> MapPublisher::select_tiles(const cov_grid_t *liv
             const bool changed = written && differs_from_published(live, tx, ty);
             if (written && cov_grid_tile_share(pub_.get(), live, tx, ty) != COV_OK)
                 status_error_ = "map tile share failed";
-            if (full ? cov_grid_tile(live, tx, ty) != nullptr
+            if (full ? cov_grid_tile_allocated(live, tx, ty)
                      : (changed || (asked && version_[i] > 0))) {
                 send.push_back({tx, ty, changed});
                 if (!full && !changed)
@@ -103,7 +103,7 @@ void MapPublisher::set_versions(const cov_grid_t *live, const std::vector<Send> 
         return;
     for (int32_t ty = 0; ty < tiles_y_; ty++)
         for (int32_t tx = 0; tx < tiles_x_; tx++)
-            if (!cov_grid_tile(live, tx, ty))
+            if (!cov_grid_tile_allocated(live, tx, ty))
                 version_[slot(tx, ty)] = 0;
 }
 
