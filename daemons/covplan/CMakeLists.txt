@@ -1,6 +1,6 @@
 # covplan: the track planner (core library + config + LCM daemon).
 add_library(cov_plan STATIC plan_core.cpp plan_types.cpp leg_geometry.cpp drift_model.cpp
-            pass_scorer.cpp planner_factory.cpp planner_adaptive.cpp planner_lawnmower.cpp
+            pass_scorer.cpp transit_cost.cpp planner_factory.cpp planner_adaptive.cpp planner_lawnmower.cpp
             planner_overlap.cpp mission_sequencer.cpp)
 target_include_directories(cov_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_plan PUBLIC cov::core cov_common_core)

@@ -28,16 +28,18 @@ double DriftModel::sigma_m(bool north, int b) const {
     return std::max(sigma0_m_, std::sqrt(d.var[static_cast<size_t>(b)] + sigma0_m_ * sigma0_m_));
 }
 
+int DriftModel::band_at(double s_m) const {
+    return std::min(kBands - 1, std::max(0, static_cast<int>(s_m / legs_.length_m() * kBands)));
+}
+
 void DriftModel::observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m,
-                         bool north) {
-    const double L = legs_.length_m();
-    const double ys = legs_.south_end_m(), ye = legs_.north_end_m();
+                         bool north, const LegSpan &span) {
+    const double ys = span.y0_m, ye = span.y1_m;
     std::vector<double> sum(kBands, 0.0), cnt(kBands, 0.0);
     for (const auto &p : smoothed) {
         if (p.y_m < ys || p.y_m >= ye)
             continue;
-        const double s = north ? p.y_m - ys : ye - p.y_m;
-        const int b = std::min(kBands - 1, std::max(0, static_cast<int>(s / L * kBands)));
+        const int b = band_at(north ? p.y_m - ys : ye - p.y_m);
         const double e = p.x_m - offset_m;
         if (std::fabs(e) > 3.0 * reach_m_)
             continue; // not on this track

@@ -10,6 +10,13 @@
 // the next pass at d + e(s) (e the mean observed offset profile for that
 // direction, in `bands` along-track bands) with the observed track-to-track
 // variability as its uncertainty.
+//
+// Bands are indexed by the distance flown from the leg's own start (band b
+// covers [b, b+1) * full_length / kBands): the vehicle starts every leg after
+// a surfacing with GPS (covsim's helm: surfaced at the end of a track, surface
+// transit to the next start), so a partial leg starts with sigma0 again and
+// uses the first bands of the profile. Distance flown, not northing, is what
+// a compass bias or a current turns into cross-track offset.
 #ifndef COV_COVPLAN_DRIFT_MODEL_HPP
 #define COV_COVPLAN_DRIFT_MODEL_HPP
 
@@ -34,9 +41,13 @@ class DriftModel {
     /// line, for a direction, at along-track band b (0..kBands-1).
     double offset_m(bool north, int band) const;
     double sigma_m(bool north, int band) const;
+    /// The band of a point s_m along a leg from its start (clamped to 0..kBands-1).
+    int band_at(double s_m) const;
     /// Fold the smoothed samples of the track just flown (commanded at
-    /// offset_m, heading north or south) into that direction's profile.
-    void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north);
+    /// offset_m over span, heading north or south) into that direction's
+    /// profile; samples outside span are not on the leg.
+    void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north,
+                 const LegSpan &span);
 
   private:
     struct Profile {

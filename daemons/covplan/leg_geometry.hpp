@@ -1,14 +1,16 @@
 // leg_geometry.hpp - candidate generation: where a survey leg at offset d runs.
 //
-// Legs run north-south (heading 0 or pi) across the workspace's bounding box,
-// offset d east (m, local frame), run_in_m beyond the box at both ends so the
-// vehicle is settled when it enters it. A leg starts at the end nearer the
-// vehicle. Candidate offsets are snapped to grid-cell centres, since the
-// scorer (pass_scorer.hpp) works on grid columns.
+// Legs run north-south (heading 0 or pi) at an offset d east (m, local frame).
+// A full leg crosses the workspace's bounding box, run_in_m beyond it at both
+// ends so the vehicle is settled when it enters it. A partial leg (a gap
+// revisit, the cleanup) covers only an along-track extent [y_lo, y_hi] plus
+// run_in_m at both ends, clipped to the full leg. A leg starts at the end
+// nearer the vehicle. Candidate offsets are snapped to grid-cell centres,
+// since the scorer (pass_scorer.hpp) works on grid columns.
 //
-// This is the one place that knows the leg shape: partial legs and other
-// headings (issue 15) change this file and the scorer's look geometry, not the
-// strategies' selection rules.
+// This is the one place that knows the leg shape: other headings (issue 15)
+// change this file and the scorer's look geometry, not the strategies'
+// selection rules.
 #ifndef COV_COVPLAN_LEG_GEOMETRY_HPP
 #define COV_COVPLAN_LEG_GEOMETRY_HPP
 
@@ -25,6 +27,13 @@ struct PlannedLeg {
     bool north = true; ///< heading 0 (else pi)
 };
 
+/// The northings a leg runs between (m, local frame): y0_m < y1_m.
+struct LegSpan {
+    double y0_m = 0; ///< southern end
+    double y1_m = 0; ///< northern end
+    double length_m() const { return y1_m - y0_m; }
+};
+
 class LegGeometry {
   public:
     /// bounds: the workspace's bounding box (m); run_in_m >= 0.
@@ -37,13 +46,22 @@ class LegGeometry {
     /// The southern / northern end of every leg (m).
     double south_end_m() const { return ymin_ - run_in_; }
     double north_end_m() const { return ymax_ + run_in_; }
-    /// A leg's length (m).
+    /// A full leg's length (m).
     double length_m() const { return (ymax_ - ymin_) + 2 * run_in_; }
-    /// Whether a leg begun from a vehicle at northing vy_m heads north (its
-    /// southern end is the nearer, ties north).
-    bool heads_north_from(double vy_m) const;
-    /// The leg at offset d flown from a vehicle at northing vy_m.
+    /// The span of a full leg.
+    LegSpan full_span() const { return LegSpan{south_end_m(), north_end_m()}; }
+    /// The span of a partial leg over [y_lo_m, y_hi_m]: run_in_m beyond it at
+    /// both ends, clipped to the full leg (the full leg if y_lo_m > y_hi_m).
+    LegSpan span_over(double y_lo_m, double y_hi_m) const;
+    /// Whether a full leg begun from a vehicle at northing vy_m heads north
+    /// (its southern end is the nearer, ties north).
+    bool heads_north_from(double vy_m) const { return heads_north(full_span(), vy_m); }
+    /// The same for a leg over span.
+    static bool heads_north(const LegSpan &span, double vy_m);
+    /// The full leg at offset d flown from a vehicle at northing vy_m.
     PlannedLeg leg_at(double offset_m, double vy_m) const;
+    /// The leg over span at offset d, heading north or south.
+    static PlannedLeg leg_on(double offset_m, const LegSpan &span, bool north);
     /// Offsets lo, lo + step, ... <= hi (+1e-9), each snapped to the centre of
     /// its grid column; step > 0.
     static std::vector<double> offsets(const cov_grid_config_t &grid, double lo_m, double hi_m,

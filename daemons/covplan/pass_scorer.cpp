@@ -23,7 +23,7 @@ bool PassScorer::prepare(const cov_grid_t *map) {
     region_.reset();
     geom_ = *g;
     levels_ = g->levels;
-    looks_valid_ = false;
+    looks_[0].valid = looks_[1].valid = false;
     cov_lookmodel_t *lm = nullptr;
     if (cov_lookmodel_create(curve_, &levels_, &lm) != COV_OK)
         return false;
@@ -40,31 +40,33 @@ bool PassScorer::prepare(const cov_grid_t *map) {
 }
 
 void PassScorer::observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m,
-                         bool north) {
-    drift_.observe(smoothed, offset_m, north);
-    looks_valid_ = false;
+                         bool north, const LegSpan &span) {
+    drift_.observe(smoothed, offset_m, north, span);
+    looks_[0].valid = looks_[1].valid = false;
 }
 
 void PassScorer::build_band(bool north, int b) {
+    Looks &lk = looks_[north ? 0 : 1];
     const int K = levels_.k;
-    const int W = 2 * R_ + 1;
+    const int W = 2 * lk.R + 1;
     const double sigma = drift_.sigma_m(north, b);
-    for (int o = -R_; o <= R_; o++) {
+    for (int o = -lk.R; o <= lk.R; o++) {
         // heading north: starboard is east, mu = x_cell - d; south: mu = d - x_cell
         const double mu = (north ? 1.0 : -1.0) * o * geom_.cell_m;
-        const size_t at = (static_cast<size_t>(b) * W + static_cast<size_t>(o + R_));
-        cov_look_miss_exact(lm_.get(), mu, sigma, &look_d_[at * K]);
+        const size_t at = (static_cast<size_t>(b) * W + static_cast<size_t>(o + lk.R));
+        cov_look_miss_exact(lm_.get(), mu, sigma, &lk.d[at * K]);
         int nz = 0;
         for (int k = 0; k < K; k++) {
-            look_q_[at * K + k] = cov_q16_from_miss(look_d_[at * K + k]);
-            nz |= look_q_[at * K + k] != COV_Q16_ONE;
+            lk.q[at * K + k] = cov_q16_from_miss(lk.d[at * K + k]);
+            nz |= lk.q[at * K + k] != COV_Q16_ONE;
         }
-        look_nonzero_[at] = static_cast<uint8_t>(nz);
+        lk.nonzero[at] = static_cast<uint8_t>(nz);
     }
 }
 
 void PassScorer::build_looks(bool north) {
-    if (looks_valid_ && looks_north_ == north)
+    Looks &lk = looks_[north ? 0 : 1];
+    if (lk.valid)
         return;
     const int K = levels_.k;
     const int bands = DriftModel::kBands;
@@ -72,19 +74,18 @@ void PassScorer::build_looks(bool north) {
     for (int b = 0; b < bands; b++) {
         smax = std::max(smax, drift_.sigma_m(north, b));
         const double e = drift_.offset_m(north, b);
-        shift_[north ? 0 : 1][b] = static_cast<int>(std::lround(e / geom_.cell_m));
+        lk.shift[b] = static_cast<int>(std::lround(e / geom_.cell_m));
         emax = std::max(emax, std::fabs(e));
     }
-    R_ =
+    lk.R =
         static_cast<int>(std::ceil((cov_curve_reach_m(curve_) + 3.0 * smax + emax) / geom_.cell_m));
-    const size_t W = static_cast<size_t>(2 * R_ + 1);
-    look_q_.assign(static_cast<size_t>(bands) * W * K, COV_Q16_ONE);
-    look_d_.assign(static_cast<size_t>(bands) * W * K, 1.0);
-    look_nonzero_.assign(static_cast<size_t>(bands) * W, 0);
+    const size_t W = static_cast<size_t>(2 * lk.R + 1);
+    lk.q.assign(static_cast<size_t>(bands) * W * K, COV_Q16_ONE);
+    lk.d.assign(static_cast<size_t>(bands) * W * K, 1.0);
+    lk.nonzero.assign(static_cast<size_t>(bands) * W, 0);
     for (int b = 0; b < bands; b++)
         build_band(north, b);
-    looks_north_ = north;
-    looks_valid_ = true;
+    lk.valid = true;
 }
 
 void PassScorer::begin_decision(const cov_grid_t *map) {
@@ -151,25 +152,42 @@ double eer_cached(int K, const double *ent, const double *miss) {
 
 bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, double x_from, double x_to,
                        PassScore *out) {
+    Strip a;
+    a.x_from_m = x_from;
+    a.x_to_m = x_to;
+    return score(map, d_m, north, a, legs_.full_span(), out);
+}
+
+void PassScorer::fill_columns(const cov_grid_t *map, int c0, int c1) {
+    if (cache_map_ != map || columns_.size() != static_cast<size_t>(geom_.width_cells))
+        begin_decision(map);
+    for (int32_t ix = c0; ix <= c1; ix++)
+        column(ix); // each filled once per decision
+}
+
+bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Strip &a,
+                       const LegSpan &span, PassScore *out) {
     if (!prepare(map))
         return false;
     build_looks(north);
+    const int R = looks_[north ? 0 : 1].R;
     const double cell = geom_.cell_m;
     const int jd = static_cast<int>(std::floor((d_m - geom_.origin_x_m) / cell));
-    if (jd < -R_ || jd >= geom_.width_cells + R_)
+    if (jd < -R || jd >= geom_.width_cells + R)
         return false;
     // only the columns of the strip and of the swath, only the rows of the workspace
     auto col_of = [&](double x) {
         return static_cast<int>(std::floor((x - geom_.origin_x_m) / cell));
     };
-    const int c0 = std::max(
-        0, std::min(jd - R_, std::isfinite(x_from) ? col_of(x_from) : col_of(legs_.xmin_m())) - 1);
-    const int c1 = std::min(geom_.width_cells - 1, std::max(jd + R_, col_of(x_to)) + 1);
-    if (cache_map_ != map || columns_.size() != static_cast<size_t>(geom_.width_cells))
-        begin_decision(map);
-    for (int32_t ix = c0; ix <= c1; ix++)
-        column(ix); // each filled once per decision
-    RowScan s{map, north, jd, c0, c1, x_from, x_to};
+    const int c0 =
+        std::max(0, std::min(jd - R, std::isfinite(a.x_from_m) ? col_of(a.x_from_m)
+                                                               : col_of(legs_.xmin_m())) -
+                        1);
+    const int c1 = std::min(
+        geom_.width_cells - 1,
+        std::max(jd + R, std::isfinite(a.x_to_m) ? col_of(a.x_to_m) : col_of(legs_.xmax_m())) + 1);
+    fill_columns(map, c0, c1);
+    RowScan s{map, north, jd, c0, c1, a, span};
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++)
         scan_row(&s, iy);
     out->benefit_bits = s.B;
@@ -178,27 +196,61 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, double x_f
     return true;
 }
 
+bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, double below,
+                          double *y_lo, double *y_hi) {
+    if (!prepare(map))
+        return false;
+    const double cell = geom_.cell_m;
+    const int c0 = std::max(0, static_cast<int>(std::ceil((x_lo - geom_.origin_x_m) / cell - 0.5)));
+    const int c1 = std::min(geom_.width_cells - 1,
+                            static_cast<int>(std::floor((x_hi - geom_.origin_x_m) / cell - 0.5)));
+    if (c0 > c1)
+        return false;
+    fill_columns(map, c0, c1);
+    int first = -1, last = -1;
+    for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
+        double sum = 0, n = 0;
+        for (int32_t ix = c0; ix <= c1; ix++) {
+            const double m =
+                columns_[static_cast<size_t>(ix)].mean[static_cast<size_t>(iy - cache_r0_)];
+            if (!std::isnan(m)) {
+                sum += m;
+                n += 1;
+            }
+        }
+        if (n > 0 && sum / n < below) {
+            first = first < 0 ? iy : first;
+            last = iy;
+        }
+    }
+    if (first < 0)
+        return false;
+    *y_lo = geom_.origin_y_m + first * cell;
+    *y_hi = geom_.origin_y_m + (last + 1) * cell;
+    return true;
+}
+
 void PassScorer::scan_row(RowScan *s, int32_t iy) const {
-    const int K = levels_.k, W = 2 * R_ + 1, r0 = cache_r0_;
+    const Looks &lk = looks_[s->north ? 0 : 1];
+    const int K = levels_.k, R = lk.R, W = 2 * R + 1, r0 = cache_r0_;
     const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
-    const double cell = geom_.cell_m, L = legs_.length_m();
-    const double ys = legs_.south_end_m(), ye = legs_.north_end_m();
+    const double cell = geom_.cell_m;
+    const double ys = s->span.y0_m, ye = s->span.y1_m;
     const double y = geom_.origin_y_m + (iy + 0.5) * cell;
     const bool on_leg = y >= ys && y < ye;
-    const double along = s->north ? y - ys : ye - y;
-    const int band = std::min(std::max(static_cast<int>(along / L * DriftModel::kBands), 0),
-                              DriftModel::kBands - 1);
+    const int band = drift_.band_at(s->north ? y - ys : ye - y);
     const bool predict_row = on_leg && iy % step == 0;
     const bool eer_row = on_leg && iy % eer_step == 0;
+    const bool row_in_a = y >= s->a.y_from_m && y < s->a.y_to_m;
     const size_t mrow = static_cast<size_t>(iy - r0);
     const size_t erow = static_cast<size_t>(iy / cache_eer_step_ - r0 / cache_eer_step_) *
                         static_cast<size_t>(K + 1);
     cov_q16_t fused[COV_K_MAX];
     for (int32_t ix = s->c0; ix <= s->c1; ix++) {
         const double x = geom_.origin_x_m + (ix + 0.5) * cell;
-        const bool in_a = x <= s->x_to && x > s->x_from;
-        const int o = ix - s->jd - shift_[s->north ? 0 : 1][band];
-        const bool affected = on_leg && o >= -R_ && o <= R_;
+        const bool in_a = row_in_a && x <= s->a.x_to_m && x > s->a.x_from_m;
+        const int o = ix - s->jd - lk.shift[band];
+        const bool affected = on_leg && o >= -R && o <= R;
         if (!in_a && !(affected && eer_row))
             continue;
         const Column &col = columns_[static_cast<size_t>(ix)];
@@ -211,18 +263,18 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
         }
         if (!affected)
             continue;
-        const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(o + R_);
-        if (!look_nonzero_[at])
+        const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(o + R);
+        if (!lk.nonzero[at])
             continue;
         if (in_a && predict_row) {
             const cov_q16_t *c = cov_grid_cell(s->map, ix, iy);
-            const cov_q16_t *lk = &look_q_[at * K];
+            const cov_q16_t *q = &lk.q[at * K];
             for (int k = 0; k < K; k++)
-                fused[k] = c ? cov_q16_fuse(c[k], lk[k]) : lk[k];
+                fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
             s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
         }
         if (eer_row)
-            s->B += eer_cached(K, &col.ent[erow], &look_d_[at * K]) * eer_step;
+            s->B += eer_cached(K, &col.ent[erow], &lk.d[at * K]) * eer_step;
     }
 }
 

@@ -6,7 +6,10 @@
 // model (drift_model.hpp): in along-track band b the vehicle flies at
 // d + e_b with cross-track std sigma_b. The scorer turns that into a look
 // table [band][cell offset] -> K miss probabilities (cov_look_miss_exact),
-// rebuilt when the direction or the drift model changes.
+// rebuilt (per direction, both kept) when the drift model changes.
+//
+// A pass covers only the rows of its leg (a partial leg: its span), and its
+// along-track bands count from the leg's own start (drift_model.hpp).
 //
 // Per decision it caches what depends on the map cell only, filled one grid
 // column at a time when a candidate first reads it: the cell mean E[W] (rows
@@ -20,6 +23,7 @@
 #ifndef COV_COVPLAN_PASS_SCORER_HPP
 #define COV_COVPLAN_PASS_SCORER_HPP
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -38,6 +42,13 @@ struct PassScore {
     double area_cells = 0;   ///< workspace cells in the strip
 };
 
+/// The strip A of (33): the workspace cells with x in (x_from_m, x_to_m] and
+/// y in [y_from_m, y_to_m) (m, local frame; the bounds may be infinite).
+struct Strip {
+    double x_from_m = -INFINITY, x_to_m = INFINITY;
+    double y_from_m = -INFINITY, y_to_m = INFINITY;
+};
+
 class PassScorer {
   public:
     /// curve and ws are borrowed and must outlive the scorer.
@@ -54,9 +65,19 @@ class PassScorer {
     /// outside the grid or the map cannot be planned on.
     bool score(const cov_grid_t *map, double d_m, bool north, double x_from_m, double x_to_m,
                PassScore *out);
+    /// The same for a leg over span (a partial leg looks only at its rows)
+    /// with the strip a.
+    bool score(const cov_grid_t *map, double d_m, bool north, const Strip &a, const LegSpan &span,
+               PassScore *out);
+    /// The along-track extent [*y_lo_m, *y_hi_m] (row edges, m) of the rows of
+    /// the full leg where the mean of the workspace cells with centres in
+    /// [x_lo_m, x_hi_m] is below `below`. false (outputs unchanged) if no row is.
+    bool low_rows(const cov_grid_t *map, double x_lo_m, double x_hi_m, double below, double *y_lo_m,
+                  double *y_hi_m);
 
-    /// Fold the smoothed trajectory of a track flown at offset_m (see DriftModel).
-    void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north);
+    /// Fold the smoothed trajectory of a track flown at offset_m over span (see DriftModel).
+    void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north,
+                 const LegSpan &span);
     const DriftModel &drift() const { return drift_; }
     const cov_grid_config_t &grid() const { return geom_; }
     const cov_levels_t &levels() const { return levels_; }
@@ -74,9 +95,11 @@ class PassScorer {
         const cov_grid_t *map;
         bool north;
         int jd, c0, c1;
-        double x_from, x_to;
+        Strip a;
+        LegSpan span;
         double area_sum = 0, area_n = 0, B = 0;
     };
+    void fill_columns(const cov_grid_t *map, int c0, int c1);
     const Column &column(int32_t ix);
     void build_looks(bool north);
     void build_band(bool north, int band);
@@ -92,14 +115,16 @@ class PassScorer {
     cov_grid_config_t geom_{};
     RegionPtr region_;
 
-    // look table for the current direction: [band][offset + R] -> K values
-    int R_ = 0;
-    int shift_[2][DriftModel::kBands] = {}; ///< per band: drift offset in cells
-    bool looks_north_ = true;
-    bool looks_valid_ = false;
-    std::vector<cov_q16_t> look_q_;
-    std::vector<double> look_d_;
-    std::vector<uint8_t> look_nonzero_;
+    // look tables per direction (0 north, 1 south): [band][offset + R] -> K values
+    struct Looks {
+        int R = 0;
+        int shift[DriftModel::kBands] = {}; ///< per band: drift offset in cells
+        bool valid = false;
+        std::vector<cov_q16_t> q;
+        std::vector<double> d;
+        std::vector<uint8_t> nonzero;
+    };
+    Looks looks_[2];
 
     // the per-decision column cache (begin_decision() at each decide/evaluate)
     const cov_grid_t *cache_map_ = nullptr;

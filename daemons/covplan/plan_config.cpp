@@ -49,6 +49,12 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     c.max_tracks = static_cast<int>(mt);
     c.eval_row_step = static_cast<int>(rs);
     t.number("overlap_drift_m", &c.overlap_drift_m, 0, 1000);
+    std::string select = select_rule_name(c.select);
+    t.string("select", &select);
+    if (!parse_select_rule(select, &c.select))
+        t.error("select", "'" + select + "' is not per_metre or max_benefit");
+    t.boolean("partial_legs", &c.partial_legs);
+    t.number("turn_radius_m", &c.turn_radius_m, 0, 10000);
     (void)read_sequencer(t);
     t.finish();
     return c;

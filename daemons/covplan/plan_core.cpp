@@ -1,6 +1,8 @@
 // plan_core.cpp - see plan_core.hpp.
 #include "plan_core.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "cov/common/core_status.hpp"
@@ -34,6 +36,8 @@ const PlanConfig &checked(const PlanConfig &c) {
     require(c.candidate_step_m > 0, "candidate_step_m", num(c.candidate_step_m) + " m", "> 0");
     require(c.max_tracks >= 1, "max_tracks", std::to_string(c.max_tracks), ">= 1");
     require(c.eval_row_step >= 1, "eval_row_step", std::to_string(c.eval_row_step), ">= 1");
+    require(c.turn_radius_m >= 0 && std::isfinite(c.turn_radius_m), "turn_radius_m",
+            num(c.turn_radius_m) + " m", "finite and >= 0");
     return c;
 }
 
@@ -97,7 +101,7 @@ double PlanCore::drift_sigma_m(bool north, int band) const {
 void PlanCore::observe_trajectory(const std::vector<cov_pose_sample_t> &smoothed) {
     if (!have_last_ || smoothed.empty())
         return;
-    scorer_.observe(smoothed, last_offset_, last_north_);
+    scorer_.observe(smoothed, last_offset_, last_north_, last_span_);
 }
 
 bool PlanCore::evaluate(const cov_grid_t *map, double d_m, bool north, double *benefit,
@@ -136,6 +140,8 @@ void PlanCore::hand_out(PlanDecision *d, const PlannedLeg &leg) {
     last_offset_ = leg.offset_m;
     have_last_ = true;
     last_north_ = leg.north;
+    last_span_ =
+        LegSpan{std::min(leg.start_y_m, leg.end_y_m), std::max(leg.start_y_m, leg.end_y_m)};
 }
 
 PlanDecision PlanCore::decide(const cov_grid_t *map, double vx, double vy) {
@@ -153,13 +159,15 @@ PlanDecision PlanCore::decide(const cov_grid_t *map, double vx, double vy) {
     in.vehicle_y_m = vy;
     in.objective_met = d.objective_met;
     in.tracks_planned = tracks_;
+    in.vehicle_heading_rad = have_last_ ? (last_north_ ? 0.0 : M_PI) : NAN;
     const PlanChoice c = planner_->decide(in);
     d.candidates = c.candidates;
     d.reason = c.reason;
     d.done = c.done;
     if (c.done)
         return d;
-    hand_out(&d, legs_.leg_at(c.offset_m, vy));
+    hand_out(&d, c.has_span ? LegGeometry::leg_on(c.offset_m, c.span, c.north)
+                            : legs_.leg_at(c.offset_m, vy));
     d.benefit_bits = c.benefit_bits;
     d.predicted_area_mean = c.predicted_area_mean;
     return d;

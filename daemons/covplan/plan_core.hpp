@@ -38,6 +38,7 @@
 #include "pass_scorer.hpp"
 #include "plan_types.hpp"
 #include "planner.hpp"
+#include "transit_cost.hpp"
 
 namespace cov {
 
@@ -96,6 +97,7 @@ class PlanCore {
     double last_offset_ = 0; ///< offset of the last track handed out
     bool have_last_ = false;
     bool last_north_ = true;
+    LegSpan last_span_; ///< span of the last track handed out
 };
 
 } // namespace cov

@@ -59,4 +59,18 @@ bool parse_stop_rule(const std::string &s, StopRule *r) {
     return true;
 }
 
+const char *select_rule_name(SelectRule r) {
+    return r == SelectRule::kMaxBenefit ? "max_benefit" : "per_metre";
+}
+
+bool parse_select_rule(const std::string &s, SelectRule *r) {
+    if (s == "max_benefit")
+        *r = SelectRule::kMaxBenefit;
+    else if (s == "per_metre")
+        *r = SelectRule::kPerMetre;
+    else
+        return false;
+    return true;
+}
+
 } // namespace cov

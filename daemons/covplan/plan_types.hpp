@@ -12,6 +12,9 @@ namespace cov {
 
 enum class PlannerKind { kAdaptive, kLawnmower, kOverlap };
 enum class StopRule { kExpectation, kConfident };
+/// How the adaptive planner ranks the candidates that meet (33): by B(d)
+/// (eq. 32, the paper) or by B(d) per metre of path (leg + transit).
+enum class SelectRule { kMaxBenefit, kPerMetre };
 
 const char *planner_name(PlannerKind k);
 /// false (and *k unchanged) if s is not a planner name.
@@ -20,6 +23,8 @@ bool parse_planner(const std::string &s, PlannerKind *k);
 PlannerKind planner_from_name(const std::string &s);
 const char *stop_rule_name(StopRule r);
 bool parse_stop_rule(const std::string &s, StopRule *r);
+const char *select_rule_name(SelectRule r);
+bool parse_select_rule(const std::string &s, SelectRule *r);
 
 struct PlanConfig {
     PlannerKind planner = PlannerKind::kAdaptive;
@@ -37,6 +42,9 @@ struct PlanConfig {
     int max_tracks = 40;                ///< hard stop
     double overlap_drift_m = 6.0;       ///< overlap baseline: worst expected drift per side
     int eval_row_step = 4;              ///< rows skipped when predicting (speed)
+    SelectRule select = SelectRule::kMaxBenefit; ///< adaptive: rank by B or B per metre
+    bool partial_legs = true;    ///< gap revisits and the cleanup fly only the gap's extent
+    double turn_radius_m = 14.3; ///< the vehicle's turn radius (transit cost), m
 };
 
 struct PlanDecision {

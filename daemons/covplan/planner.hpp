@@ -15,6 +15,7 @@
 #ifndef COV_COVPLAN_PLANNER_HPP
 #define COV_COVPLAN_PLANNER_HPP
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -29,6 +30,7 @@ namespace cov {
 struct PlanInput {
     const cov_grid_t *map = nullptr;
     double vehicle_x_m = 0, vehicle_y_m = 0; ///< local frame
+    double vehicle_heading_rad = NAN;        ///< clockwise from north; NaN: unknown
     bool objective_met = false;              ///< the host's stop rule holds on map
     int tracks_planned = 0;                  ///< legs already handed out (the next is this index)
 };
@@ -36,7 +38,12 @@ struct PlanInput {
 /// A strategy's answer: stop, or fly the leg at offset_m.
 struct PlanChoice {
     bool done = false;
-    double offset_m = 0;            ///< d (when !done)
+    double offset_m = 0;   ///< d (when !done)
+    bool has_span = false; ///< a leg over span heading north (else the full leg
+                           ///< from the end nearer the vehicle)
+    LegSpan span;
+    bool north = true;
+    double path_m = 0;              ///< leg + transit (m; adaptive)
     std::string reason;             ///< why: the phase and its numbers
     double benefit_bits = 0;        ///< B(d) of the chosen d (adaptive)
     double predicted_area_mean = 0; ///< (33) left side of the chosen d (adaptive)

@@ -62,20 +62,59 @@ bool AdaptivePlanner::score(const cov_grid_t *map, double d_m, bool north, PassS
     return score_behind(map, d_m, north, x_from, out);
 }
 
+LegSpan AdaptivePlanner::span_for(Round *r, double d_m, Strip *a) const {
+    const LegGeometry &legs = ctx_.legs;
+    if (!ctx_.cfg.partial_legs)
+        return legs.full_span();
+    if (r->phase == Phase::kGapRevisit) {
+        if (!r->gap_rows)
+            return legs.full_span();
+        a->y_from_m = r->gap_y0;
+        a->y_to_m = r->gap_y1;
+        return legs.span_over(r->gap_y0, r->gap_y1);
+    }
+    if (r->phase != Phase::kCleanup)
+        return legs.full_span();
+    double y0 = 0, y1 = 0;
+    if (!ctx_.scorer.low_rows(r->map, d_m - reach_m_, d_m + reach_m_, ctx_.cfg.objective.w_avg, &y0,
+                              &y1))
+        return legs.full_span();
+    const LegSpan span = legs.span_over(y0, y1);
+    a->y_from_m = span.y0_m;
+    a->y_to_m = span.y1_m;
+    return span;
+}
+
 AdaptivePlanner::Cand AdaptivePlanner::eval(Round *r, double d_m) {
     Cand c;
     c.d = d_m;
+    Strip a;
+    if (r->phase == Phase::kGapRevisit) {
+        a.x_from_m = r->gap_lo;
+        a.x_to_m = r->gap_hi;
+    } else {
+        a.x_from_m = have_frontier_ ? frontier_ - ctx_.behind_m : -INFINITY;
+        a.x_to_m = LegGeometry::snap_m(ctx_.scorer.grid(), d_m) - ctx_.behind_m;
+    }
+    c.span = span_for(r, d_m, &a);
+    const bool full =
+        c.span.y0_m == ctx_.legs.south_end_m() && c.span.y1_m == ctx_.legs.north_end_m();
+    c.north = full ? r->north : LegGeometry::heads_north(c.span, r->vehicle.y_m);
     PassScore s;
-    const bool ok = r->phase == Phase::kGapRevisit
-                        ? ctx_.scorer.score(r->map, d_m, r->north, r->gap_lo, r->gap_hi, &s)
-                        : score(r->map, d_m, r->north, &s);
-    if (ok) {
+    if (ctx_.scorer.score(r->map, d_m, c.north, a, c.span, &s)) {
         c.B = s.benefit_bits;
         c.area = s.area_mean;
         c.feasible = c.area >= ctx_.cfg.objective.w_avg;
     }
+    const PlannedLeg leg = LegGeometry::leg_on(d_m, c.span, c.north);
+    const TransitPose start{leg.start_x_m, leg.start_y_m, c.north ? 0.0 : M_PI};
+    c.path_m = c.span.length_m() + transit_cost_m(r->vehicle, start, ctx_.cfg.turn_radius_m);
     r->candidates++;
     return c;
+}
+
+double AdaptivePlanner::value(const Cand &c, SelectRule rule) {
+    return rule == SelectRule::kMaxBenefit ? c.B : c.B / std::max(c.path_m, 1.0);
 }
 
 std::vector<AdaptivePlanner::Cand> AdaptivePlanner::eval_all(Round *r,
@@ -110,24 +149,15 @@ bool AdaptivePlanner::find_gap(const cov_grid_t *map, Round *r, double *centre_m
     *centre_m = g.origin_x_m + (best_start + 0.5 * best_len) * cell;
     r->gap_lo = g.origin_x_m + best_start * cell;
     r->gap_hi = r->gap_lo + best_len * cell;
+    r->gap_rows = ctx_.cfg.partial_legs &&
+                  ctx_.scorer.low_rows(map, r->gap_lo, r->gap_hi, ctx_.cfg.objective.w_avg,
+                                       &r->gap_y0, &r->gap_y1);
     return true;
 }
 
 namespace {
 
 using Cands = std::vector<AdaptivePlanner::Cand>;
-
-/// The largest B (the first of equals), among the feasible ones if asked.
-const AdaptivePlanner::Cand *max_benefit(const Cands &cs, bool feasible_only) {
-    const AdaptivePlanner::Cand *best = nullptr;
-    for (const auto &c : cs) {
-        if (feasible_only && !c.feasible)
-            continue;
-        if (!best || c.B > best->B)
-            best = &c;
-    }
-    return best;
-}
 
 /// The pass that best fills the gap (predicted mean over it), then the larger B.
 const AdaptivePlanner::Cand *best_fill(const Cands &cs) {
@@ -151,6 +181,23 @@ const AdaptivePlanner::Cand *closest_to_objective(const Cands &cs) {
 
 } // namespace
 
+const AdaptivePlanner::Cand *AdaptivePlanner::max_value(const std::vector<Cand> &cs,
+                                                        bool feasible_only, SelectRule rule) {
+    const Cand *best = nullptr;
+    for (const auto &c : cs) {
+        if (feasible_only && !c.feasible)
+            continue;
+        if (!best || value(c, rule) > value(*best, rule))
+            best = &c;
+    }
+    return best;
+}
+
+const AdaptivePlanner::Cand *AdaptivePlanner::pick(const std::vector<Cand> &cs,
+                                                   bool feasible_only) const {
+    return max_value(cs, feasible_only, ctx_.cfg.select);
+}
+
 const AdaptivePlanner::Cand *AdaptivePlanner::first_choice(Round *r, std::vector<Cand> *cands) {
     const double step = ctx_.cfg.candidate_step_m;
     double lo = 0, hi = 0, centre = 0;
@@ -166,9 +213,11 @@ const AdaptivePlanner::Cand *AdaptivePlanner::first_choice(Round *r, std::vector
         return nullptr;
     }
     *cands = eval_all(r, LegGeometry::offsets(ctx_.scorer.grid(), lo, hi, step));
-    if (r->phase == Phase::kGapRevisit)
-        return best_fill(*cands);
-    const Cand *best = max_benefit(*cands, true);
+    if (r->phase == Phase::kGapRevisit) {
+        const Cand *fill = ctx_.cfg.select == SelectRule::kPerMetre ? pick(*cands, true) : nullptr;
+        return fill && fill->B > 1e-9 ? fill : best_fill(*cands);
+    }
+    const Cand *best = pick(*cands, true);
     if (!best) {
         best = closest_to_objective(*cands);
         if (best)
@@ -189,18 +238,24 @@ AdaptivePlanner::Cand AdaptivePlanner::refine(Round *r, const Cand &best) {
         r, LegGeometry::offsets(ctx_.scorer.grid(), best.d - step, best.d + step, fine_step));
     Cand chosen = best;
     const Cand *f = nullptr;
+    const SelectRule rule = ctx_.cfg.select;
     switch (r->phase) {
     case Phase::kSweep:
-        f = max_benefit(fine, true);
-        if (f && f->B > chosen.B && (!have_frontier_ || f->d > frontier_))
+        f = pick(fine, true);
+        if (f && value(*f, rule) > value(chosen, rule) && (!have_frontier_ || f->d > frontier_))
             chosen = *f;
         break;
     case Phase::kCleanup:
-        f = max_benefit(fine, false);
-        if (f && f->B > chosen.B)
+        f = pick(fine, false);
+        if (f && value(*f, rule) > value(chosen, rule))
             chosen = *f;
         break;
     case Phase::kGapRevisit:
+        f = rule == SelectRule::kPerMetre && chosen.feasible ? pick(fine, true) : nullptr;
+        if (f && value(*f, rule) > value(chosen, rule))
+            chosen = *f;
+        if (f)
+            break; // per metre among the passes that fill the gap
         for (const auto &c : fine)
             if (c.B > 1e-9 && c.area > chosen.area + 1e-9)
                 chosen = c;
@@ -244,7 +299,10 @@ PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
         out.reason = "max_tracks reached with the objective not met";
         return out;
     }
-    Round r{in.map, ctx_.legs.heads_north_from(in.vehicle_y_m)};
+    Round r;
+    r.map = in.map;
+    r.north = ctx_.legs.heads_north_from(in.vehicle_y_m);
+    r.vehicle = TransitPose{in.vehicle_x_m, in.vehicle_y_m, in.vehicle_heading_rad};
     std::vector<Cand> cands;
     const Cand *best = first_choice(&r, &cands);
     if (!best) {
@@ -252,7 +310,7 @@ PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
         const double step = 2.0 * ctx_.cfg.candidate_step_m;
         cands = eval_all(&r, LegGeometry::offsets(ctx_.scorer.grid(), ctx_.legs.xmin_m(),
                                                   ctx_.legs.xmax_m(), step));
-        best = max_benefit(cands, false);
+        best = pick(cands, false);
     }
     out.candidates = r.candidates;
     if (!best || best->B <= 1e-9) {
@@ -263,10 +321,20 @@ PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
     const Cand chosen = refine(&r, *best);
     advance_frontier(r, chosen.d);
     out.offset_m = chosen.d;
+    out.has_span = true;
+    out.span = chosen.span;
+    out.north = chosen.north;
+    out.path_m = chosen.path_m;
     out.benefit_bits = chosen.B;
     out.predicted_area_mean = chosen.area;
     out.candidates = r.candidates;
     out.reason = reason(r, chosen);
+    if (chosen.span.length_m() < ctx_.legs.length_m()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, ", partial leg y %.1f..%.1f m", chosen.span.y0_m,
+                      chosen.span.y1_m);
+        out.reason += buf;
+    }
     return out;
 }
 

@@ -18,6 +18,13 @@
 //   kSweepRelaxed no d ahead meets (33): the one whose strip comes closest;
 //   kCleanup      the sweep has passed the east edge (or found nothing): the d
 //                 with the largest B(d) anywhere.
+// With partial_legs, a gap revisit flies only the gap's along-track extent
+// (the rows where the gap's columns are below w_avg) and the cleanup only the
+// rows where the columns within the curve's reach of d are below w_avg, plus
+// run_in_m at both ends (leg_geometry.hpp); (33) and B(d) are then taken over
+// those rows only. The sweep flies full legs. With select = per_metre the
+// candidates are ranked by B(d) / (leg length + transit from the vehicle,
+// transit_cost.hpp) instead of B(d), under the same (33).
 // Sweep phases advance the frontier; the sweep ends when its strips reach the
 // east edge or no candidate ahead adds information. The strategy stops when
 // the host's stop rule holds, at max_tracks, or when no d adds information.
@@ -27,6 +34,7 @@
 #include <vector>
 
 #include "planner.hpp"
+#include "transit_cost.hpp"
 
 namespace cov {
 
@@ -47,18 +55,31 @@ class AdaptivePlanner : public Planner {
         double B = 0;          ///< B(d) (bits)
         double area = 0;       ///< predicted mean over A(d) (or over the gap)
         bool feasible = false; ///< (33) holds
+        LegSpan span;          ///< the rows the leg covers
+        bool north = true;     ///< its direction (from the end nearer the vehicle)
+        double path_m = 0;     ///< leg + transit (m)
     };
+    /// The ranking value of c under rule: B, or B per metre of path.
+    static double value(const Cand &c, SelectRule rule);
+    /// The candidate with the largest value under rule (the first of equals),
+    /// among the feasible ones if asked; nullptr if there is none.
+    static const Cand *max_value(const std::vector<Cand> &cs, bool feasible_only, SelectRule rule);
 
   private:
     /// One decision: the map, the direction, the phase and its gap.
     struct Round {
-        const cov_grid_t *map;
-        bool north;
+        const cov_grid_t *map = nullptr;
+        bool north = true;
         Phase phase = Phase::kSweep;
         double gap_lo = 0, gap_hi = 0; ///< kGapRevisit: the gap's x extent (m)
+        bool gap_rows = false;         ///< kGapRevisit, partial: the gap's y extent is known
+        double gap_y0 = 0, gap_y1 = 0; ///< ... (m)
+        TransitPose vehicle;           ///< where the vehicle is, for the transit
         int candidates = 0;
     };
     Cand eval(Round *r, double d_m);
+    LegSpan span_for(Round *r, double d_m, Strip *a) const;
+    const Cand *pick(const std::vector<Cand> &cs, bool feasible_only) const;
     std::vector<Cand> eval_all(Round *r, const std::vector<double> &offsets);
     bool find_gap(const cov_grid_t *map, Round *r, double *centre_m) const;
     const Cand *first_choice(Round *r, std::vector<Cand> *cands);
