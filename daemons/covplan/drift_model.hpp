@@ -48,6 +48,10 @@ class DriftModel {
     /// profile; samples outside span are not on the leg.
     void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north,
                  const LegSpan &span);
+    /// The same for a full leg.
+    void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north) {
+        observe(smoothed, offset_m, north, legs_.full_span());
+    }
 
   private:
     struct Profile {

@@ -188,7 +188,16 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Stri
         std::max(jd + R, std::isfinite(a.x_to_m) ? col_of(a.x_to_m) : col_of(legs_.xmax_m())) + 1);
     fill_columns(map, c0, c1);
     RowScan s{map, north, jd, c0, c1, a, span};
-    for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++)
+    // rows neither on the leg nor in the strip add nothing: a partial leg scans fewer
+    auto row_of = [&](double y, int fallback) {
+        return std::isfinite(y) ? static_cast<int>(std::floor((y - geom_.origin_y_m) / cell))
+                                : fallback;
+    };
+    const int r_lo =
+        std::max(cache_r0_, std::min(row_of(span.y0_m, cache_r0_), row_of(a.y_from_m, cache_r0_)));
+    const int r_hi =
+        std::min(cache_r1_, std::max(row_of(span.y1_m, cache_r1_), row_of(a.y_to_m, cache_r1_)));
+    for (int32_t iy = r_lo; iy <= r_hi; iy++)
         scan_row(&s, iy);
     out->benefit_bits = s.B;
     out->area_cells = s.area_n;

@@ -198,6 +198,11 @@ const AdaptivePlanner::Cand *AdaptivePlanner::pick(const std::vector<Cand> &cs,
     return max_value(cs, feasible_only, ctx_.cfg.select);
 }
 
+const AdaptivePlanner::Cand *AdaptivePlanner::gap_choice(const std::vector<Cand> &cs) const {
+    const Cand *fill = ctx_.cfg.select == SelectRule::kPerMetre ? pick(cs, true) : nullptr;
+    return fill && fill->B > 1e-9 ? fill : best_fill(cs);
+}
+
 const AdaptivePlanner::Cand *AdaptivePlanner::first_choice(Round *r, std::vector<Cand> *cands) {
     const double step = ctx_.cfg.candidate_step_m;
     double lo = 0, hi = 0, centre = 0;
@@ -214,8 +219,16 @@ const AdaptivePlanner::Cand *AdaptivePlanner::first_choice(Round *r, std::vector
     }
     *cands = eval_all(r, LegGeometry::offsets(ctx_.scorer.grid(), lo, hi, step));
     if (r->phase == Phase::kGapRevisit) {
-        const Cand *fill = ctx_.cfg.select == SelectRule::kPerMetre ? pick(*cands, true) : nullptr;
-        return fill && fill->B > 1e-9 ? fill : best_fill(*cands);
+        const Cand *fill = gap_choice(*cands);
+        if (r->gap_rows && !(fill && fill->feasible)) {
+            // no partial leg is predicted to fill the gap's rows: the full leg, as
+            // before partial legs (a short leg that cannot fill it is flown again
+            // and again, measured: 8 revisits of one gap on seed 1004)
+            r->gap_rows = false;
+            *cands = eval_all(r, LegGeometry::offsets(ctx_.scorer.grid(), lo, hi, step));
+            fill = gap_choice(*cands);
+        }
+        return fill;
     }
     const Cand *best = pick(*cands, true);
     if (!best) {

@@ -80,6 +80,7 @@ class AdaptivePlanner : public Planner {
     Cand eval(Round *r, double d_m);
     LegSpan span_for(Round *r, double d_m, Strip *a) const;
     const Cand *pick(const std::vector<Cand> &cs, bool feasible_only) const;
+    const Cand *gap_choice(const std::vector<Cand> &cs) const;
     std::vector<Cand> eval_all(Round *r, const std::vector<double> &offsets);
     bool find_gap(const cov_grid_t *map, Round *r, double *centre_m) const;
     const Cand *first_choice(Round *r, std::vector<Cand> *cands);
