@@ -43,7 +43,7 @@ struct PlanConfig {
     double overlap_drift_m = 6.0;       ///< overlap baseline: worst expected drift per side
     int eval_row_step = 4;              ///< rows skipped when predicting (speed)
     SelectRule select = SelectRule::kMaxBenefit; ///< adaptive: rank by B or B per metre
-    bool partial_legs = true;    ///< gap revisits and the cleanup fly only the gap's extent
+    bool partial_legs = false;   ///< gap revisits and the cleanup fly only the gap's extent
     double turn_radius_m = 14.3; ///< the vehicle's turn radius (transit cost), m
 };
 

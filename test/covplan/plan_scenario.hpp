@@ -33,6 +33,7 @@ inline cov::PlanConfig scenario_config(cov::PlannerKind kind,
     p.workspace_xy_m = {0, 0, 120, 0, 120, 80, 0, 80};
     p.run_in_m = 10;
     p.eval_row_step = 2;
+    p.select = cov::SelectRule::kMaxBenefit; // the recorded decisions are of the paper's max-B rule
     return p;
 }
 

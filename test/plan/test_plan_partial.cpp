@@ -97,6 +97,7 @@ TEST(PlanPartial, AGapOverPartOfAColumnIsFilledByAPartialLeg) {
     // GIVEN two sweep tracks, the second of which drifted 14 m east over its
     // northern half only (y 40..90): a gap between them north of y = 40
     cov::PlanConfig p = config();
+    p.partial_legs = true;
     Maps m;
     make_maps(&m, p);
     auto plan = cov::PlanCore::create(p);
