@@ -54,6 +54,11 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     if (!parse_lawnmower_order(order, &c.lawnmower_order))
         t.error("lawnmower_order", "'" + order + "' is not sequential or interlaced");
     t.number("turn_radius_m", &c.turn_radius_m, 0.1, 10000);
+    std::string select = select_rule_name(c.select);
+    t.string("select", &select);
+    if (!parse_select_rule(select, &c.select))
+        t.error("select", "'" + select + "' is not per_metre or max_benefit");
+    t.boolean("partial_legs", &c.partial_legs);
     (void)read_sequencer(t);
     t.finish();
     return c;

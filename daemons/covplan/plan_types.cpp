@@ -76,4 +76,18 @@ bool parse_lawnmower_order(const std::string &s, LawnmowerOrder *o) {
     return false;
 }
 
+const char *select_rule_name(SelectRule r) {
+    return r == SelectRule::kMaxBenefit ? "max_benefit" : "per_metre";
+}
+
+bool parse_select_rule(const std::string &s, SelectRule *r) {
+    if (s == "max_benefit")
+        *r = SelectRule::kMaxBenefit;
+    else if (s == "per_metre")
+        *r = SelectRule::kPerMetre;
+    else
+        return false;
+    return true;
+}
+
 } // namespace cov

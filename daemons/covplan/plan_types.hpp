@@ -14,6 +14,9 @@ enum class PlannerKind { kAdaptive, kLawnmower, kOverlap };
 enum class StopRule { kExpectation, kConfident };
 /// The baselines' order of legs (planner_lawnmower.hpp).
 enum class LawnmowerOrder { kSequential, kInterlaced };
+/// How the adaptive planner ranks the candidates that meet (33): by B(d)
+/// (eq. 32, the paper) or by B(d) per metre of path (leg + transit).
+enum class SelectRule { kMaxBenefit, kPerMetre };
 
 const char *planner_name(PlannerKind k);
 /// false (and *k unchanged) if s is not a planner name.
@@ -24,6 +27,8 @@ const char *stop_rule_name(StopRule r);
 bool parse_stop_rule(const std::string &s, StopRule *r);
 const char *lawnmower_order_name(LawnmowerOrder o);
 bool parse_lawnmower_order(const std::string &s, LawnmowerOrder *o);
+const char *select_rule_name(SelectRule r);
+bool parse_select_rule(const std::string &s, SelectRule *r);
 
 struct PlanConfig {
     PlannerKind planner = PlannerKind::kAdaptive;
@@ -41,8 +46,11 @@ struct PlanConfig {
     int max_tracks = 40;                ///< hard stop
     double overlap_drift_m = 6.0;       ///< overlap baseline: worst expected drift per side
     LawnmowerOrder lawnmower_order = LawnmowerOrder::kSequential; ///< the baselines' leg order
-    double turn_radius_m = 14.3; ///< the vehicle's minimum turn radius (1.5 m/s at 6 deg/s)
-    int eval_row_step = 4;       ///< rows skipped when predicting (speed)
+    /// the vehicle's minimum turn radius (1.5 m/s at 6 deg/s): lawnmower order, transit cost, m
+    double turn_radius_m = 14.3;
+    int eval_row_step = 4;                       ///< rows skipped when predicting (speed)
+    SelectRule select = SelectRule::kMaxBenefit; ///< adaptive: rank by B or B per metre
+    bool partial_legs = false; ///< gap revisits and the cleanup fly only the gap's extent
 };
 
 struct PlanDecision {

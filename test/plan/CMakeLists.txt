@@ -20,3 +20,7 @@ if(TARGET cov_mission)
   target_link_libraries(test_path_report PRIVATE cov_mission GTest::gtest_main)
   gtest_discover_tests(test_path_report TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
 endif()
+
+add_executable(test_plan_partial test_plan_partial.cpp)
+target_link_libraries(test_plan_partial PRIVATE cov_plan GTest::gtest_main)
+gtest_discover_tests(test_plan_partial TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
