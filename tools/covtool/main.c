@@ -266,7 +266,8 @@ static int cmd_pass(const opts_t *o) {
     r.cell = 0.5;
     r.bins = lv.k;
     const double speed_mps = 1.5;
-    cov_grid_config_t gc = {0.0, 0.0, r.cell, (int32_t)(r.W / r.cell), (int32_t)(r.H / r.cell), lv};
+    cov_grid_config_t gc = {0.0,  0.0, r.cell, (int32_t)(r.W / r.cell), (int32_t)(r.H / r.cell), lv,
+                            NULL, 0,   0};
     const double box[8] = {0, 0, r.W, 0, r.W, r.H, 0, r.H};
     cov_grid_t *g = NULL;
     cov_refgrid_t *ref = NULL;

@@ -24,7 +24,8 @@ int main(void) {
         return 1;
     }
     const double W = 100.0, H = 100.0, cell = 0.5;
-    cov_grid_config_t gc = {0.0, 0.0, cell, (int32_t)(W / cell), (int32_t)(H / cell), lv};
+    cov_grid_config_t gc = {0.0,  0.0, cell, (int32_t)(W / cell), (int32_t)(H / cell), lv,
+                            NULL, 0,   0};
     const double box[8] = {0, 0, W, 0, W, H, 0, H};
     cov_grid_t *g = NULL;
     cov_workspace_t *ws = NULL;
