@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "dubins.hpp"
-#include "dubins.hpp"
 #include "leg_geometry.hpp"
 #include "pass_scorer.hpp"
 #include "plan_fixture.hpp"
