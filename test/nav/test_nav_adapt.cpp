@@ -431,15 +431,16 @@ TEST(NavProfiles, DefaultSurfacingsAreConsistent) {
 }
 
 TEST(NavProfiles, GliderSurfaceDriftWithoutBottomLockIsTrackedNotReset) {
-    // GIVEN the glider profile whose DVL reports bottom lock at every surfacing
-    // with velocities 30-70 deg off (as on the real log), long surface
-    // intervals with a surface transit, and legs that alternate north and
-    // south, so that the simulated current (its part to starboard of the
-    // track) changes by 0.24 m/s between a dive and the next surfacing
+    // GIVEN the glider profile with no bottom lock at the surface (the DVL is
+    // out of range there, so the helm model and the current state carry the
+    // estimate), long surface intervals with a surface transit, and legs that
+    // alternate north and south, so that the simulated current (its part to
+    // starboard of the track) changes by 0.24 m/s between a dive and the next
+    // surfacing
     sim::SimParams sp;
     ASSERT_TRUE(sim::profile_params("glider", &sp));
     sp.seed = 610;
-    sp.dvl_surface_lock_prob = 1.0;
+    sp.dvl_surface_lock_prob = 0.0;
     sp.surface_time_s = 600.0;
     sp.surface_time_max_s = 900.0;
     sp.gps_outlier_prob = 0.0;
@@ -449,9 +450,9 @@ TEST(NavProfiles, GliderSurfaceDriftWithoutBottomLockIsTrackedNotReset) {
     const RunResult r = run_scenario(sp, nav::NavParams{}, tracks);
     // THEN the drift is learned from the fixes (the current is a state): no
     // fix is lost to a reset, and the gate refuses fewer than 0.5 % of them
-    // (10 of 4491 here; with the current state frozen at its dived value,
-    // current_rw and current_change 0, 40: a drift treated as known piles up
-    // innovations against the filter's 0.5 m 1-sigma)
+    // (9 of 4493 here; with the current state frozen at its dived value,
+    // current_rw and current_change 0, 40 of 4462: a drift treated as known
+    // piles up innovations against the filter's 0.5 m 1-sigma)
     int accepted = 0, gated = 0;
     for (const auto &f : r.fixes) {
         accepted += f.second.outcome == nav::FixOutcome::kAccepted;

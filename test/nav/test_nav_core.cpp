@@ -546,3 +546,34 @@ TEST(NavCore, RefusesBadParametersWithConfigErrorNamingThem) {
 
 } // namespace
 } // namespace cov::test
+
+namespace cov::test {
+namespace {
+
+TEST(NavCore, AResetNeverShrinksTheScaleBeyondItsPrior) {
+    // GIVEN a DVL that reports 2.5x the true velocity over one track, so that the
+    // estimate travels ~2.5x farther than the vehicle and the surface fixes are
+    // gated until three agree and the filter resets
+    sim::SimParams sp;
+    sp.seed = 21;
+    sp.gps_outlier_prob = 0.0;
+    RunHooks hooks;
+    hooks.dvl_mutate = [](DvlSample *d) {
+        d->forward_mps *= 2.5;
+        d->starboard_mps *= 2.5;
+    };
+    nav::NavParams np;
+    // WHEN it runs
+    const RunResult r = run_scenario(sp, np, one_track(), hooks);
+    // THEN it reset, and the scale it restarted with is within 3 prior sigmas
+    // of 1 (the GPS / estimated travel ratio of ~0.4 would have collapsed it:
+    // a scale near 0 freezes every later estimate), with the rest of the
+    // correction left in its variance
+    ASSERT_GE(r.counters.resets, 1);
+    const double lim = 3.0 * np.init_scale_std;
+    EXPECT_GE(r.final_state(nav::kScale), 1.0 - lim - 0.02);
+    EXPECT_LE(r.final_state(nav::kScale), 1.0 + lim + 0.02);
+}
+
+} // namespace
+} // namespace cov::test
