@@ -20,14 +20,15 @@ double ideal_lawnmower_path_m(const PlanConfig &plan, double spacing_m, double l
     if (!(radius_m > 0))
         throw ConfigError("turn radius " + std::to_string(radius_m) +
                           " m: must be > 0 ([sim] speed_mps / max_turn_rate_rad_s)");
-    cov_workspace_t *w = nullptr;
     const std::vector<double> &xy = plan.workspace_xy_m;
-    if (xy.size() < 6 || xy.size() % 2 != 0 ||
-        cov_workspace_create(xy.data(), xy.size() / 2, &w) != COV_OK || !(spacing_m > 0))
+    cov_workspace_t *w = nullptr;
+    const bool made = xy.size() >= 6 && xy.size() % 2 == 0 &&
+                      cov_workspace_create(xy.data(), xy.size() / 2, &w) == COV_OK;
+    const WorkspacePtr ws(w); // owned before anything can throw
+    if (!made || !(spacing_m > 0))
         throw ConfigError("[plan] workspace of " + std::to_string(xy.size()) +
                           " coordinates and spacing " + std::to_string(spacing_m) +
                           " m: not a valid polygon, or a spacing not > 0");
-    const WorkspacePtr ws(w);
     double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
     cov_workspace_bounds(ws.get(), &xmin, &ymin, &xmax, &ymax);
     const LegGeometry legs(xmin, ymin, xmax, ymax, plan.run_in_m);
