@@ -64,6 +64,16 @@ void load_profile_models(TomlTable &t, SimParams *p) {
     t.number("clock_jitter_max_s", &p->clock_jitter_max_s, 0, 1);
 }
 
+/** The injected faults (sim_core.hpp, last part). */
+void load_faults(TomlTable &t, SimParams *p) {
+    t.number("fault_gps_offset_m", &p->fault_gps_offset_m, -1e5, 1e5);
+    int64_t n = p->fault_gps_surfacing;
+    t.integer("fault_gps_surfacing", &n, 1, 100000);
+    p->fault_gps_surfacing = static_cast<int>(n);
+    degrees(t, "fault_compass_step_deg", &p->fault_compass_step_rad, -180, 180);
+    t.number("fault_compass_step_at_s", &p->fault_compass_step_at_s, 0, 1e7);
+}
+
 } // namespace
 
 SimDaemonConfig load_sim_daemon_config(const toml::table &root) {
@@ -142,6 +152,7 @@ SimDaemonConfig load_sim_daemon_config(const toml::table &root) {
     t.number("box_height_m", &p.box_height_m, 1, 1e5);
     t.number("track_spacing_m", &p.track_spacing_m, 1, 1e4);
     load_profile_models(t, &p);
+    load_faults(t, &p);
     t.string("seabed_curve", &dc.seabed_curve);
     {
         std::string why;

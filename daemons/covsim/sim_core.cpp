@@ -123,6 +123,12 @@ void validate_profile_models(const SimParams &p) {
             "gps_submerged_depth_min/max_m");
     require(range_ok(0.0, p.clock_offset_max_s, 10.0), "clock_offset_max_s");
     require(range_ok(0.0, p.clock_jitter_max_s, 1.0), "clock_jitter_max_s");
+    require(std::isfinite(p.fault_gps_offset_m) && std::fabs(p.fault_gps_offset_m) <= 1e5 &&
+                p.fault_gps_surfacing >= 1,
+            "fault_gps_offset_m/surfacing");
+    require(std::fabs(p.fault_compass_step_rad) <= kPi &&
+                range_ok(0.0, p.fault_compass_step_at_s, 1e7),
+            "fault_compass_step");
 }
 
 } // namespace
@@ -329,7 +335,14 @@ double Sim::compass_noise_free() const {
     double h = psi_ + bias_const_ + bias_gm_;
     if (p_.compass_deviation_max_rad > 0.0)
         h += err_.compass_b1_rad * std::cos(psi_) + err_.compass_b2_rad * std::sin(psi_);
+    if (p_.fault_compass_step_rad != 0.0)
+        h += compass_fault_rad();
     return h;
+}
+
+double Sim::compass_fault_rad() const {
+    const int64_t at_us = p_.start_utime + std::llround(p_.fault_compass_step_at_s * kUsPerS);
+    return t_us_ >= at_us ? p_.fault_compass_step_rad : 0.0;
 }
 
 TruthSample Sim::truth() const {
@@ -348,6 +361,7 @@ TruthSample Sim::truth() const {
     if (p_.compass_deviation_max_rad > 0.0) // the total error at this heading
         s.compass_bias_rad +=
             err_.compass_b1_rad * std::cos(psi_) + err_.compass_b2_rad * std::sin(psi_);
+    s.compass_bias_rad += compass_fault_rad();
     s.dvl_scale = dvl_scale_;
     s.track_id = track_.track_id;
     if (track_.track_id >= 0) {
@@ -593,7 +607,12 @@ void Sim::emit_gps(SimSink &sink) {
     const double mag =
         p_.gps_outlier_min_m + (p_.gps_outlier_max_m - p_.gps_outlier_min_m) * rng_gps_.uniform();
     const double dir = 2.0 * kPi * rng_gps_.uniform();
-    if (outlier) {
+    const bool fault = p_.fault_gps_offset_m != 0.0 && !submerged &&
+                       counters_.tracks_completed == p_.fault_gps_surfacing;
+    if (fault) { // the whole surfacing, consistently: not an outlier the gate sees alone
+        gx += p_.fault_gps_offset_m;
+        ++counters_.gps_fault_fixes;
+    } else if (outlier) {
         gx += mag * std::sin(dir);
         gy += mag * std::cos(dir);
         ++counters_.gps_outliers;
@@ -610,7 +629,7 @@ void Sim::emit_gps(SimSink &sink) {
     g.fix_quality = 1;
     g.num_sats = 9;
     ++counters_.gps;
-    sink.on_gps(g, outlier || submerged);
+    sink.on_gps(g, outlier || submerged || fault);
 }
 
 void Sim::emit_depth(SimSink &sink) {

@@ -138,6 +138,13 @@ struct SimParams {
     // U[-max, max] per sensor and seed + U[-jitter, jitter] per message
     double clock_offset_max_s = 0.0; ///< s
     double clock_jitter_max_s = 0.0; ///< s
+
+    // injected faults (off by default), to exercise covnav's recovery: the fixes of
+    // one surfacing all offset east (a receiver that jumped), and a compass step
+    double fault_gps_offset_m = 0.0;      ///< offset of those fixes, m (0: off)
+    int fault_gps_surfacing = 2;          ///< which surfacing: n-th after a track (>= 1)
+    double fault_compass_step_rad = 0.0;  ///< the compass error steps by this (0: off), rad
+    double fault_compass_step_at_s = 0.0; ///< that many seconds after the start, s
 };
 
 /** Throws cov::ConfigError naming the first bad field. */
@@ -167,7 +174,7 @@ class SimSink {
 struct SimCounters {
     int64_t dvl = 0, heading = 0, gps = 0, gps_outliers = 0, dvl_dropout_pings = 0;
     int64_t tracks_received = 0, tracks_rejected = 0, tracks_completed = 0;
-    int64_t depth = 0, gps_submerged = 0, dvl_surface_fault_pings = 0;
+    int64_t depth = 0, gps_submerged = 0, dvl_surface_fault_pings = 0, gps_fault_fixes = 0;
 };
 
 /** Sensor clocks with an offset (index of SimTrueErrors::clock_offset_us). */
@@ -241,6 +248,7 @@ class Sim {
     void current(double *ce, double *cn) const;
     double desired_heading() const;
     double compass_noise_free() const; ///< what the compass reads now without its noise
+    double compass_fault_rad() const;  ///< the injected compass step now (0 before it)
     double track_length_m() const;
     double along_track_m() const; ///< helm's dead-reckoned progress along the track
     int64_t stamp(SimClock c);    ///< a sensor's clock now (offset + jitter)
