@@ -779,7 +779,7 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
     begin_window_if_due(prev_fix, g.utime);
     last_fix_utime_ = g.utime;
     const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    emit_window(r, 0.0, scale, sink);
+    emit_window(r, 0.0, 0.0, scale, sink);
     window_published_ = true;
     window_factor_ = nis_.factor();
     return r;
@@ -811,7 +811,9 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     dscale = std::clamp(dscale, 1.0 - lim, 1.0 + lim);
     begin_window_if_due(prev_fix, t_us_);
     const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    emit_window(*r, jump.squaredNorm(), scale, sink);
+    // the heading was off by up to dpsi somewhere in the window, as the position by
+    // the jump: the sonar's swath orientation is widened as its position is
+    emit_window(*r, jump.squaredNorm(), dpsi * dpsi, scale, sink);
     window_published_ = true;
     force_new_window_ = true;
 
@@ -848,7 +850,8 @@ void NavCore::begin_window_if_due(int64_t prev_fix, int64_t utime) {
     }
 }
 
-void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double scale, NavSink *sink) {
+void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_heading_var_rad2,
+                          double scale, NavSink *sink) {
     const int64_t n = win_.size();
     win_.smooth(&xs_, &Ps_);
     const int64_t period = static_cast<int64_t>(std::llround(1e6 / p_.trajectory_rate_hz));
@@ -870,7 +873,8 @@ void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double scale,
         o.pos_cov[1] = scale * Ps_[i](kX, kY);
         o.pos_cov[2] = scale * Ps_[i](kY, kX);
         o.pos_cov[3] = scale * Ps_[i](kY, kY) + extra_var_m2;
-        o.heading_var_rad2 = s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var;
+        o.heading_var_rad2 =
+            s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var + extra_heading_var_rad2;
         last_out = s.utime;
     }
     ++counters_.windows_published;

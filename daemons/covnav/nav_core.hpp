@@ -304,7 +304,8 @@ class NavCore {
     void predict(int64_t utime, bool dvl_valid, double dvl_var);
     void push_step(int64_t utime, const StateMat &F, const StateVec &x_pred,
                    const StateMat &P_pred);
-    void emit_window(const GpsResult &r, double extra_var_m2, double scale, NavSink *sink);
+    void emit_window(const GpsResult &r, double extra_var_m2, double extra_heading_var_rad2,
+                     double scale, NavSink *sink);
     void maybe_emit_nav(NavSink *sink);
     double heading_var_now(int64_t utime) const;
     double heading_error(const StateVec &x, double psi_c) const;

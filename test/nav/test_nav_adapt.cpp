@@ -270,6 +270,18 @@ TEST(NavRecovery, ThirtyDegreeCompassStepIsRecalibratedAtTheResetAndConsistentAf
     // ... and the heading error estimate has followed the step
     const double err = total_heading_error(r.final_state, r.final_truth.heading_rad);
     EXPECT_NEAR(rad2deg(wrap_pi(err - r.final_truth.compass_bias_rad)), 30.0, 3.0);
+    // ... and the window that holds the step is published with the heading
+    // correction in its heading variance, as the jump is in its position's: the
+    // map folds its swaths at an orientation it does not know to 30 deg
+    int in_window = 0, narrow = 0;
+    for (const auto &w : r.windows)
+        if (w.t.window_end_utime == r.fixes[k].first.utime)
+            for (const auto &s : w.samples) {
+                narrow += std::sqrt(s.heading_var_rad2) < deg2rad(20.0);
+                ++in_window;
+            }
+    EXPECT_GT(in_window, 10);
+    EXPECT_EQ(narrow, 0) << "of " << in_window << " samples";
 }
 
 TEST(NavWindow, DiveLongerThanTheWindowIsMergedNotCutAndSmoothsTheSame) {
