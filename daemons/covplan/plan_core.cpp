@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <new>
 
 #include "cov/common/core_status.hpp"
 #include "planner_adaptive.hpp"
@@ -78,6 +79,10 @@ PlanCore::PlanCore(const PlanConfig &cfg)
                           num(cfg_.objective.w_avg) + " even with touching tracks");
     planner_ = make_planner(
         cfg_.planner, PlanContext{cfg_, curve_.get(), legs_, scorer_, lawn_spacing_m_, behind_m_});
+    cov_criteria_cache_t *cc = nullptr;
+    if (cov_criteria_cache_create(&cc) != COV_OK)
+        throw std::bad_alloc();
+    criteria_.reset(cc);
 }
 
 PlanCore::~PlanCore() = default;
@@ -121,9 +126,15 @@ bool PlanCore::evaluate(const cov_grid_t *map, double d_m, bool north, double *b
     return true;
 }
 
-void PlanCore::judge(const cov_grid_t *map, PlanDecision *d) const {
-    cov_criteria_eval(map, scorer_.region(), &cfg_.objective, &d->criteria);
-    cov_criteria_confident_mean(map, scorer_.region(), 1.0 - cfg_.confidence, &d->confident_mean);
+void PlanCore::judge(const cov_grid_t *map, PlanDecision *d) {
+    // as cov_criteria_eval and cov_criteria_confident_mean, at the cost of the changed tiles
+    if (cov_criteria_cache_eval(criteria_.get(), map, scorer_.region(), &cfg_.objective,
+                                1.0 - cfg_.confidence, &d->criteria,
+                                &d->confident_mean) != COV_OK) {
+        cov_criteria_eval(map, scorer_.region(), &cfg_.objective, &d->criteria); // out of memory
+        cov_criteria_confident_mean(map, scorer_.region(), 1.0 - cfg_.confidence,
+                                    &d->confident_mean);
+    }
     d->objective_met = cfg_.stop_rule == StopRule::kExpectation
                            ? d->criteria.met17 != 0
                            : d->confident_mean > cfg_.objective.w_avg;

@@ -15,7 +15,9 @@
 //   - the stop rule: "expectation" holds when (17) holds (the paper);
 //     "confident" when the lower bound on the actual workspace mean that holds
 //     with probability >= confidence (criteria.h, cov_criteria_confident_mean)
-//     exceeds w_avg. Both also report (16). The adaptive strategy stops on it;
+//     exceeds w_avg. Both also report (16). Evaluated per tile, only the
+//     tiles changed since the previous decision (criteria_cache.h), with the
+//     full evaluation's doubles. The adaptive strategy stops on it;
 //     the baselines fly their list of legs.
 // The strategy, chosen by PlanConfig::planner (make_planner()), picks the
 // offset: adaptive (planner_adaptive.hpp: eqs. 32-33, gap revisits, the
@@ -83,7 +85,7 @@ class PlanCore {
     const cov_region_t *region() const { return scorer_.region(); }
 
   private:
-    void judge(const cov_grid_t *map, PlanDecision *d) const;
+    void judge(const cov_grid_t *map, PlanDecision *d);
     void hand_out(PlanDecision *d, const PlannedLeg &leg);
 
     PlanConfig cfg_;
@@ -91,6 +93,10 @@ class PlanCore {
     WorkspacePtr ws_;
     LegGeometry legs_;
     PassScorer scorer_;
+    /// The stop rule's criteria, per tile: a decision recomputes only the tiles
+    /// the map changed since the previous one (criteria_cache.h), bit for bit
+    /// the full evaluation.
+    CriteriaCachePtr criteria_;
     double lawn_spacing_m_ = 0, behind_m_ = 0;
     std::unique_ptr<Planner> planner_;
     int tracks_ = 0;

@@ -194,20 +194,55 @@ static void les_cell(void *vctx, const cov_q16_t *c) {
     e->terms++;
 }
 
-cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
-                                         double alpha, double *mean_bound) {
-    if (!g || !region || !mean_bound || !(alpha > 0.0) || alpha > 1.0)
+cov_status_t cov_criteria_tile_shortfall(const cov_grid_t *g, const cov_region_t *region,
+                                         double alpha, int32_t tx, int32_t ty,
+                                         cov_shortfall_part_t *out) {
+    if (!g || !region || !out || !(alpha > 0.0) || alpha > 1.0)
+        return COV_EINVAL;
+    if (tx < 0 || ty < 0 || tx >= cov_grid_tiles_x(g) || ty >= cov_grid_tiles_y(g))
+        return COV_ERANGE;
+    les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0, 0};
+    for_each_region_cell_of_tile(g, region, tx, ty, les_cell, &e);
+    out->sum_gain = e.sum_gain;
+    out->terms = e.terms;
+    return COV_OK;
+}
+
+cov_status_t cov_criteria_shortfall_from_parts(const cov_shortfall_part_t *parts, size_t n,
+                                               const cov_region_t *region, int k,
+                                               double *mean_bound) {
+    if ((!parts && n) || !region || !mean_bound || k < 1 || k > COV_K_MAX)
         return COV_EINVAL;
     const size_t N = cov_region_cells(region);
     if (N == 0)
         return COV_EINVAL;
-    les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0, 0};
+    double sum_gain = 0.0;
+    size_t terms = 0;
+    for (size_t i = 0; i < n; i++) {
+        sum_gain += parts[i].sum_gain;
+        terms += parts[i].terms;
+    }
+    /* per tile, then the tiles (as (17)); a shortfall takes at most 3K + 5 roundings,
+     * within the per-cell share of the deduction, 4 (K + 3) u */
+    *mean_bound = mean_toward_less(sum_gain, terms, k, N);
+    return COV_OK;
+}
+
+cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
+                                         double alpha, double *mean_bound) {
+    if (!g || !region || !mean_bound || !(alpha > 0.0) || alpha > 1.0)
+        return COV_EINVAL;
+    if (cov_region_cells(region) == 0)
+        return COV_EINVAL;
+    /* per tile, then the tiles in slot order: the grouping of the parts */
+    cov_shortfall_part_t total = {0.0, 0};
     size_t cur = 0;
     int32_t tx, ty;
-    while (cov_grid_next_tile(g, &cur, &tx, &ty))
-        for_each_region_cell_of_tile(g, region, tx, ty, les_cell, &e);
-    /* one running sum over the cells; a shortfall takes at most 3K + 5 roundings, within
-     * the per-cell share of the deduction, 4 (K + 3) u */
-    *mean_bound = mean_toward_less(e.sum_gain, e.terms, e.lv->k, N);
-    return COV_OK;
+    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
+        cov_shortfall_part_t p;
+        cov_criteria_tile_shortfall(g, region, alpha, tx, ty, &p);
+        total.sum_gain += p.sum_gain;
+        total.terms += p.terms;
+    }
+    return cov_criteria_shortfall_from_parts(&total, 1, region, cov_grid_levels_k(g), mean_bound);
 }

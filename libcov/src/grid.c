@@ -27,6 +27,9 @@ struct cov_grid {
     tile_cache_t *cache; /* inflated copies of cold tiles, for reads */
     void *scratch;       /* compression output, cap bytes (allocated at the first cool) */
     size_t scratch_cap;
+    /* last, and left out of the accounting (directory_bytes), so that
+     * memory_bytes in the logs is what it was before the token existed */
+    const void *reader; /* cov_grid_set_reader_token (NULL: none) */
 };
 
 /* Sharing: cov_grid_tile_share, cov_grid_assign and cov_grid_clone make grids
@@ -179,6 +182,7 @@ cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src) {
         return COV_EINVAL;
     if (dst == src)
         return COV_OK;
+    dst->reader = NULL; /* stamps from src's counter: equal no longer means unchanged */
     for (size_t i = 0; i < n_slots(src); i++) { /* share src's buffers: no copy until a write */
         tile_buf_t *b = src->tile[i];
         if (dst->tile[i] != b) {
@@ -265,12 +269,13 @@ uint64_t cov_grid_generation(const cov_grid_t *g) {
 /* A grid without a codec counts its struct without the cold-tile fields, so
  * that its accounting (and COVERAGE_STATUS memory_bytes in the logs) is what
  * it was before cold tiles existed. */
+#define ACCOUNTED_BYTES offsetof(cov_grid_t, reader)
 #define COLD_FIELDS_BYTES                                                                          \
-    (sizeof(cov_grid_t) - offsetof(cov_grid_t, written_us) + sizeof(cov_grid_config_t) -           \
+    (ACCOUNTED_BYTES - offsetof(cov_grid_t, written_us) + sizeof(cov_grid_config_t) -              \
      offsetof(cov_grid_config_t, cold_codec))
 
 static size_t directory_bytes(const cov_grid_t *g) {
-    size_t b = sizeof *g + n_slots(g) * (sizeof *g->tile + sizeof *g->stamp);
+    size_t b = ACCOUNTED_BYTES + n_slots(g) * (sizeof *g->tile + sizeof *g->stamp);
     if (!g->written_us)
         b -= COLD_FIELDS_BYTES;
     if (g->written_us)
@@ -485,7 +490,19 @@ cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const 
     stamp_slot(g, s, stamp);
     if (stamp > g->generation)
         g->generation = stamp;
+    g->reader = NULL; /* a stamp from outside the counter */
     return COV_OK;
+}
+
+void cov_grid_set_reader_token(const cov_grid_t *g, const void *token) {
+    /* bookkeeping (grid.h); every grid is allocated non-const, so writing through
+     * the cast is defined (through uintptr_t: the cast is deliberate) */
+    if (g)
+        ((cov_grid_t *)(uintptr_t)g)->reader = token;
+}
+
+const void *cov_grid_reader_token(const cov_grid_t *g) {
+    return g ? g->reader : NULL;
 }
 
 uint64_t cov_grid_tile_generation(const cov_grid_t *g, int32_t tx, int32_t ty) {

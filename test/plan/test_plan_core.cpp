@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -14,6 +15,18 @@ using plan_test::config;
 using plan_test::fly;
 using plan_test::make_maps;
 using plan_test::Maps;
+
+namespace {
+// the workspace of p rasterised on g's geometry
+cov::RegionPtr workspace_region(const cov::PlanConfig &p, const cov_grid_t *g) {
+    cov_workspace_t *ws = nullptr;
+    EXPECT_EQ(cov_workspace_create(p.workspace_xy_m.data(), 4, &ws), COV_OK);
+    cov::WorkspacePtr wsp(ws);
+    cov_region_t *reg = nullptr;
+    EXPECT_EQ(cov_region_create(cov_grid_config(g), ws, &reg), COV_OK);
+    return cov::RegionPtr(reg);
+}
+} // namespace
 
 TEST(PlanCore, BenefitMatchesBruteForce) {
     // GIVEN a map with one earlier pass and a planner evaluating every row
@@ -27,10 +40,8 @@ TEST(PlanCore, BenefitMatchesBruteForce) {
         double B = 0, area = 0, n = 0;
         ASSERT_TRUE(plan->evaluate(m.g, d, true, &B, &area, &n));
         // WHEN B(d) is computed cell by cell with cov_eer_cell
-        cov_region_t *reg = nullptr;
-        cov_workspace_t *ws = nullptr;
-        ASSERT_EQ(cov_workspace_create(p.workspace_xy_m.data(), 4, &ws), COV_OK);
-        ASSERT_EQ(cov_region_create(cov_grid_config(m.g), ws, &reg), COV_OK);
+        cov::RegionPtr region = workspace_region(p, m.g);
+        const cov_region_t *reg = region.get();
         const cov_grid_config_t *gc = cov_grid_config(m.g);
         const double ys = -p.run_in_m, ye = 80 + p.run_in_m, L = ye - ys;
         double brute = 0;
@@ -54,8 +65,6 @@ TEST(PlanCore, BenefitMatchesBruteForce) {
         // THEN both agree (summation order only)
         EXPECT_NEAR(B, brute, 1e-6 * brute + 1e-9) << "d = " << d;
         EXPECT_GT(B, 100.0);
-        cov_region_destroy(reg);
-        cov_workspace_destroy(ws);
     }
 }
 
@@ -189,4 +198,54 @@ TEST(PlanCore, BadConfigIsRefusedWithTheKeyNamed) {
     p = config();
     p.curve = "no-such-seabed";
     EXPECT_NE(message_of(p).find("no-such-seabed"), std::string::npos) << message_of(p);
+}
+
+namespace {
+bool same_bits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+} // namespace
+
+TEST(PlanCore, DecisionCriteriaAreTheFullEvaluationsBitForBit) {
+    // GIVEN the adaptive planner deciding on a map that its tracks, flown
+    //       exactly, change; between decisions a tile is sometimes dropped (a
+    //       fold), and every third decision is asked about a copy of the map
+    //       (another grid: the per-tile cache must not reuse its parts)
+    cov::PlanConfig p = config();
+    Maps m;
+    make_maps(&m, p);
+    auto plan = cov::PlanCore::create(p);
+    ASSERT_TRUE(plan);
+    cov::RegionPtr region = workspace_region(p, m.g);
+    ASSERT_TRUE(region);
+    double vy = -p.run_in_m;
+    int decisions = 0;
+    for (int k = 0; k < 10; k++) {
+        cov_grid_t *copy = nullptr;
+        ASSERT_EQ(cov_grid_clone(m.g, &copy), COV_OK);
+        cov::GridPtr other(copy);
+        const cov_grid_t *map = k % 3 == 2 ? other.get() : m.g;
+        // WHEN the planner decides
+        const cov::PlanDecision d = plan->decide(map, 0, vy);
+        // THEN its criteria and confident mean are the full evaluation's doubles
+        cov_criteria_t full{};
+        double conf = 0;
+        ASSERT_EQ(cov_criteria_eval(map, region.get(), &p.objective, &full), COV_OK);
+        ASSERT_EQ(cov_criteria_confident_mean(map, region.get(), 1.0 - p.confidence, &conf),
+                  COV_OK);
+        EXPECT_TRUE(same_bits(d.criteria.mean, full.mean)) << "decision " << k;
+        EXPECT_TRUE(same_bits(d.criteria.frac16, full.frac16)) << "decision " << k;
+        EXPECT_EQ(d.criteria.cells_seen, full.cells_seen) << "decision " << k;
+        EXPECT_TRUE(same_bits(d.confident_mean, conf)) << "decision " << k;
+        decisions++;
+        if (d.done)
+            break;
+        fly(&m, d.offset_m, d.end_y_m > d.start_y_m, std::min(d.start_y_m, d.end_y_m),
+            std::max(d.start_y_m, d.end_y_m), p.sigma0_m);
+        if (k % 2 == 1) {
+            ASSERT_EQ(cov_grid_tile_drop(m.g, 3 + k, 4), COV_OK); // a fold took a tile back
+        }
+        vy = d.end_y_m;
+    }
+    EXPECT_GE(decisions, 5);
 }

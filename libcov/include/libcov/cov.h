@@ -22,6 +22,7 @@
 #define LIBCOV_COV_H
 
 #include "libcov/criteria.h"
+#include "libcov/criteria_cache.h"
 #include "libcov/curve.h"
 #include "libcov/frames.h"
 #include "libcov/grid.h"

@@ -91,10 +91,31 @@ cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
 double cov_hist_lower_shortfall(const cov_levels_t *levels, const cov_q16_t *cell, double alpha);
 
 /* Lower bound q of the actual workspace mean that holds with probability
- * >= 1 - alpha: q = (1/N) sum over region cells of cov_hist_lower_shortfall.
+ * >= 1 - alpha: q = (1/N) sum over region cells of cov_hist_lower_shortfall,
+ * summed per tile, then the tiles in slot order (as cov_criteria_eval), so that
+ * an incremental evaluation gives the same double.
  * COV_OK, COV_EINVAL (NULL, alpha outside (0, 1], empty region). */
 cov_status_t cov_criteria_confident_mean(const cov_grid_t *g, const cov_region_t *region,
                                          double alpha, double *mean_bound);
+
+/* One tile's share of the confident mean. */
+typedef struct cov_shortfall_part {
+    double sum_gain; /* sum of LES_alpha - 0.5 over the tile's region cells seen at level 1 */
+    size_t terms;    /* those cells */
+} cov_shortfall_part_t;
+
+/* The part of tile (tx, ty) (zero for an unallocated tile or one outside the
+ * region). COV_OK, COV_EINVAL (NULL, alpha outside (0, 1]), COV_ERANGE. */
+cov_status_t cov_criteria_tile_shortfall(const cov_grid_t *g, const cov_region_t *region,
+                                         double alpha, int32_t tx, int32_t ty,
+                                         cov_shortfall_part_t *out);
+/* The confident mean from the parts of every tile in slot order (zero parts
+ * may be included or left out), for a grid of k levels: bit for bit what
+ * cov_criteria_confident_mean gives. COV_OK, COV_EINVAL (NULL, k outside
+ * 1..COV_K_MAX, empty region). */
+cov_status_t cov_criteria_shortfall_from_parts(const cov_shortfall_part_t *parts, size_t n,
+                                               const cov_region_t *region, int k,
+                                               double *mean_bound);
 
 #ifdef __cplusplus
 }

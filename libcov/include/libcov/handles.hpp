@@ -8,6 +8,7 @@
 #include <memory>
 
 extern "C" {
+#include "libcov/criteria_cache.h"
 #include "libcov/curve.h"
 #include "libcov/grid.h"
 #include "libcov/look.h"
@@ -32,6 +33,9 @@ struct WorkspaceDeleter {
 struct RegionDeleter {
     void operator()(cov_region_t *r) const { cov_region_destroy(r); }
 };
+struct CriteriaCacheDeleter {
+    void operator()(cov_criteria_cache_t *c) const { cov_criteria_cache_destroy(c); }
+};
 struct RefGridDeleter {
     void operator()(cov_refgrid_t *r) const { cov_refgrid_destroy(r); }
 };
@@ -41,6 +45,7 @@ using GridPtr = std::unique_ptr<cov_grid_t, GridDeleter>;
 using LookModelPtr = std::unique_ptr<cov_lookmodel_t, LookModelDeleter>;
 using WorkspacePtr = std::unique_ptr<cov_workspace_t, WorkspaceDeleter>;
 using RegionPtr = std::unique_ptr<cov_region_t, RegionDeleter>;
+using CriteriaCachePtr = std::unique_ptr<cov_criteria_cache_t, CriteriaCacheDeleter>;
 using RefGridPtr = std::unique_ptr<cov_refgrid_t, RefGridDeleter>;
 
 } // namespace cov
