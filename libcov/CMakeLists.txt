@@ -8,6 +8,7 @@ add_library(libcov
   src/tile_store.c
   src/pass.c
   src/criteria.c
+  src/criteria_parts.c
   src/criteria_cache.c
   src/info.c
   src/ref.c

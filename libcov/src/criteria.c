@@ -42,71 +42,6 @@ cov_status_t cov_objective_check(const cov_objective_t *o) {
     return COV_OK;
 }
 
-/* Call fn for every cell of tile (tx, ty) that lies in the region (a tile
- * that is not allocated reads as "nothing seen" and contributes nothing). */
-typedef void (*region_cell_fn)(void *ctx, const cov_q16_t *cell);
-static void for_each_region_cell_of_tile(const cov_grid_t *g, const cov_region_t *region,
-                                         int32_t tx, int32_t ty, region_cell_fn fn, void *ctx) {
-    const cov_grid_config_t *cfg = cov_grid_config(g);
-    const int K = cfg->levels.k;
-    const cov_q16_t *t = cov_grid_tile(g, tx, ty);
-    if (!t)
-        return;
-    const uint64_t *mask = NULL;
-    cov_tile_class_t cls = cov_region_tile(region, tx, ty, &mask);
-    if (cls == COV_TILE_OUT)
-        return;
-    for (int cy = 0; cy < COV_TILE_SIDE; cy++) {
-        int32_t iy = ty * COV_TILE_SIDE + cy;
-        if (iy >= cfg->height_cells)
-            break;
-        for (int cx = 0; cx < COV_TILE_SIDE; cx++) {
-            int32_t ix = tx * COV_TILE_SIDE + cx;
-            if (ix >= cfg->width_cells)
-                break;
-            unsigned bit = (unsigned)(cy * COV_TILE_SIDE + cx);
-            if (cls == COV_TILE_PARTIAL && !(mask[bit / 64] >> (bit % 64) & 1u))
-                continue;
-            fn(ctx, t + (size_t)bit * (size_t)K);
-        }
-    }
-}
-
-typedef struct {
-    const cov_levels_t *lv;
-    int j16;
-    double p2, sum_gain;
-    size_t n16, seen;
-} eval_ctx_t;
-
-static void eval_cell(void *vctx, const cov_q16_t *c) {
-    eval_ctx_t *e = vctx;
-    const double gain = cov_hist_mean(e->lv, c) - 0.5;
-    if (!(gain > 0.0))
-        return; /* nothing seen */
-    e->seen++;
-    e->sum_gain += gain;
-    /* P(W >= w_thresh) >= p2 <=> 1 - M_j >= p2 */
-    if (e->j16 >= 0 && 1.0 - cov_q16_to_miss(c[e->j16]) >= e->p2)
-        e->n16++;
-}
-
-cov_status_t cov_criteria_tile_part(const cov_grid_t *g, const cov_region_t *region,
-                                    const cov_objective_t *obj, int32_t tx, int32_t ty,
-                                    cov_criteria_part_t *out) {
-    if (!g || !region || !out || cov_objective_check(obj) != COV_OK)
-        return COV_EINVAL;
-    if (tx < 0 || ty < 0 || tx >= cov_grid_tiles_x(g) || ty >= cov_grid_tiles_y(g))
-        return COV_ERANGE;
-    const cov_levels_t *lv = &cov_grid_config(g)->levels;
-    eval_ctx_t e = {lv, cov_levels_index_at_or_above(lv, obj->w_thresh), obj->p2, 0.0, 0, 0};
-    for_each_region_cell_of_tile(g, region, tx, ty, eval_cell, &e);
-    out->sum_gain = e.sum_gain;
-    out->n16 = e.n16;
-    out->seen = e.seen;
-    return COV_OK;
-}
-
 cov_status_t cov_criteria_from_parts(const cov_criteria_part_t *parts, size_t n,
                                      const cov_region_t *region, const cov_objective_t *obj,
                                      cov_criteria_t *out) {
@@ -154,58 +89,6 @@ cov_status_t cov_criteria_eval(const cov_grid_t *g, const cov_region_t *region,
         total.seen += p.seen;
     }
     return cov_criteria_from_parts(&total, 1, region, obj, out);
-}
-
-double cov_hist_lower_shortfall(const cov_levels_t *lv, const cov_q16_t *cell, double alpha) {
-    if (!cell || !(alpha > 0.0))
-        return 0.5;
-    if (alpha > 1.0)
-        alpha = 1.0;
-    /* quantile function from below: q_u >= w_k on (M_k, M_{k+1}]; on (0, M_1] it is >= 0.5 */
-    double integral = 0.0, prev_m = 0.0, prev_w = 0.5;
-    for (int k = 0; k <= lv->k; k++) {
-        double m = k < lv->k ? cov_q16_to_miss(cell[k]) : 1.0;
-        if (m > 1.0)
-            m = 1.0;
-        double hi = m < alpha ? m : alpha;
-        if (hi > prev_m)
-            integral += (hi - prev_m) * prev_w;
-        if (m >= alpha)
-            break;
-        if (m > prev_m)
-            prev_m = m;
-        if (k < lv->k)
-            prev_w = lv->w[k];
-    }
-    return integral / alpha;
-}
-
-typedef struct {
-    const cov_levels_t *lv;
-    double alpha, sum_gain;
-    size_t terms;
-} les_ctx_t;
-
-static void les_cell(void *vctx, const cov_q16_t *c) {
-    les_ctx_t *e = vctx;
-    if (c[0] == COV_Q16_ONE)
-        return; /* M_1 = 1: the lowest alpha are all 0.5 */
-    e->sum_gain += cov_hist_lower_shortfall(e->lv, c, e->alpha) - 0.5;
-    e->terms++;
-}
-
-cov_status_t cov_criteria_tile_shortfall(const cov_grid_t *g, const cov_region_t *region,
-                                         double alpha, int32_t tx, int32_t ty,
-                                         cov_shortfall_part_t *out) {
-    if (!g || !region || !out || !(alpha > 0.0) || alpha > 1.0)
-        return COV_EINVAL;
-    if (tx < 0 || ty < 0 || tx >= cov_grid_tiles_x(g) || ty >= cov_grid_tiles_y(g))
-        return COV_ERANGE;
-    les_ctx_t e = {&cov_grid_config(g)->levels, alpha, 0.0, 0};
-    for_each_region_cell_of_tile(g, region, tx, ty, les_cell, &e);
-    out->sum_gain = e.sum_gain;
-    out->terms = e.terms;
-    return COV_OK;
 }
 
 cov_status_t cov_criteria_shortfall_from_parts(const cov_shortfall_part_t *parts, size_t n,

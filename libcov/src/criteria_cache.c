@@ -58,7 +58,7 @@ static int same_objective(const cov_objective_t *a, const cov_objective_t *b) {
 static int must_rescan(const cov_criteria_cache_t *c, const cov_grid_t *g,
                        const cov_region_t *region, const cov_objective_t *obj, int want_les,
                        double alpha) {
-    if (!c->grid || c->grid != g || cov_grid_reader_token(g) != c)
+    if (!c->grid || c->grid != g || !cov_grid_has_reader(g, c))
         return 1; /* another grid, or this one assigned or restored since */
     if (c->region != region || !same_objective(&c->obj, obj))
         return 1;
@@ -97,9 +97,8 @@ static void update_parts(cov_criteria_cache_t *c, const cov_grid_t *g, const cov
             if (!full && stamp == s->stamp)
                 continue;
             /* cannot fail: arguments checked, (tx, ty) in range */
-            cov_criteria_tile_part(g, region, obj, tx, ty, &s->crit);
-            if (want_les)
-                cov_criteria_tile_shortfall(g, region, alpha, tx, ty, &s->les);
+            cov_criteria_tile_parts(g, region, obj, alpha, tx, ty, &s->crit,
+                                    want_les ? &s->les : NULL);
             s->stamp = stamp;
             c->recomputed++;
         }
@@ -124,7 +123,7 @@ cov_status_t cov_criteria_cache_eval(cov_criteria_cache_t *c, const cov_grid_t *
     c->les = want_les;
     c->alpha = alpha;
     c->generation = cov_grid_generation(g);
-    cov_grid_set_reader_token(g, c);
+    cov_grid_add_reader(g, c);
     /* the totals in slot order; an unallocated tile's zero parts add exactly nothing */
     cov_criteria_part_t tot = {0.0, 0, 0};
     cov_shortfall_part_t les = {0.0, 0};

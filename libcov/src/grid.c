@@ -29,7 +29,8 @@ struct cov_grid {
     size_t scratch_cap;
     /* last, and left out of the accounting (directory_bytes), so that
      * memory_bytes in the logs is what it was before the token existed */
-    const void *reader; /* cov_grid_set_reader_token (NULL: none) */
+    const void *reader[COV_GRID_READERS]; /* cov_grid_add_reader (NULL: free) */
+    unsigned reader_next;                 /* the entry the next new token takes */
 };
 
 /* Sharing: cov_grid_tile_share, cov_grid_assign and cov_grid_clone make grids
@@ -97,6 +98,10 @@ static void stamp_slot(cov_grid_t *g, size_t s, uint64_t stamp) {
 }
 
 static tile_buf_t *adopt(const cov_grid_t *dst, const cov_grid_t *src, tile_buf_t *b);
+
+static void forget_readers(cov_grid_t *g) {
+    memset(g->reader, 0, sizeof g->reader);
+}
 
 static int cold_ok(const cov_grid_config_t *c) {
     const cov_tile_codec_t *z = c->cold_codec;
@@ -182,7 +187,7 @@ cov_status_t cov_grid_assign(cov_grid_t *dst, const cov_grid_t *src) {
         return COV_EINVAL;
     if (dst == src)
         return COV_OK;
-    dst->reader = NULL; /* stamps from src's counter: equal no longer means unchanged */
+    forget_readers(dst); /* stamps from src's counter: equal no longer means unchanged */
     for (size_t i = 0; i < n_slots(src); i++) { /* share src's buffers: no copy until a write */
         tile_buf_t *b = src->tile[i];
         if (dst->tile[i] != b) {
@@ -490,19 +495,25 @@ cov_status_t cov_grid_tile_restore(cov_grid_t *g, int32_t tx, int32_t ty, const 
     stamp_slot(g, s, stamp);
     if (stamp > g->generation)
         g->generation = stamp;
-    g->reader = NULL; /* a stamp from outside the counter */
+    forget_readers(g); /* a stamp from outside the counter */
     return COV_OK;
 }
 
-void cov_grid_set_reader_token(const cov_grid_t *g, const void *token) {
+void cov_grid_add_reader(const cov_grid_t *g, const void *token) {
+    if (!g || !token || cov_grid_has_reader(g, token))
+        return;
     /* bookkeeping (grid.h); every grid is allocated non-const, so writing through
      * the cast is defined (through uintptr_t: the cast is deliberate) */
-    if (g)
-        ((cov_grid_t *)(uintptr_t)g)->reader = token;
+    cov_grid_t *w = (cov_grid_t *)(uintptr_t)g;
+    w->reader[w->reader_next] = token;
+    w->reader_next = (w->reader_next + 1) % COV_GRID_READERS;
 }
 
-const void *cov_grid_reader_token(const cov_grid_t *g) {
-    return g ? g->reader : NULL;
+int cov_grid_has_reader(const cov_grid_t *g, const void *token) {
+    for (int i = 0; g && token && i < COV_GRID_READERS; i++)
+        if (g->reader[i] == token)
+            return 1;
+    return 0;
 }
 
 uint64_t cov_grid_tile_generation(const cov_grid_t *g, int32_t tx, int32_t ty) {

@@ -6,6 +6,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "hist_inline.h"
+
 cov_status_t cov_levels_make(int k, const double *w, cov_levels_t *out) {
     if (!w || !out || k < COV_K_MIN || k > COV_K_MAX)
         return COV_EINVAL;
@@ -113,7 +115,7 @@ cov_q16_t cov_q16_from_miss(double m) {
 }
 
 double cov_q16_to_miss(cov_q16_t q) {
-    return ((double)q + 1.0) / COV_Q16_SCALE;
+    return hist_q16_to_miss(q);
 }
 
 void cov_hist_fuse(int k, cov_q16_t *cell, const cov_q16_t *look) {
@@ -127,13 +129,7 @@ void cov_hist_clear(int k, cov_q16_t *cell) {
 }
 
 double cov_hist_mean(const cov_levels_t *levels, const cov_q16_t *cell) {
-    double sum = 0.5, prev = 0.5;
-    for (int i = 0; i < levels->k; i++) {
-        if (cell[i] != COV_Q16_ONE)
-            sum += (levels->w[i] - prev) * (1.0 - cov_q16_to_miss(cell[i]));
-        prev = levels->w[i];
-    }
-    return sum;
+    return hist_mean(levels, cell);
 }
 
 double cov_hist_p_ge(const cov_levels_t *levels, const cov_q16_t *cell, double w) {

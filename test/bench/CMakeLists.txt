@@ -15,6 +15,10 @@ if(TARGET cov_plan)
   target_link_libraries(bench_plan PRIVATE cov_plan cov::core benchmark::benchmark)
   target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/daemons/covplan)
   add_test(NAME bench.plan_smoke COMMAND bench_plan --benchmark_filter=PlannerDecision/12)
+  # the 2 km survey's decision vs the full criteria (not in CTest: ~1 min, 1.3 GB)
+  add_executable(bench_criteria bench_criteria.cpp)
+  target_link_libraries(bench_criteria PRIVATE cov_plan cov::core benchmark::benchmark)
+  target_include_directories(bench_criteria PRIVATE ${PROJECT_SOURCE_DIR}/daemons/covplan)
 endif()
 
 # zlib vs zstd vs lz4 on a covmission log's COVERAGE_TILE payloads (docs/tile-codec.md).

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_fly.hpp"
 #include "libcov/cov.h"
 #include "plan_core.hpp"
 
@@ -51,23 +52,7 @@ struct World {
         cov_lookmodel_destroy(lm);
     }
     /// The leg of a decision flown exactly, std 2 m + 0.5 % of the distance.
-    void fly(cov_grid_t *g, const cov::PlanDecision &d) const {
-        std::vector<cov_pose_sample_t> s;
-        const double len = std::fabs(d.end_y_m - d.start_y_m),
-                     dir = d.end_y_m > d.start_y_m ? 1 : -1;
-        for (double a = 0; a <= len; a += 1.5) {
-            cov_pose_sample_t p{};
-            p.utime = static_cast<int64_t>(a / 1.5 * 1e6) + 1;
-            p.x_m = d.start_x_m;
-            p.y_m = d.start_y_m + dir * a;
-            p.heading_rad = dir > 0 ? 0.0 : M_PI;
-            const double sd = std::hypot(2.0, 0.005 * a);
-            p.cov_xx_m2 = p.cov_yy_m2 = sd * sd;
-            s.push_back(p);
-        }
-        cov_pass_stats_t st{};
-        cov_pass_apply(g, lm, s.data(), s.size(), &st);
-    }
+    void fly(cov_grid_t *g, const cov::PlanDecision &d) const { bench::fly_decision(g, lm, d); }
 };
 
 void BM_PlannerDecision(benchmark::State &state) {

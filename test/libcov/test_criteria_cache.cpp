@@ -212,7 +212,7 @@ TEST(CriteriaCache, EqualStampsOfAnotherOrRebasedGridAreNotTrusted) {
     // negative control: the same change under the same stamp with the token
     // forged back (what trusting the address alone would do) goes unnoticed
     ASSERT_EQ(cov_grid_tile_restore(a.get(), 1, 1, vb.data(), stamp), COV_OK);
-    cov_grid_set_reader_token(a.get(), cache.get());
+    cov_grid_add_reader(a.get(), cache.get());
     EXPECT_FALSE(SameAsFull(cache.get(), a.get(), w.region.get(), w.obj))
         << "a stale part must show as a difference";
     cov_criteria_cache_reset(cache.get());

@@ -109,6 +109,14 @@ typedef struct cov_shortfall_part {
 cov_status_t cov_criteria_tile_shortfall(const cov_grid_t *g, const cov_region_t *region,
                                          double alpha, int32_t tx, int32_t ty,
                                          cov_shortfall_part_t *out);
+/* Both parts of tile (tx, ty) in one read of its cells (crit or les may be
+ * NULL, not both; obj is read only with crit, alpha only with les): the same
+ * doubles as cov_criteria_tile_part and cov_criteria_tile_shortfall.
+ * COV_OK, COV_EINVAL, COV_ERANGE. */
+cov_status_t cov_criteria_tile_parts(const cov_grid_t *g, const cov_region_t *region,
+                                     const cov_objective_t *obj, double alpha, int32_t tx,
+                                     int32_t ty, cov_criteria_part_t *crit,
+                                     cov_shortfall_part_t *les);
 /* The confident mean from the parts of every tile in slot order (zero parts
  * may be included or left out), for a grid of k levels: bit for bit what
  * cov_criteria_confident_mean gives. COV_OK, COV_EINVAL (NULL, k outside

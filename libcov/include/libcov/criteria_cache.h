@@ -14,10 +14,10 @@
  * When a part can be trusted: the stamps mean "unchanged" only within one
  * grid (grid.h, the reader token). The cache evaluates everything again when
  * the grid is not the one of its previous call (another pointer, or the same
- * address without the cache's token: a new grid, or one assigned or restored
- * since), when the region, objective or alpha differ from that call's, or
- * when the grid's generation went down. The caller keeps the region unchanged
- * while it passes the same pointer (the region is read, not copied).
+ * address without the cache's token: a new grid, one assigned or restored
+ * since, or one that more than COV_GRID_READERS other readers marked since), when the region,
+ * objective or alpha differ from that call's, or when the grid's generation went down. The caller
+ * keeps the region unchanged while it passes the same pointer (the region is read, not copied).
  *
  * A write through a pointer from cov_grid_tile_mut / cov_grid_cell_mut is
  * stamped when the pointer is taken: write before the next evaluation.
@@ -46,13 +46,14 @@ typedef struct cov_criteria_cache cov_criteria_cache_t;
  * (out NULL), COV_ENOMEM. */
 cov_status_t cov_criteria_cache_create(cov_criteria_cache_t **out);
 /* NULL is a no-op. The grids it evaluated keep its token (harmless: a token
- * is only compared, never followed). */
+ * is only compared, never followed, and a new cache at its address starts
+ * with no grid). */
 void cov_criteria_cache_destroy(cov_criteria_cache_t *c);
 
 /* Criteria (16), (17) of g over region with obj (as cov_criteria_eval) and,
  * if confident_mean is not NULL, its confident mean at alpha (as
  * cov_criteria_confident_mean; alpha is not read when it is NULL). The region
- * must have been built on g's geometry. Marks g with the cache's token.
+ * must have been built on g's geometry. Adds the cache's token to g.
  * COV_OK; COV_EINVAL (NULL c, g, region or crit, bad objective, alpha outside
  * (0, 1], empty region); COV_ENOMEM (the cache is emptied: the next call is a
  * full evaluation). On failure *crit and *confident_mean are unchanged. */

@@ -160,19 +160,21 @@ uint64_t cov_grid_generation(const cov_grid_t *g);
 /* Set the generation counter (for a restored checkpoint); must not go down. */
 cov_status_t cov_grid_set_generation(cov_grid_t *g, uint64_t generation);
 
-/* The reader token: for a reader that keeps per-tile results and recomputes
+/* Reader tokens: for a reader that keeps per-tile results and recomputes
  * only the tiles whose stamp changed (criteria_cache.h). Within one grid each
  * change takes a new, larger stamp, so an unchanged stamp means an unchanged
- * tile, as long as the grid is the one the results came from. The token says
- * so: a reader marks the grid with its own token after a full evaluation; a
- * new grid (even one at a freed grid's address) has none, and every call that
- * sets stamps from outside the grid's counter (cov_grid_assign into g,
- * cov_grid_tile_restore) clears it. One token per grid: a second reader's
- * mark replaces the first's, which then evaluates in full again. Bookkeeping,
- * not a value (like the read cache), so it may be set on a const grid; token
- * NULL clears it. Cannot fail; g NULL: no-op, and reads as NULL. */
-void cov_grid_set_reader_token(const cov_grid_t *g, const void *token);
-const void *cov_grid_reader_token(const cov_grid_t *g);
+ * tile, as long as the grid is the one the results came from. The tokens say
+ * so: a reader adds its own (any non-NULL address it owns) after a full
+ * evaluation; a new grid (even one at a freed grid's address) has none, and
+ * every call that sets stamps from outside the grid's counter
+ * (cov_grid_assign into g, cov_grid_tile_restore) forgets them all. A grid
+ * keeps COV_GRID_READERS tokens; a further one replaces the oldest, whose
+ * reader then evaluates in full again. Bookkeeping, not a value (like the
+ * read cache), so it may be added on a const grid. Cannot fail; g or token
+ * NULL: no-op (and cov_grid_has_reader gives 0). */
+#define COV_GRID_READERS 4
+void cov_grid_add_reader(const cov_grid_t *g, const void *token);
+int cov_grid_has_reader(const cov_grid_t *g, const void *token);
 
 /* Iterate allocated tiles in row-major tile order: start with *cursor = 0;
  * returns 1 and the tile's (tx, ty) while there is one, then 0. */
