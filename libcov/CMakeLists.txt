@@ -21,6 +21,15 @@ target_include_directories(libcov PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(libcov PUBLIC m)
+# Let the compiler inline libcov's exported functions where libcov itself calls
+# them (cov_q16_to_miss in every per-level loop, cov_hist_mean_max and
+# cov_entropy_bits in the planner's per-cell entropies): in position-independent
+# code it otherwise keeps every such call, in case the symbol were interposed,
+# which libcov does not support. Values are unchanged: no FP contraction in ISO
+# C11 (-std=c11 means -ffp-contract=off), so an inlined function computes the
+# same doubles.
+target_compile_options(libcov PRIVATE
+  $<$<C_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 
 # cov::io — the map file (checkpoint) format; libc + zlib (CRC-32).
 find_package(ZLIB REQUIRED)

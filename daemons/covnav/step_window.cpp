@@ -1,5 +1,6 @@
 #include "covnav/step_window.hpp"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace cov::nav {
@@ -8,6 +9,33 @@ StepWindow::StepWindow(int64_t capacity) {
     if (capacity < 16)
         throw std::invalid_argument("nav: window capacity below 16 steps");
     buf_.resize(static_cast<size_t>(capacity));
+    memo_.reset(new GainMemo[static_cast<size_t>(capacity)]);
+    memo_ok_.assign(static_cast<size_t>(capacity), 0);
+}
+
+namespace {
+bool same_bits(const StateMat &a, const StateMat &b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * kStateDim * kStateDim) == 0;
+}
+} // namespace
+
+// C^T = P_p(i+1)^-1 F(i+1) P_f(i), from the memo if its inputs are the same bits.
+const StateMat &StepWindow::gain_t(size_t i) const {
+    const Step &a = buf_[i];
+    const Step &b = buf_[i + 1];
+    GainMemo &m = memo_[i];
+    if (memo_ok_[i] && same_bits(m.P_filt, a.P_filt) && same_bits(m.F, b.F) &&
+        same_bits(m.P_pred, b.P_pred)) {
+        ++gains_reused_;
+        return m.Ct;
+    }
+    m.Ct = b.P_pred.ldlt().solve(b.F * a.P_filt);
+    m.P_filt = a.P_filt;
+    m.F = b.F;
+    m.P_pred = b.P_pred;
+    memo_ok_[i] = 1;
+    ++gains_computed_;
+    return m.Ct;
 }
 
 void StepWindow::restart(const Step &s) {
@@ -77,7 +105,7 @@ void StepWindow::smooth(std::vector<StateVec> *xs, std::vector<StateMat> *Ps) co
         const Step &a = buf_[i];
         const Step &b = buf_[i + 1];
         // C = P_f(k) F(k+1)^T P_p(k+1)^-1  <=>  C^T = P_p(k+1)^-1 F(k+1) P_f(k)
-        const StateMat Ct = b.P_pred.ldlt().solve(b.F * a.P_filt);
+        const StateMat &Ct = gain_t(i);
         const StateMat C = Ct.transpose();
         (*xs)[i] = a.x_filt + C * ((*xs)[i + 1] - b.x_pred);
         StateMat P = a.P_filt + C * ((*Ps)[i + 1] - b.P_pred) * Ct;

@@ -9,12 +9,14 @@
 // the steps it keeps, so nothing becomes more confident: the window is only
 // sampled more coarsely. Each such merge is counted (`merges`).
 //
-// No allocation after construction.
+// No allocation after construction. Smoothing again after another fix reuses
+// the gains of the steps that did not change (GainMemo).
 #ifndef COV_NAV_STEP_WINDOW_HPP
 #define COV_NAV_STEP_WINDOW_HPP
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace cov::nav {
@@ -67,11 +69,29 @@ class StepWindow {
     /** RTS pass over the window: xs[i], Ps[i] for every step i (sized size()).
      *  Needs size() >= 1. */
     void smooth(std::vector<StateVec> *xs, std::vector<StateMat> *Ps) const;
+    /** Smoother gains taken from the memo (below) / computed, since construction. */
+    int64_t gains_reused() const { return gains_reused_; }
+    int64_t gains_computed() const { return gains_computed_; }
 
   private:
     void merge_pairs();
+    const StateMat &gain_t(size_t i) const;
 
+    /// The smoother gain of the pair (i, i + 1), C^T = P_pred(i+1)^-1 F(i+1)
+    /// P_filt(i), with the three inputs it was computed from. A surfacing
+    /// smooths the window again at every fix, and only the newest steps
+    /// change between fixes: a gain whose inputs are bit for bit the same is
+    /// taken from here (the same doubles: the same computation on the same
+    /// inputs), any other is computed again. Not initialised (memo_ok_ says
+    /// which are), so that its pages are only touched up to the longest window.
+    struct GainMemo {
+        GainMemo() {} // no value-initialisation (see above)
+        StateMat Ct, P_filt, F, P_pred;
+    };
     std::vector<Step> buf_;
+    std::unique_ptr<GainMemo[]> memo_;     ///< capacity entries
+    mutable std::vector<uint8_t> memo_ok_; ///< memo_[i] holds a computed gain
+    mutable int64_t gains_reused_ = 0, gains_computed_ = 0;
     int64_t n_ = 0;
     int64_t merges_ = 0;
 };

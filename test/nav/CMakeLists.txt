@@ -2,7 +2,8 @@
 if(NOT TARGET cov_nav OR NOT TARGET cov_sim)
   return()
 endif()
-add_executable(test_nav test_nav_adapt.cpp test_nav_consistency.cpp test_nav_core.cpp test_nav_lcm.cpp)
+add_executable(test_nav test_nav_adapt.cpp test_nav_consistency.cpp test_nav_core.cpp test_nav_lcm.cpp
+  test_step_window.cpp)
 target_link_libraries(test_nav PRIVATE cov_nav cov_nav_shell cov_nav_config cov_sim GTest::gtest_main)
 target_compile_definitions(test_nav PRIVATE
   COVNAV_PATH="$<TARGET_FILE:covnav>"
