@@ -4,6 +4,7 @@ add_library(libcov
   src/curve.c
   src/hist.c
   src/look.c
+  src/look_table.c
   src/grid.c
   src/tile_store.c
   src/pass.c

@@ -3,38 +3,11 @@
  */
 #include "libcov/look.h"
 
+#include "look_internal.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#define MAX_IV 64                              /* intervals per level kept in a look model */
-#define COV_SQRT1_2 0.70710678118654752440     /* 1/sqrt(2) */
-#define COV_INV_SQRT2PI 0.39894228040143267794 /* 1/sqrt(2 pi) */
-
-/* ---- fast normal CDF of the fixed-point path ---------------------------------
- * Phi on [-FC_ZMAX, FC_ZMAX] as FC_N cubic Hermite pieces of width
- * FC_H = 1/FC_INV_H (nodes z_i = -FC_ZMAX + i FC_H, values and slopes exact to
- * double rounding); outside, Phi is clamped to the end node. Error bound
- * COV_LOOK_FASTCDF_EPS: see look.h for the derivation. */
-#define FC_ZMAX 8.5
-#define FC_INV_H 128.0
-#define FC_N 2176 /* 2 * FC_ZMAX * FC_INV_H pieces */
-/* Beyond this many sigmas from every point of a level's superlevel set, the
- * level's hit probability is below Phi(-4.5) = 3.40e-6 < 2^-16, so its miss
- * rounds to COV_Q16_ONE whatever the rounding (see cov_look_miss_q16). */
-#define FAR_SIGMAS 4.5
-
-struct cov_lookmodel {
-    cov_levels_t levels;
-    cov_curve_t *curve;
-    double reach_m;
-    int n_iv[COV_K_MAX];
-    double lo[COV_K_MAX][MAX_IV];
-    double hi[COV_K_MAX][MAX_IV];
-    double hull_lo[COV_K_MAX], hull_hi[COV_K_MAX]; /* hull of each level's set */
-    int k_active;       /* levels 0 .. k_active-1 have a non-empty superlevel set */
-    double fc[FC_N][4]; /* Horner coefficients of each piece, t in [0, 1] */
-};
 
 double cov_normal_cdf(double z) {
     return 0.5 * erfc(-z * COV_SQRT1_2);
@@ -56,23 +29,6 @@ static void fastcdf_build(cov_lookmodel_t *lm) {
         p0 = p1;
         d0 = d1;
     }
-}
-
-/* The tabulated Phi: |fast_phi(z) - Phi(z)| <= COV_LOOK_FASTCDF_EPS for every
- * finite z (and for +-inf). z must not be NaN. */
-static inline double fast_phi(const cov_lookmodel_t *lm, double z) {
-    if (z < -FC_ZMAX)
-        z = -FC_ZMAX;
-    if (z > FC_ZMAX)
-        z = FC_ZMAX;
-    /* z * 128 is exact; s in [0, FC_N] exactly at the ends (monotone rounding) */
-    const double s = z * FC_INV_H + FC_ZMAX * FC_INV_H;
-    int i = (int)s; /* s >= 0: truncation = floor */
-    if (i > FC_N - 1)
-        i = FC_N - 1;
-    const double t = s - (double)i; /* exact (Sterbenz), in [0, 1] */
-    const double *c = lm->fc[i];
-    return c[0] + t * (c[1] + t * (c[2] + t * c[3]));
 }
 
 double cov_lookmodel_phi_fast(const cov_lookmodel_t *lm, double z) {
@@ -97,6 +53,14 @@ static double interval_prob(double a, double b, double mu, double sigma) {
 
 cov_status_t cov_lookmodel_create(const cov_curve_t *curve, const cov_levels_t *levels,
                                   cov_lookmodel_t **out) {
+    cov_status_t st = cov_lookmodel_create_untabled(curve, levels, out);
+    if (st == COV_OK)
+        (*out)->tabled = 1;
+    return st;
+}
+
+cov_status_t cov_lookmodel_create_untabled(const cov_curve_t *curve, const cov_levels_t *levels,
+                                           cov_lookmodel_t **out) {
     if (!curve || !levels || !out)
         return COV_EINVAL;
     cov_levels_t check;
@@ -137,6 +101,10 @@ cov_status_t cov_lookmodel_create(const cov_curve_t *curve, const cov_levels_t *
     while (lm->k_active < check.k && lm->n_iv[lm->k_active] > 0)
         lm->k_active++;
     fastcdf_build(lm);
+    for (int k = 0; k < COV_K_MAX; k++)
+        lm->ones[k] = COV_Q16_ONE;
+    for (int r = 0; r < LT_ROWS; r++)
+        atomic_init(&lm->rows[r], NULL);
     *out = lm;
     return COV_OK;
 }
@@ -144,6 +112,7 @@ cov_status_t cov_lookmodel_create(const cov_curve_t *curve, const cov_levels_t *
 void cov_lookmodel_destroy(cov_lookmodel_t *lm) {
     if (!lm)
         return;
+    cov_look_table_free(lm);
     cov_curve_destroy(lm->curve);
     free(lm);
 }
@@ -157,21 +126,6 @@ const cov_curve_t *cov_lookmodel_curve(const cov_lookmodel_t *lm) {
 
 double cov_lookmodel_extent_m(const cov_lookmodel_t *lm, double sigma_m) {
     return lm->reach_m + COV_LOOK_TAIL_SIGMAS * sigma_m;
-}
-
-/* cov_q16_from_miss (hist.c) for m in [0, 1], bit for bit, without calling
- * ceil (not an instruction on baseline x86-64): x > 0, so ceil(x) is the
- * truncation plus one when x is not an integer. */
-static inline cov_q16_t q16_up(double m) {
-    const double x = m * COV_Q16_SCALE + 1e-9;
-    long c = (long)x;
-    c += (double)c < x; /* branch-free: the comparison is unpredictable */
-    c -= 1;
-    if (c < 0)
-        c = 0;
-    if (c > 65535)
-        c = 65535;
-    return (cov_q16_t)c;
 }
 
 static int bad_args(double mu, double sigma) {

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "libcov/frames.h"
+#include "look_internal.h"
 
 #define PI 3.14159265358979323846
 
@@ -326,6 +327,8 @@ typedef struct {
     cov_grid_t *g;
     const cov_lookmodel_t *lm;
     size_t looked;
+    int row_r;            /* the look-table row of the last look, -1 none */
+    const lt_row_t *row;  /*   and that row (consecutive cells share it) */
 } apply_ctx_t;
 
 static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
@@ -344,15 +347,30 @@ static int reserve_skip(void *vctx, int32_t ix, int32_t iy) {
 
 static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
     apply_ctx_t *c = vctx;
-    cov_q16_t look[COV_K_MAX];
-    if (cov_look_miss_q16(c->lm, mu, sigma, look) != COV_OK)
-        return 0; /* cannot happen: finite */
-    const int K = cov_lookmodel_levels(c->lm)->k;
-    int changes = 0;
-    for (int k = 0; k < K; k++)
-        changes |= look[k] != COV_Q16_ONE;
-    if (!changes)
-        return 0; /* a look that can tell nothing leaves the cell as it is */
+    /* The conservative table's bound of the (mu, sigma) bin (look.h), or the
+     * fast-CDF look where the table has no row. sigma * 16 is exact. */
+    cov_q16_t buf[COV_K_MAX];
+    const cov_q16_t *look = NULL;
+    const double sr = sigma * (double)COV_LOOK_TABLE_SIGMA_BINS_PER_M;
+    if (c->lm->tabled && sr >= (double)LT_ROW0 && sr < (double)(LT_ROW0 + LT_ROWS)) {
+        const int r = (int)sr - LT_ROW0;
+        if (r != c->row_r) {
+            c->row = cov_look_table_row(c->lm, r);
+            c->row_r = c->row ? r : -1;
+        }
+        if (c->row)
+            look = lt_row_entry(c->lm, c->row, mu);
+    }
+    if (!look) {
+        if (cov_look_miss_q16(c->lm, mu, sigma, buf) != COV_OK)
+            return 0; /* cannot happen: finite */
+        look = buf;
+    }
+    /* Both are non-decreasing in k: level 0 at ONE means every level is, a
+     * look that can tell nothing, which leaves the cell as it is. */
+    if (look[0] == COV_Q16_ONE)
+        return 0;
+    const int K = c->lm->levels.k;
     cov_q16_t *cellp = cov_grid_cell_mut(c->g, ix, iy); /* tile already reserved */
     if (!cellp)
         return 1;
@@ -372,7 +390,7 @@ cov_status_t cov_pass_apply_range(cov_grid_t *g, const cov_lookmodel_t *lm,
     if (cov_pass_validate(s, n, NULL) != COV_OK)
         return COV_EINVAL;
     const double reach = cov_curve_reach_m(cov_lookmodel_curve(lm));
-    apply_ctx_t c = {g, lm, 0};
+    apply_ctx_t c = {g, lm, 0, -1, NULL};
     uint64_t gen0 = cov_grid_generation(g);
     cov_status_t st =
         traverse(geom, reach, s, n, axis, a_from_m, a_to_m, reserve_visit, reserve_skip, &c);

@@ -1,6 +1,6 @@
 # libcov unit tests: one executable per source file of libcov/src, each
 # GoogleTest case its own CTest entry (discovered before the test runs).
-set(_libcov_tests curve hist look grid tile_store pass polygon legs criteria info)
+set(_libcov_tests curve hist look look_table grid tile_store pass polygon legs criteria info)
 
 foreach(name ${_libcov_tests})
   add_executable(test_libcov_${name} test_${name}.cpp)

@@ -219,7 +219,8 @@ class ConservativeProperty : public ::testing::TestWithParam<int> {};
 // random levels (cov_levels_default with random k and random musts) and
 // 1..5 random looks (mu past the reach, sigma 0 .. 20 m)
 // WHEN the looks are fused in fixed point
-// THEN (a) q16 miss >= exact miss at every level, for every look and fused;
+// THEN (a) q16 miss >= exact miss at every level, for every look and fused,
+//          for the fast-CDF look and for the pass kernel's table look;
 //      (b) fixed-point mean <= double-level mean (cov_histd_mean of the
 //          product of cov_look_miss_exact) <= cov_ref_mean_exact;
 //      (c) cov_hist_p_ge <= cov_ref_p_ge_exact at every level and at random w.
@@ -252,20 +253,28 @@ TEST_P(ConservativeProperty, FixedPointNeverAboveExact) {
         where << "shard " << GetParam() << " case " << it << " k=" << k << " looks:";
         for (int j = 0; j < n; j++)
             where << " (" << mu[j] << "," << sg[j] << ")";
-        std::vector<cov_q16_t> cell((size_t)k, COV_Q16_ONE);
+        std::vector<cov_q16_t> cell((size_t)k, COV_Q16_ONE), tcell = cell;
         std::vector<double> prod((size_t)k, 1.0);
         for (int j = 0; j < n; j++) {
             double m[COV_K_MAX];
-            cov_q16_t q[COV_K_MAX];
+            cov_q16_t q[COV_K_MAX], t[COV_K_MAX];
             ASSERT_EQ(cov_look_miss_exact(lm.get(), mu[j], sg[j], m), COV_OK);
             ASSERT_EQ(cov_look_miss_q16(lm.get(), mu[j], sg[j], q), COV_OK);
+            ASSERT_EQ(cov_look_miss_q16_table(lm.get(), mu[j], sg[j], t), COV_OK);
             ASSERT_TRUE(MissIsCdf(m, k)) << where.str();
             ASSERT_TRUE(Q16NotAboveExact(q, m, k, where.str() + " look " + std::to_string(j)));
+            ASSERT_TRUE(Q16NotAboveExact(t, m, k, where.str() + " table look " + std::to_string(j)));
             cov_hist_fuse(k, cell.data(), q);
+            cov_hist_fuse(k, tcell.data(), t);
             for (int i = 0; i < k; i++)
                 prod[(size_t)i] *= m[i];
         }
         ASSERT_TRUE(Q16NotAboveExact(cell.data(), prod.data(), k, where.str() + " fused"));
+        // the pass kernel's table looks (look.h), fused: never above the exact either
+        ASSERT_TRUE(Q16NotAboveExact(tcell.data(), prod.data(), k, where.str() + " table fused"));
+        ASSERT_TRUE(NotAbove((where.str() + " table mean vs exact").c_str(),
+                             cov_hist_mean(&lv, tcell.data()),
+                             cov_ref_mean_exact(c.get(), mu.data(), sg.data(), (size_t)n)));
         const double qm = cov_hist_mean(&lv, cell.data());
         const double dm = cov_histd_mean(&lv, prod.data());
         const double ex = cov_ref_mean_exact(c.get(), mu.data(), sg.data(), (size_t)n);

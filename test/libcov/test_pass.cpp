@@ -8,10 +8,20 @@ using namespace covtest;
 
 namespace {
 
+// Without look tables: the pass kernel looks with cov_look_miss_q16 (look.h),
+// a continuous function of (mu, sigma), so that the geometry tests (ping-rate
+// independence) see the traversal alone, not the table's bin steps.
+LookModel make_untabled(const cov_curve_t *c, const cov_levels_t &lv) {
+    cov_lookmodel_t *m = nullptr;
+    EXPECT_EQ(cov_lookmodel_create_untabled(c, &lv, &m), COV_OK);
+    return LookModel(m);
+}
+
 struct Fixture {
     Curve curve = preset("sand-10m");
     cov_levels_t lv = default_levels(16, {0.95, 0.985});
     LookModel lm = make_lookmodel(curve.get(), lv);
+    LookModel untabled = make_untabled(curve.get(), lv);
     // 200 m x 200 m at 0.5 m
     cov_grid_config_t cfg = grid_config(0.0, 0.0, 0.5, 400, 400, lv);
 };
@@ -44,9 +54,10 @@ Leg curving_leg() {
 }
 
 Grid apply_pass(const Fixture &f, const std::vector<cov_pose_sample_t> &s,
-                cov_pass_stats_t *stats = nullptr) {
+                cov_pass_stats_t *stats = nullptr, bool tabled = true) {
     Grid g = make_grid(f.cfg);
-    EXPECT_EQ(cov_pass_apply(g.get(), f.lm.get(), s.data(), s.size(), stats), COV_OK);
+    const cov_lookmodel_t *lm = tabled ? f.lm.get() : f.untabled.get();
+    EXPECT_EQ(cov_pass_apply(g.get(), lm, s.data(), s.size(), stats), COV_OK);
     return g;
 }
 
@@ -70,15 +81,17 @@ MapDiff compare_means(const cov_grid_t *a, const cov_grid_t *b) {
 }
 
 // GIVEN the straight leg at 1.5 m/s with linearly growing covariance
-// WHEN it is sampled at 1, 10 and 50 Hz and applied to fresh grids
+// WHEN it is sampled at 1, 10 and 50 Hz and applied to fresh grids (untabled
+//      looks: the table's bins would add steps of up to ~0.02 where a cell's
+//      sigma sits on a bin edge; this test is about the pass geometry)
 // THEN every cell's E[W] agrees within 1e-3 across rates, and the 50 Hz map is
 //      never above the 1 Hz map (+1e-12): a faster ping rate cannot add coverage.
 TEST(PassPingRate, StraightLegLinearCovarianceIsRateIndependent) {
     Fixture f;
     const Leg L = straight_leg();
-    Grid g1 = apply_pass(f, sample_leg(L, 1.0));
-    Grid g10 = apply_pass(f, sample_leg(L, 10.0));
-    Grid g50 = apply_pass(f, sample_leg(L, 50.0));
+    Grid g1 = apply_pass(f, sample_leg(L, 1.0), nullptr, false);
+    Grid g10 = apply_pass(f, sample_leg(L, 10.0), nullptr, false);
+    Grid g50 = apply_pass(f, sample_leg(L, 50.0), nullptr, false);
     const MapDiff d10 = compare_means(g10.get(), g1.get());
     const MapDiff d50 = compare_means(g50.get(), g1.get());
     EXPECT_GT(d50.cells_seen, 10000u) << "the pass must actually cover a swath";
@@ -92,13 +105,14 @@ TEST(PassPingRate, StraightLegLinearCovarianceIsRateIndependent) {
 }
 
 // GIVEN a gently curving leg with quadratically growing covariance
-// WHEN sampled at 1, 10 and 50 Hz THEN the maps agree within 1e-3 per cell.
+// WHEN sampled at 1, 10 and 50 Hz (untabled looks, as above) THEN the maps
+//      agree within 1e-3 per cell.
 TEST(PassPingRate, CurvingLegQuadraticCovarianceIsRateIndependent) {
     Fixture f;
     const Leg L = curving_leg();
-    Grid g1 = apply_pass(f, sample_leg(L, 1.0));
-    Grid g10 = apply_pass(f, sample_leg(L, 10.0));
-    Grid g50 = apply_pass(f, sample_leg(L, 50.0));
+    Grid g1 = apply_pass(f, sample_leg(L, 1.0), nullptr, false);
+    Grid g10 = apply_pass(f, sample_leg(L, 10.0), nullptr, false);
+    Grid g50 = apply_pass(f, sample_leg(L, 50.0), nullptr, false);
     const MapDiff d10 = compare_means(g10.get(), g50.get());
     const MapDiff d1 = compare_means(g1.get(), g50.get());
     EXPECT_GT(d1.cells_seen, 10000u);
@@ -108,43 +122,57 @@ TEST(PassPingRate, CurvingLegQuadraticCovarianceIsRateIndependent) {
                 d10.max_abs);
 }
 
-// GIVEN the two legs WHEN applied to the fixed-point grid and to the
-// double-precision reference grid THEN every cell's q16 miss >= the reference
-// miss at every level, both looked at the same cells.
+// GIVEN the two legs, each with a second overlapping pass 25 m away
+// WHEN applied to the fixed-point grid (with and without look tables) and to
+//      the double-precision reference grid
+// THEN every cell's q16 miss >= the reference miss at every level, both looked
+//      at the same cells; untabled, the E[W] loss is at most 1 q16 step per
+//      look; tabled, the loss integrated over the map is at most look.h's
+//      estimate of (dmu / 2 + 0.4 ds) of E[W] x metre of leg per pass.
 TEST(PassReference, FixedPointNeverAboveReferenceGrid) {
     Fixture f;
-    for (const Leg &L : {straight_leg(), curving_leg()}) {
-        const auto s = sample_leg(L, 10.0);
-        cov_pass_stats_t st{}, rst{};
-        Grid g = apply_pass(f, s, &st);
-        cov_refgrid_t *r = nullptr;
-        ASSERT_EQ(cov_refgrid_create(&f.cfg, &r), COV_OK);
-        RefGrid ref(r);
-        ASSERT_EQ(cov_refgrid_pass_apply(ref.get(), f.lm.get(), s.data(), s.size(), &rst), COV_OK);
-        // and a second, overlapping pass on both
-        Leg L2 = L;
-        L2.y0_m += 25.0;
-        const auto s2 = sample_leg(L2, 10.0);
-        ASSERT_EQ(cov_pass_apply(g.get(), f.lm.get(), s2.data(), s2.size(), nullptr), COV_OK);
-        ASSERT_EQ(cov_refgrid_pass_apply(ref.get(), f.lm.get(), s2.data(), s2.size(), nullptr),
-                  COV_OK);
-        EXPECT_TRUE(GridNotAboveRef(g.get(), ref.get()));
-        // the reference counts every look with any miss below 1; the fixed-point
-        // grid skips looks whose every level rounds up to M = 1 (tail looks)
-        EXPECT_LE(st.cells_looked, rst.cells_looked);
-        EXPECT_GT(st.cells_looked, rst.cells_looked * 8 / 10);
-        double worst = 0.0;
-        for (int32_t iy = 0; iy < 400; iy++)
-            for (int32_t ix = 0; ix < 400; ix++) {
-                const double *m = cov_refgrid_cell(ref.get(), ix, iy);
-                worst = std::max(worst, cov_histd_mean(&f.lv, m) - cell_mean(g.get(), ix, iy));
-            }
-        EXPECT_LE(worst, 2.0 * 0.5 / 65536.0 * 1.01)
-            << "q16 loss vs reference beyond 1 step per look";
-        std::printf(
-            "[ MEASURE  ] max E[W] loss fixed-point grid vs reference grid (2 passes): %.3g\n",
-            worst);
-    }
+    for (const Leg &L : {straight_leg(), curving_leg()})
+        for (const bool tabled : {false, true}) {
+            const cov_lookmodel_t *lm = tabled ? f.lm.get() : f.untabled.get();
+            const auto s = sample_leg(L, 10.0);
+            cov_pass_stats_t st{}, rst{};
+            Grid g = apply_pass(f, s, &st, tabled);
+            cov_refgrid_t *r = nullptr;
+            ASSERT_EQ(cov_refgrid_create(&f.cfg, &r), COV_OK);
+            RefGrid ref(r);
+            ASSERT_EQ(cov_refgrid_pass_apply(ref.get(), lm, s.data(), s.size(), &rst), COV_OK);
+            // and a second, overlapping pass on both
+            Leg L2 = L;
+            L2.y0_m += 25.0;
+            const auto s2 = sample_leg(L2, 10.0);
+            ASSERT_EQ(cov_pass_apply(g.get(), lm, s2.data(), s2.size(), nullptr), COV_OK);
+            ASSERT_EQ(cov_refgrid_pass_apply(ref.get(), lm, s2.data(), s2.size(), nullptr), COV_OK);
+            EXPECT_TRUE(GridNotAboveRef(g.get(), ref.get())) << (tabled ? "tabled" : "untabled");
+            // the reference counts every look with any miss below 1; the fixed-point
+            // grid skips looks whose every level rounds up to M = 1 (tail looks)
+            EXPECT_LE(st.cells_looked, rst.cells_looked);
+            EXPECT_GT(st.cells_looked, rst.cells_looked * 8 / 10);
+            double worst = 0.0, sum = 0.0;
+            for (int32_t iy = 0; iy < 400; iy++)
+                for (int32_t ix = 0; ix < 400; ix++) {
+                    const double *m = cov_refgrid_cell(ref.get(), ix, iy);
+                    const double loss = cov_histd_mean(&f.lv, m) - cell_mean(g.get(), ix, iy);
+                    worst = std::max(worst, loss);
+                    sum += loss;
+                }
+            const double area = f.cfg.cell_m * f.cfg.cell_m, leg_m = L.speed_mps * L.duration_s;
+            const double estimate = 2.0 * leg_m *
+                                    (0.5 / COV_LOOK_TABLE_MU_BINS_PER_M +
+                                     0.4 / COV_LOOK_TABLE_SIGMA_BINS_PER_M);
+            if (tabled)
+                EXPECT_LE(sum * area, estimate) << "table loss beyond its estimate";
+            else
+                EXPECT_LE(worst, 2.0 * 0.5 / 65536.0 * 1.01)
+                    << "q16 loss vs reference beyond 1 step per look";
+            std::printf("[ MEASURE  ] %s, 2 passes: E[W] loss vs reference grid max %.3g, "
+                        "integrated %.3g m^2 (estimate %.3g)\n",
+                        tabled ? "tabled" : "untabled", worst, sum * area, estimate);
+        }
 }
 
 // A visitor counting looks per cell.

@@ -38,6 +38,11 @@ typedef struct cov_lookmodel cov_lookmodel_t;
  * caller keeps ownership of its curve). COV_OK, COV_EINVAL, COV_ENOMEM. */
 cov_status_t cov_lookmodel_create(const cov_curve_t *curve, const cov_levels_t *levels,
                                   cov_lookmodel_t **out);
+/* The same model without look tables (below): the pass kernel then uses
+ * cov_look_miss_q16 at every look, the tightest bound and ~10x slower. For
+ * tests that check the pass geometry and for references. Same contract. */
+cov_status_t cov_lookmodel_create_untabled(const cov_curve_t *curve, const cov_levels_t *levels,
+                                           cov_lookmodel_t **out);
 void cov_lookmodel_destroy(cov_lookmodel_t *lm); /* NULL is a no-op */
 
 const cov_levels_t *cov_lookmodel_levels(const cov_lookmodel_t *lm);
@@ -69,6 +74,72 @@ cov_status_t cov_look_miss_exact(const cov_lookmodel_t *lm, double mu_m, double 
  * COV_Q16_ONE; an empty superlevel set gives COV_Q16_ONE. */
 cov_status_t cov_look_miss_q16(const cov_lookmodel_t *lm, double mu_m, double sigma_m,
                                cov_q16_t *out);
+
+/* ---- conservative look tables (the pass kernel) ------------------------------
+ * cov_look_miss_q16 evaluates about 32 normal CDFs per look. The pass kernel
+ * instead reads a table of K q16 values per (mu, sigma) bin, each an UPPER
+ * bound of M_k over the whole bin, so a cell-look is a table read plus K fused
+ * multiplies. Bins: mu in [i dmu, (i + 1) dmu], sigma in [j ds, (j + 1) ds],
+ * dmu = 1/COV_LOOK_TABLE_MU_BINS_PER_M, ds = 1/COV_LOOK_TABLE_SIGMA_BINS_PER_M
+ * (powers of 2, so that mu / dmu and the bin edges are exact in double and
+ * the bin found for a (mu, sigma) contains it exactly). Rows cover sigma in
+ * [COV_LOOK_TABLE_SIGMA_MIN_M, COV_LOOK_TABLE_SIGMA_MAX_M); a sigma outside
+ * falls back to cov_look_miss_q16. A row covers the mu within FAR_SIGMAS =
+ * 4.5 of its sigmas of the hull H = [h_lo, h_hi] of the lowest level's set
+ * (which contains every level's set: they are nested); outside it every
+ * level is COV_Q16_ONE, exactly as cov_look_miss_q16 gives: P(Y in S_k) <=
+ * P(Y in H) <= Phi(-4.5) = 3.4e-6 < 2^-16.
+ *
+ * Proof that a bin's entry is >= M_k(mu, sigma) at every point of its bin
+ * B = [m0, m1] x [s0, s1] (s0 >= COV_LOOK_TABLE_SIGMA_MIN_M > 0):
+ *  (1) M_k is NOT monotone in sigma, but each CDF term is monotone in each
+ *      variable on B. For an interval [a, b] of S_k,
+ *          P(Y in [a, b]) = Phi((b - mu)/sigma) - Phi((a - mu)/sigma),
+ *      Phi is increasing, so P(Y in [a, b]) >= Phi(zb*) - Phi(za*) with
+ *          zb* = min_B (b - mu)/sigma,   za* = max_B (a - mu)/sigma.
+ *  (2) The extremes are at corners: (b - mu)/sigma decreases in mu, so its
+ *      minimum has mu = m1; then (b - m1)/sigma decreases in sigma when
+ *      b - m1 >= 0 (minimum at s1) and increases when b - m1 < 0 (at s0):
+ *          zb* = (b - m1) / (b >= m1 ? s1 : s0),
+ *      and likewise za* = (a - m0) / (a >= m0 ? s0 : s1).
+ *  (3) With the fast CDF (error <= eps = COV_LOOK_FASTCDF_EPS, below, whose
+ *      rounding allowance covers the two roundings of each z*):
+ *          hit_lo = sum_j max(0, Phi~(zb*_j) - Phi~(za*_j) - 2 eps)
+ *                <= sum_j P(Y in [a_j, b_j]) = P(Y in S_k)   on all of B
+ *      (the intervals of S_k are disjoint; a term dropped, e.g. one wholly
+ *      beyond 8.5 sigma, only lowers hit_lo, which stays a lower bound).
+ *      So M_hi,k = 1 - hit_lo >= M_k on all of B.
+ *  (4) M_k is non-decreasing in k (nested sets), so the running maximum
+ *      max_{i <= k} M_hi,i >= max_{i <= k} M_i = M_k; q16 rounds it up
+ *      (cov_q16_from_miss), so to_miss(entry_k) >= M_k on all of B, and the
+ *      entries are non-decreasing in k (entry_0 = ONE means "all ONE").
+ * The bound loses about phi(z) dmu / sigma per CDF term in mu and
+ * phi(z) |z| ds / sigma in sigma; integrated across a swath that is about
+ * (dmu / 2 + 0.4 ds) of E[W] per pass (docs/benchmarks.md gives the mission
+ * cost). Rows are built on first use, once, and published atomically: a
+ * shared model stays thread-safe; a row that cannot be allocated falls back
+ * to cov_look_miss_q16 (never less conservative). */
+#define COV_LOOK_TABLE_MU_BINS_PER_M 16    /* dmu = 1/16 m */
+#define COV_LOOK_TABLE_SIGMA_BINS_PER_M 16 /* ds = 1/16 m */
+#define COV_LOOK_TABLE_SIGMA_MIN_BIN 4     /* rows from sigma = 4 ds = 0.25 m */
+#define COV_LOOK_TABLE_SIGMA_END_BIN 512   /*   up to (not including) 512 ds = 32 m */
+#define COV_LOOK_TABLE_SIGMA_MIN_M                                                                 \
+    ((double)COV_LOOK_TABLE_SIGMA_MIN_BIN / COV_LOOK_TABLE_SIGMA_BINS_PER_M)
+#define COV_LOOK_TABLE_SIGMA_MAX_M                                                                 \
+    ((double)COV_LOOK_TABLE_SIGMA_END_BIN / COV_LOOK_TABLE_SIGMA_BINS_PER_M)
+
+/* Table-read look, same contract as cov_look_miss_q16 (out[k] >= the exact
+ * miss, non-decreasing in k): the bound of the (mu, sigma) bin above, or
+ * cov_look_miss_q16 itself when sigma is outside the table's rows, the row
+ * cannot be allocated or the model is untabled. Thread-safe on a shared model. */
+cov_status_t cov_look_miss_q16_table(const cov_lookmodel_t *lm, double mu_m, double sigma_m,
+                                     cov_q16_t *out);
+
+/* The table entry of (mu, sigma): K values, read-only, owned by the model.
+ * NULL when sigma is outside the table's rows, a row cannot be allocated or
+ * the model is untabled (use cov_look_miss_q16 then). mu, sigma must be finite (unchecked: the
+ * pass kernel's inner loop). */
+const cov_q16_t *cov_look_table_entry(const cov_lookmodel_t *lm, double mu_m, double sigma_m);
 
 /* ---- fast normal CDF (tabulated; used by cov_look_miss_q16 only) -------------
  * Table, per look model (built by cov_lookmodel_create, no globals): cubic
