@@ -122,10 +122,12 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
  * subset, in the same order, with the same (mu, sigma). */
 typedef int (*skip_fn)(void *ctx, int32_t ix, int32_t iy);
 
-static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
-                             const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
-                             double a_from_m, double a_to_m, cov_pass_visit_fn fn, skip_fn skip,
-                             void *ctx);
+/* Inlined into each caller, so that the pass kernel's visitor (a constant
+ * function pointer there) is inlined into the cell loop: pure speed. */
+static inline __attribute__((always_inline)) cov_status_t
+traverse(const cov_grid_config_t *geom, double reach_m, const cov_pose_sample_t *s, size_t n,
+         const cov_pass_axis_t *axis, double a_from_m, double a_to_m, cov_pass_visit_fn fn,
+         skip_fn skip, void *ctx);
 
 cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach_m,
                                      const cov_pose_sample_t *s, size_t n,
@@ -134,10 +136,10 @@ cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach
     return traverse(geom, reach_m, s, n, axis, a_from_m, a_to_m, fn, NULL, ctx);
 }
 
-static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
-                             const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
-                             double a_from_m, double a_to_m, cov_pass_visit_fn fn, skip_fn skip,
-                             void *ctx) {
+static inline __attribute__((always_inline)) cov_status_t
+traverse(const cov_grid_config_t *geom, double reach_m, const cov_pose_sample_t *s, size_t n,
+         const cov_pass_axis_t *axis, double a_from_m, double a_to_m, cov_pass_visit_fn fn,
+         skip_fn skip, void *ctx) {
     if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0) ||
         isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) || !isfinite(axis->y0_m) ||
         !isfinite(axis->ux) || !isfinite(axis->uy) || fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9)
@@ -228,7 +230,7 @@ static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
      * key as the uncached computation, so results do not depend on the order
      * or the range of the traversal (cov_pass_apply_range stays bit-exact). */
     size_t seg_j = (size_t)-1;
-    double seg_dpsi = 0.0, last_psi = NAN, nx = 0.0, ny = 0.0;
+    double seg_dpsi = 0.0, seg_inv = 0.0, last_psi = NAN, nx = 0.0, ny = 0.0;
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
         const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
         /* x-interval of the row inside the band: intersect the two slabs
@@ -291,13 +293,14 @@ static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
                     j--;
             }
             const cov_pose_sample_t *p = &s[keep[j]], *q = &s[keep[j + 1]];
-            const double t = (ac - a[j]) / (a[j + 1] - a[j]);
-            const double px = p->x_m + t * (q->x_m - p->x_m);
-            const double py = p->y_m + t * (q->y_m - p->y_m);
-            if (j != seg_j) { /* the segment's heading change, once per segment */
+            if (j != seg_j) { /* the segment's heading change and 1 / length, once each */
                 seg_j = j;
                 seg_dpsi = wrap_pi(q->heading_rad - p->heading_rad);
+                seg_inv = 1.0 / (a[j + 1] - a[j]);
             }
+            const double t = (ac - a[j]) * seg_inv;
+            const double px = p->x_m + t * (q->x_m - p->x_m);
+            const double py = p->y_m + t * (q->y_m - p->y_m);
             const double psi = p->heading_rad + t * seg_dpsi;
             const double sxx = p->cov_xx_m2 + t * (q->cov_xx_m2 - p->cov_xx_m2);
             const double sxy = p->cov_xy_m2 + t * (q->cov_xy_m2 - p->cov_xy_m2);
