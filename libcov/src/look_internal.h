@@ -53,7 +53,7 @@ struct cov_lookmodel {
     /* Look-table rows, built on first use (look_table.c) and published with
      * one compare-and-swap, so that a shared model stays thread-safe. */
     _Atomic(lt_row_t *) rows[LT_ROWS];
-    int tabled; /* 0: cov_lookmodel_create_untabled, no table is ever built */
+    int tabled;                /* 0: cov_lookmodel_create_untabled, no table is ever built */
     cov_q16_t ones[COV_K_MAX]; /* COV_Q16_ONE at every level: "a look that tells nothing" */
 };
 
@@ -101,7 +101,7 @@ const lt_row_t *cov_look_table_row(const cov_lookmodel_t *lm, int r);
 static inline const cov_q16_t *lt_row_entry(const cov_lookmodel_t *lm, const lt_row_t *row,
                                             double mu_m) {
     const double x = mu_m * (double)COV_LOOK_TABLE_MU_BINS_PER_M; /* exact: a power of 2 */
-    long c = (long)x;                                              /* floor without floor() */
+    long c = (long)x;                                             /* floor without floor() */
     c -= (double)c > x;
     const long j = c - row->j0;
     if (j < 0 || j >= row->n)

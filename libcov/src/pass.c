@@ -136,10 +136,10 @@ cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach
     return traverse(geom, reach_m, s, n, axis, a_from_m, a_to_m, fn, NULL, ctx);
 }
 
-static inline __attribute__((always_inline)) cov_status_t
-traverse(const cov_grid_config_t *geom, double reach_m, const cov_pose_sample_t *s, size_t n,
-         const cov_pass_axis_t *axis, double a_from_m, double a_to_m, cov_pass_visit_fn fn,
-         skip_fn skip, void *ctx) {
+static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
+                                    const cov_pose_sample_t *s, size_t n,
+                                    const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
+                                    cov_pass_visit_fn fn, skip_fn skip, void *ctx) {
     if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0) ||
         isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) || !isfinite(axis->y0_m) ||
         !isfinite(axis->ux) || !isfinite(axis->uy) || fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9)
@@ -330,8 +330,8 @@ typedef struct {
     cov_grid_t *g;
     const cov_lookmodel_t *lm;
     size_t looked;
-    int row_r;            /* the look-table row of the last look, -1 none */
-    const lt_row_t *row;  /*   and that row (consecutive cells share it) */
+    int row_r;           /* the look-table row of the last look, -1 none */
+    const lt_row_t *row; /*   and that row (consecutive cells share it) */
 } apply_ctx_t;
 
 static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {

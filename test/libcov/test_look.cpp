@@ -263,7 +263,8 @@ TEST_P(ConservativeProperty, FixedPointNeverAboveExact) {
             ASSERT_EQ(cov_look_miss_q16_table(lm.get(), mu[j], sg[j], t), COV_OK);
             ASSERT_TRUE(MissIsCdf(m, k)) << where.str();
             ASSERT_TRUE(Q16NotAboveExact(q, m, k, where.str() + " look " + std::to_string(j)));
-            ASSERT_TRUE(Q16NotAboveExact(t, m, k, where.str() + " table look " + std::to_string(j)));
+            ASSERT_TRUE(
+                Q16NotAboveExact(t, m, k, where.str() + " table look " + std::to_string(j)));
             cov_hist_fuse(k, cell.data(), q);
             cov_hist_fuse(k, tcell.data(), t);
             for (int i = 0; i < k; i++)

@@ -21,10 +21,10 @@ constexpr int kStride = kHeavyScale < 1.0 ? 97 : 31;
 
 struct BinCheck {
     long bins = 0, points = 0;
-    long violations = 0;  // points where the entry is below the exact miss
-    double worst = 0.0;   // largest exact - entry over the violations
+    long violations = 0;   // points where the entry is below the exact miss
+    double worst = 0.0;    // largest exact - entry over the violations
     double max_loss = 0.0; // largest entry - exact (how loose the bound is)
-    std::string first;    // where the first violation was
+    std::string first;     // where the first violation was
 };
 
 // Check one bin's K values `entry` against the exact miss at the bin's four
@@ -157,8 +157,9 @@ TEST(LookTable, RandomLooksNeverBelowExact) {
                   (int)(rng() % (COV_LOOK_TABLE_SIGMA_END_BIN - COV_LOOK_TABLE_SIGMA_MIN_BIN))) *
                  kDs;
         for (int it = 0; it < 400; it++) {
-            const double sigma = it % 8 == 7 ? (u(rng) < 0.5 ? 0.05 + 0.2 * u(rng) : 32 + 28 * u(rng))
-                                             : row_s[rng() % 4] + kDs * u(rng);
+            const double sigma = it % 8 == 7
+                                     ? (u(rng) < 0.5 ? 0.05 + 0.2 * u(rng) : 32 + 28 * u(rng))
+                                     : row_s[rng() % 4] + kDs * u(rng);
             const double mu = !ends.empty() && u(rng) < 0.5
                                   ? ends[rng() % ends.size()] + gauss(rng) * 2.0 * sigma
                                   : (-1.5 + 3.0 * u(rng)) * (R + 6.0 * sigma);
@@ -172,8 +173,8 @@ TEST(LookTable, RandomLooksNeverBelowExact) {
             ASSERT_TRUE(Q16NotAboveExact(q, m, k, where.str()));
             for (int i = 1; i < k; i++)
                 ASSERT_LE(q[i - 1], q[i]) << where.str() << " level " << i << ": not monotone";
-            const bool rows = sigma >= COV_LOOK_TABLE_SIGMA_MIN_M &&
-                              sigma < COV_LOOK_TABLE_SIGMA_MAX_M;
+            const bool rows =
+                sigma >= COV_LOOK_TABLE_SIGMA_MIN_M && sigma < COV_LOOK_TABLE_SIGMA_MAX_M;
             in_rows += rows;
             if (!rows) {
                 fallback++;

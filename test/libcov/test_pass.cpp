@@ -161,9 +161,9 @@ TEST(PassReference, FixedPointNeverAboveReferenceGrid) {
                     sum += loss;
                 }
             const double area = f.cfg.cell_m * f.cfg.cell_m, leg_m = L.speed_mps * L.duration_s;
-            const double estimate = 2.0 * leg_m *
-                                    (0.5 / COV_LOOK_TABLE_MU_BINS_PER_M +
-                                     0.4 / COV_LOOK_TABLE_SIGMA_BINS_PER_M);
+            const double estimate =
+                2.0 * leg_m *
+                (0.5 / COV_LOOK_TABLE_MU_BINS_PER_M + 0.4 / COV_LOOK_TABLE_SIGMA_BINS_PER_M);
             if (tabled)
                 EXPECT_LE(sum * area, estimate) << "table loss beyond its estimate";
             else
