@@ -172,7 +172,6 @@ cov_status_t cov_look_miss_q16(const cov_lookmodel_t *lm, double mu_m, double si
     /* Conservative fast path (look.h: COV_LOOK_FASTCDF_EPS). For every level
      *   hit_lo = sum_j max(0, Phi~(zb_j) - Phi~(za_j) - 2 eps) <= P(Y in S_k)
      * so M_hi = 1 - hit_lo >= the exact miss, then rounded up to q16. */
-    const double eps2 = 2.0 * COV_LOOK_FASTCDF_EPS;
     const double inv_s = 1.0 / sigma_m;
     const double far = FAR_SIGMAS * sigma_m;
     double run = 0.0; /* running maximum of M over the levels so far */
@@ -194,16 +193,9 @@ cov_status_t cov_look_miss_q16(const cov_lookmodel_t *lm, double mu_m, double si
             const double zb = (hi[j] - mu_m) * inv_s;
             if (zb <= -FC_ZMAX)
                 continue;
-            const double d = (fast_phi(lm, zb) - fast_phi(lm, za)) - eps2;
-            if (d > 0.0)
-                hit += d;
+            hit += hit_lo(lm, za, zb);
         }
-        double m = 1.0 - hit;
-        if (m < 0.0)
-            m = 0.0;
-        if (m > run)
-            run = m;          /* M_k non-decreasing in k (raising M is conservative) */
-        out[k] = q16_up(run); /* == cov_q16_from_miss(run) */
+        out[k] = level_q16(hit, &run);
         /* q16 is monotone in M and M is a running maximum: once ONE, always ONE */
         if (out[k] == COV_Q16_ONE) {
             k++;

@@ -89,6 +89,26 @@ static inline cov_q16_t q16_up(double m) {
     return (cov_q16_t)c;
 }
 
+/* One interval's hit probability, bounded below from its two ends' z values:
+ * max(0, Phi~(zb) - Phi~(za) - 2 eps) <= Phi(zb) - Phi(za) (look.h). */
+static inline double hit_lo(const cov_lookmodel_t *lm, double za, double zb) {
+    const double d = (fast_phi(lm, zb) - fast_phi(lm, za)) - 2.0 * COV_LOOK_FASTCDF_EPS;
+    return d > 0.0 ? d : 0.0;
+}
+
+/* A level's q16 from the lower bound of its hit probability: M = 1 - hit,
+ * raised to the running maximum *run of the levels below (M_k is
+ * non-decreasing in k; raising M is conservative), rounded up. Once it is
+ * COV_Q16_ONE, every level above is too. */
+static inline cov_q16_t level_q16(double hit, double *run) {
+    double m = 1.0 - hit;
+    if (m < 0.0)
+        m = 0.0;
+    if (m > *run)
+        *run = m;
+    return q16_up(*run); /* == cov_q16_from_miss(*run) */
+}
+
 /* Free every built table row (cov_lookmodel_destroy). */
 void cov_look_table_free(cov_lookmodel_t *lm);
 

@@ -16,7 +16,6 @@
  * look.h steps (1)-(4): each interval's hit probability at its worst corner. */
 static void box_bound(const cov_lookmodel_t *lm, double m0, double m1, double s0, double s1,
                       cov_q16_t *out) {
-    const double eps2 = 2.0 * COV_LOOK_FASTCDF_EPS;
     double run = 0.0; /* running maximum of M over the levels so far */
     int k = 0;
     for (; k < lm->k_active; k++) {
@@ -29,16 +28,9 @@ static void box_bound(const cov_lookmodel_t *lm, double m0, double m1, double s0
             const double zb = (hi[j] - m1) / (hi[j] >= m1 ? s1 : s0); /* min over the box */
             if (zb <= -FC_ZMAX)
                 continue;
-            const double d = (fast_phi(lm, zb) - fast_phi(lm, za)) - eps2;
-            if (d > 0.0)
-                hit += d;
+            hit += hit_lo(lm, za, zb);
         }
-        double m = 1.0 - hit;
-        if (m < 0.0)
-            m = 0.0;
-        if (m > run)
-            run = m;
-        out[k] = q16_up(run);
+        out[k] = level_q16(hit, &run);
         if (out[k] == COV_Q16_ONE) { /* non-decreasing: ONE from here on */
             k++;
             break;
