@@ -121,12 +121,12 @@ const lt_row_t *cov_look_table_row(const cov_lookmodel_t *lm, int r);
 static inline const cov_q16_t *lt_row_entry(const cov_lookmodel_t *lm, const lt_row_t *row,
                                             double mu_m) {
     const double x = mu_m * (double)COV_LOOK_TABLE_MU_BINS_PER_M; /* exact: a power of 2 */
-    long c = (long)x;                                             /* floor without floor() */
-    c -= (double)c > x;
-    const long j = c - row->j0;
-    if (j < 0 || j >= row->n)
+    /* range first, in double: a huge mu is never cast to an integer */
+    if (!(x >= (double)row->j0) || !(x < (double)row->j0 + (double)row->n))
         return lm->ones;
-    return &row->q[j * lm->levels.k];
+    long c = (long)x; /* floor without floor(): x >= j0, so c - j0 is in [0, n) */
+    c -= (double)c > x;
+    return &row->q[(c - row->j0) * lm->levels.k];
 }
 
 #endif /* LIBCOV_LOOK_INTERNAL_H */

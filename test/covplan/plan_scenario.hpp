@@ -38,7 +38,9 @@ inline cov::PlanConfig scenario_config(cov::PlannerKind kind,
 }
 
 /// A grid over the workspace + 40 m, levels as covmap makes them; the caller
-/// owns the grid and the look model.
+/// owns the grid and the look model. The model is untabled (looks by
+/// cov_look_miss_q16, as when the decisions below were recorded): these tests
+/// are about the planner's choices, not the pass kernel's look tables.
 inline bool scenario_map(const cov::PlanConfig &p, const cov_curve_t *curve, cov_grid_t **g,
                          cov_lookmodel_t **lm) {
     const double must[] = {p.objective.w_thresh, p.objective.w_avg, cov_curve_peak(curve)};
@@ -50,7 +52,7 @@ inline bool scenario_map(const cov::PlanConfig &p, const cov_curve_t *curve, cov
     gc.height_cells = static_cast<int32_t>((80 + 2 * margin_m) / gc.cell_m);
     return cov_levels_default(16, must, 3, &gc.levels) == COV_OK &&
            cov_grid_create(&gc, g) == COV_OK &&
-           cov_lookmodel_create(curve, &gc.levels, lm) == COV_OK;
+           cov_lookmodel_create_untabled(curve, &gc.levels, lm) == COV_OK;
 }
 
 /// The pass actually flown for a decision: its line + drift_m to starboard.

@@ -238,4 +238,19 @@ TEST(LookTable, RejectsBadArguments) {
     EXPECT_EQ(cov_look_miss_q16_table(lm.get(), 1.0, INFINITY, q), COV_EINVAL);
 }
 
+// GIVEN finite looks far beyond the swath (|mu| up to 1e300, sigma in the rows)
+// WHEN the table look is asked for THEN every level is COV_Q16_ONE (and no huge
+// mu is ever cast to an integer: UBSan would flag it).
+TEST(LookTable, FarLooksTellNothing) {
+    Curve c = preset("cobble-10m");
+    LookModel lm = make_lookmodel(c.get(), default_levels(16));
+    cov_q16_t q[COV_K_MAX];
+    for (const double mu : {-1e300, -1e19, -500.0, 500.0, 1e19, 1e300})
+        for (const double sigma : {0.25, 3.0, 31.9}) {
+            ASSERT_EQ(cov_look_miss_q16_table(lm.get(), mu, sigma, q), COV_OK);
+            for (int k = 0; k < 16; k++)
+                ASSERT_EQ(q[k], COV_Q16_ONE) << "mu " << mu << " sigma " << sigma << " level " << k;
+        }
+}
+
 } // namespace
