@@ -116,11 +116,12 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
     return cov_pass_traverse_range(geom, reach_m, s, n, &axis, -INFINITY, INFINITY, fn, ctx);
 }
 
-/* Optional pre-filter of traverse(): called with a cell's index before its
- * pose is interpolated; non-zero means "this cell needs no visit" (the
- * visitor would do nothing with it). Pure speed: the visits made are the same
- * subset, in the same order, with the same (mu, sigma). */
-typedef int (*skip_fn)(void *ctx, int32_t ix, int32_t iy);
+/* Optional pre-filter of traverse(): called with the cells ix0..ix1 of row iy
+ * (once per row with the row's whole range, then per cell with ix0 = ix1)
+ * before any pose is interpolated; non-zero means "none of these cells needs
+ * a visit" (the visitor would do nothing with them). Pure speed: the visits
+ * made are the same subset, in the same order, with the same (mu, sigma). */
+typedef int (*skip_fn)(void *ctx, int32_t ix0, int32_t ix1, int32_t iy);
 
 /* Inlined into each caller, so that the pass kernel's visitor (a constant
  * function pointer there) is inlined into the cell loop: pure speed. */
@@ -266,6 +267,8 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
             fx1 = (double)geom->width_cells - 1;
         if (!(fx0 <= fx1))
             continue; /* row's band part outside the grid */
+        if (skip && skip(ctx, (int32_t)fx0, (int32_t)fx1, iy))
+            continue; /* no cell of the row's part needs a visit */
         size_t j = 0; /* segment index, found by binary search then walked */
         int j_valid = 0;
         for (int32_t ix = (int32_t)fx0; (double)ix <= fx1; ix++) {
@@ -273,7 +276,7 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
             const double ac = ux * (xc - x0) + uy * (yc - y0);
             if (ac < a0 || !(ac < a1))
                 continue;
-            if (skip && skip(ctx, ix, iy))
+            if (skip && skip(ctx, ix, ix, iy))
                 continue;
             if (!j_valid) {
                 size_t lo_i = 0, hi_i = m - 1; /* a[lo_i] <= ac < a[hi_i] */
@@ -341,11 +344,15 @@ static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double s
     return cov_grid_tile_reserve(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
 }
 
-/* A cell whose tile is already allocated needs no reservation: skip it before
- * its pose is computed. The set of tiles reserved is unchanged. */
-static int reserve_skip(void *vctx, int32_t ix, int32_t iy) {
+/* Cells whose tiles are all allocated need no reservation: skip them (a whole
+ * row's part at once) before any pose is computed. The set of tiles reserved
+ * is unchanged. */
+static int reserve_skip(void *vctx, int32_t ix0, int32_t ix1, int32_t iy) {
     apply_ctx_t *c = vctx;
-    return cov_grid_tile_allocated(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE);
+    for (int32_t tx = ix0 / COV_TILE_SIDE; tx <= ix1 / COV_TILE_SIDE; tx++)
+        if (!cov_grid_tile_allocated(c->g, tx, iy / COV_TILE_SIDE))
+            return 0;
+    return 1;
 }
 
 static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
