@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "libcov/frames.h"
+#include "look_internal.h"
 
 #define PI 3.14159265358979323846
 
@@ -115,16 +116,19 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
     return cov_pass_traverse_range(geom, reach_m, s, n, &axis, -INFINITY, INFINITY, fn, ctx);
 }
 
-/* Optional pre-filter of traverse(): called with a cell's index before its
- * pose is interpolated; non-zero means "this cell needs no visit" (the
- * visitor would do nothing with it). Pure speed: the visits made are the same
- * subset, in the same order, with the same (mu, sigma). */
-typedef int (*skip_fn)(void *ctx, int32_t ix, int32_t iy);
+/* Optional pre-filter of traverse(): called with the cells ix0..ix1 of row iy
+ * (once per row with the row's whole range, then per cell with ix0 = ix1)
+ * before any pose is interpolated; non-zero means "none of these cells needs
+ * a visit" (the visitor would do nothing with them). Pure speed: the visits
+ * made are the same subset, in the same order, with the same (mu, sigma). */
+typedef int (*skip_fn)(void *ctx, int32_t ix0, int32_t ix1, int32_t iy);
 
-static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
-                             const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
-                             double a_from_m, double a_to_m, cov_pass_visit_fn fn, skip_fn skip,
-                             void *ctx);
+/* Inlined into each caller, so that the pass kernel's visitor (a constant
+ * function pointer there) is inlined into the cell loop: pure speed. */
+static inline __attribute__((always_inline)) cov_status_t
+traverse(const cov_grid_config_t *geom, double reach_m, const cov_pose_sample_t *s, size_t n,
+         const cov_pass_axis_t *axis, double a_from_m, double a_to_m, cov_pass_visit_fn fn,
+         skip_fn skip, void *ctx);
 
 cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach_m,
                                      const cov_pose_sample_t *s, size_t n,
@@ -133,10 +137,10 @@ cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach
     return traverse(geom, reach_m, s, n, axis, a_from_m, a_to_m, fn, NULL, ctx);
 }
 
-static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
-                             const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
-                             double a_from_m, double a_to_m, cov_pass_visit_fn fn, skip_fn skip,
-                             void *ctx) {
+static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
+                                    const cov_pose_sample_t *s, size_t n,
+                                    const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
+                                    cov_pass_visit_fn fn, skip_fn skip, void *ctx) {
     if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0) ||
         isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) || !isfinite(axis->y0_m) ||
         !isfinite(axis->ux) || !isfinite(axis->uy) || fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9)
@@ -227,7 +231,7 @@ static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
      * key as the uncached computation, so results do not depend on the order
      * or the range of the traversal (cov_pass_apply_range stays bit-exact). */
     size_t seg_j = (size_t)-1;
-    double seg_dpsi = 0.0, last_psi = NAN, nx = 0.0, ny = 0.0;
+    double seg_dpsi = 0.0, seg_inv = 0.0, last_psi = NAN, nx = 0.0, ny = 0.0;
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
         const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
         /* x-interval of the row inside the band: intersect the two slabs
@@ -263,6 +267,8 @@ static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
             fx1 = (double)geom->width_cells - 1;
         if (!(fx0 <= fx1))
             continue; /* row's band part outside the grid */
+        if (skip && skip(ctx, (int32_t)fx0, (int32_t)fx1, iy))
+            continue; /* no cell of the row's part needs a visit */
         size_t j = 0; /* segment index, found by binary search then walked */
         int j_valid = 0;
         for (int32_t ix = (int32_t)fx0; (double)ix <= fx1; ix++) {
@@ -270,7 +276,7 @@ static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
             const double ac = ux * (xc - x0) + uy * (yc - y0);
             if (ac < a0 || !(ac < a1))
                 continue;
-            if (skip && skip(ctx, ix, iy))
+            if (skip && skip(ctx, ix, ix, iy))
                 continue;
             if (!j_valid) {
                 size_t lo_i = 0, hi_i = m - 1; /* a[lo_i] <= ac < a[hi_i] */
@@ -290,13 +296,14 @@ static cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
                     j--;
             }
             const cov_pose_sample_t *p = &s[keep[j]], *q = &s[keep[j + 1]];
-            const double t = (ac - a[j]) / (a[j + 1] - a[j]);
-            const double px = p->x_m + t * (q->x_m - p->x_m);
-            const double py = p->y_m + t * (q->y_m - p->y_m);
-            if (j != seg_j) { /* the segment's heading change, once per segment */
+            if (j != seg_j) { /* the segment's heading change and 1 / length, once each */
                 seg_j = j;
                 seg_dpsi = wrap_pi(q->heading_rad - p->heading_rad);
+                seg_inv = 1.0 / (a[j + 1] - a[j]);
             }
+            const double t = (ac - a[j]) * seg_inv;
+            const double px = p->x_m + t * (q->x_m - p->x_m);
+            const double py = p->y_m + t * (q->y_m - p->y_m);
             const double psi = p->heading_rad + t * seg_dpsi;
             const double sxx = p->cov_xx_m2 + t * (q->cov_xx_m2 - p->cov_xx_m2);
             const double sxy = p->cov_xy_m2 + t * (q->cov_xy_m2 - p->cov_xy_m2);
@@ -326,6 +333,8 @@ typedef struct {
     cov_grid_t *g;
     const cov_lookmodel_t *lm;
     size_t looked;
+    int row_r;           /* the look-table row of the last look, -1 none */
+    const lt_row_t *row; /*   and that row (consecutive cells share it) */
 } apply_ctx_t;
 
 static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
@@ -335,24 +344,43 @@ static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double s
     return cov_grid_tile_reserve(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
 }
 
-/* A cell whose tile is already allocated needs no reservation: skip it before
- * its pose is computed. The set of tiles reserved is unchanged. */
-static int reserve_skip(void *vctx, int32_t ix, int32_t iy) {
+/* Cells whose tiles are all allocated need no reservation: skip them (a whole
+ * row's part at once) before any pose is computed. The set of tiles reserved
+ * is unchanged. */
+static int reserve_skip(void *vctx, int32_t ix0, int32_t ix1, int32_t iy) {
     apply_ctx_t *c = vctx;
-    return cov_grid_tile_allocated(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE);
+    for (int32_t tx = ix0 / COV_TILE_SIDE; tx <= ix1 / COV_TILE_SIDE; tx++)
+        if (!cov_grid_tile_allocated(c->g, tx, iy / COV_TILE_SIDE))
+            return 0;
+    return 1;
 }
 
 static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
     apply_ctx_t *c = vctx;
-    cov_q16_t look[COV_K_MAX];
-    if (cov_look_miss_q16(c->lm, mu, sigma, look) != COV_OK)
-        return 0; /* cannot happen: finite */
-    const int K = cov_lookmodel_levels(c->lm)->k;
-    int changes = 0;
-    for (int k = 0; k < K; k++)
-        changes |= look[k] != COV_Q16_ONE;
-    if (!changes)
-        return 0; /* a look that can tell nothing leaves the cell as it is */
+    /* The conservative table's bound of the (mu, sigma) bin (look.h), or the
+     * fast-CDF look where the table has no row. sigma * 16 is exact. */
+    cov_q16_t buf[COV_K_MAX];
+    const cov_q16_t *look = NULL;
+    const double sr = sigma * (double)COV_LOOK_TABLE_SIGMA_BINS_PER_M;
+    if (c->lm->tabled && sr >= (double)LT_ROW0 && sr < (double)(LT_ROW0 + LT_ROWS)) {
+        const int r = (int)sr - LT_ROW0;
+        if (r != c->row_r) {
+            c->row = cov_look_table_row(c->lm, r);
+            c->row_r = c->row ? r : -1;
+        }
+        if (c->row)
+            look = lt_row_entry(c->lm, c->row, mu);
+    }
+    if (!look) {
+        if (cov_look_miss_q16(c->lm, mu, sigma, buf) != COV_OK)
+            return 0; /* cannot happen: finite */
+        look = buf;
+    }
+    /* Both are non-decreasing in k: level 0 at ONE means every level is, a
+     * look that can tell nothing, which leaves the cell as it is. */
+    if (look[0] == COV_Q16_ONE)
+        return 0;
+    const int K = c->lm->levels.k;
     cov_q16_t *cellp = cov_grid_cell_mut(c->g, ix, iy); /* tile already reserved */
     if (!cellp)
         return 1;
@@ -372,7 +400,7 @@ cov_status_t cov_pass_apply_range(cov_grid_t *g, const cov_lookmodel_t *lm,
     if (cov_pass_validate(s, n, NULL) != COV_OK)
         return COV_EINVAL;
     const double reach = cov_curve_reach_m(cov_lookmodel_curve(lm));
-    apply_ctx_t c = {g, lm, 0};
+    apply_ctx_t c = {g, lm, 0, -1, NULL};
     uint64_t gen0 = cov_grid_generation(g);
     cov_status_t st =
         traverse(geom, reach, s, n, axis, a_from_m, a_to_m, reserve_visit, reserve_skip, &c);
