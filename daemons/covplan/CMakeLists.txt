@@ -1,5 +1,5 @@
 # covplan: the track planner (core library + config + LCM daemon).
-add_library(cov_plan STATIC plan_core.cpp plan_types.cpp leg_geometry.cpp drift_model.cpp
+add_library(cov_plan STATIC plan_core.cpp plan_types.cpp leg_geometry.cpp leg_clipper.cpp drift_model.cpp
             pass_scorer.cpp transit_cost.cpp planner_factory.cpp planner_adaptive.cpp
             planner_lawnmower.cpp planner_overlap.cpp mission_sequencer.cpp dubins.cpp)
 target_include_directories(cov_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,9 +6,52 @@
 
 namespace cov {
 
+double survey_axis_rad(double heading_rad) {
+    if (!std::isfinite(heading_rad))
+        return 0.0;
+    double h = std::fmod(heading_rad, M_PI);
+    if (h < 0)
+        h += M_PI;
+    return h >= M_PI ? 0.0 : h;
+}
+
 LegGeometry::LegGeometry(double xmin_m, double ymin_m, double xmax_m, double ymax_m,
-                         double run_in_m)
-    : xmin_(xmin_m), ymin_(ymin_m), xmax_(xmax_m), ymax_(ymax_m), run_in_(run_in_m) {}
+                         double run_in_m, double heading_rad)
+    : xmin_(xmin_m), ymin_(ymin_m), xmax_(xmax_m), ymax_(ymax_m), run_in_(run_in_m) {
+    frame_.origin_x_m = 0.0;
+    frame_.origin_y_m = 0.0;
+    frame_.heading_rad = heading_rad;
+}
+
+LegGeometry LegGeometry::of_workspace(const cov_workspace_t *ws, double heading_rad,
+                                      double run_in_m) {
+    const cov_survey_frame_t f{0.0, 0.0, heading_rad};
+    double s0 = 0, s1 = 0, c0 = 0, c1 = 0;
+    cov_workspace_survey_extent(ws, &f, &s0, &s1, &c0, &c1);
+    return LegGeometry(c0, s0, c1, s1, run_in_m, heading_rad);
+}
+
+void LegGeometry::to_local(double c_m, double s_m, double *x_m, double *y_m) const {
+    cov_survey_to_local(&frame_, s_m, c_m, x_m, y_m);
+}
+
+void LegGeometry::from_local(double x_m, double y_m, double *c_m, double *s_m) const {
+    cov_survey_from_local(&frame_, x_m, y_m, s_m, c_m);
+}
+
+double LegGeometry::heading_to_local(double rel_rad) const {
+    if (frame_.heading_rad == 0.0 || !std::isfinite(rel_rad))
+        return rel_rad; // the default frame: no rounding at all
+    const double h = std::fmod(rel_rad + frame_.heading_rad, 2 * M_PI);
+    return h < 0 ? h + 2 * M_PI : h;
+}
+
+PlannedLeg LegGeometry::leg_to_local(const PlannedLeg &l) const {
+    PlannedLeg out = l;
+    to_local(l.offset_m, l.start_y_m, &out.start_x_m, &out.start_y_m);
+    to_local(l.offset_m, l.end_y_m, &out.end_x_m, &out.end_y_m);
+    return out;
+}
 
 LegSpan LegGeometry::span_over(double y_lo_m, double y_hi_m) const {
     if (!(y_lo_m <= y_hi_m))

@@ -108,6 +108,8 @@ cov::PlanConfig load_config(Options o, cov::SequencerConfig *sc) {
         ws = {x0, y0, x1, y0, x1, y1, x0, y1};
     }
     cov::PlanConfig pc = cov::load_plan_config(root, ws, md.core.objective);
+    pc.holes_xy_m = md.core.holes_xy_m;
+    pc.survey_heading_rad = cov::survey_heading_rad(md.core);
     *sc = cov::load_sequencer_config(root);
     // as covmission: plan with the seabed curve the map uses
     auto f = md.curve_files.find(md.core.default_curve);

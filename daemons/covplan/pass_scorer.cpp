@@ -11,17 +11,71 @@ PassScorer::PassScorer(const PlanConfig &cfg, const cov_curve_t *curve, const co
     : cfg_(cfg), curve_(curve), ws_(ws), legs_(legs),
       drift_(legs, cfg.sigma0_m, cfg.sigma_growth, cov_curve_reach_m(curve)) {}
 
+namespace {
+/// The map's grid turned to the legs' heading: the smallest survey-frame box
+/// of whole cells that holds it. At heading 0 the map's grid itself.
+cov_grid_config_t survey_grid(const cov_grid_config_t &g, const LegGeometry &legs) {
+    if (legs.frame().heading_rad == 0.0)
+        return g;
+    const double w = g.width_cells * g.cell_m, h = g.height_cells * g.cell_m;
+    const double xs[4] = {0, w, w, 0}, ys[4] = {0, 0, h, h};
+    double c0 = INFINITY, c1 = -INFINITY, s0 = INFINITY, s1 = -INFINITY;
+    for (int i = 0; i < 4; i++) {
+        double c = 0, s = 0;
+        legs.from_local(g.origin_x_m + xs[i], g.origin_y_m + ys[i], &c, &s);
+        c0 = std::min(c0, c);
+        c1 = std::max(c1, c);
+        s0 = std::min(s0, s);
+        s1 = std::max(s1, s);
+    }
+    cov_grid_config_t v = g;
+    v.origin_x_m = c0;
+    v.origin_y_m = s0;
+    v.width_cells = static_cast<int32_t>(std::ceil((c1 - c0) / g.cell_m - 1e-9));
+    v.height_cells = static_cast<int32_t>(std::ceil((s1 - s0) / g.cell_m - 1e-9));
+    return v;
+}
+} // namespace
+
+bool PassScorer::map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const {
+    if (legs_.frame().heading_rad == 0.0) {
+        *mx = ix;
+        *my = iy;
+        return true; // the same grid
+    }
+    double x = 0, y = 0;
+    legs_.to_local(geom_.origin_x_m + (ix + 0.5) * geom_.cell_m,
+                   geom_.origin_y_m + (iy + 0.5) * geom_.cell_m, &x, &y);
+    const double fx = std::floor((x - real_.origin_x_m) / real_.cell_m);
+    const double fy = std::floor((y - real_.origin_y_m) / real_.cell_m);
+    if (!(fx >= 0 && fx < real_.width_cells && fy >= 0 && fy < real_.height_cells))
+        return false;
+    *mx = static_cast<int32_t>(fx);
+    *my = static_cast<int32_t>(fy);
+    return true;
+}
+
+bool PassScorer::survey_cell(const cov_grid_t *map, int32_t ix, int32_t iy,
+                             const cov_q16_t **cell) const {
+    int32_t mx = 0, my = 0;
+    if (!region_ || !map_cell(ix, iy, &mx, &my) || !cov_region_contains_cell(region_.get(), mx, my))
+        return false;
+    *cell = cov_grid_cell(map, mx, my);
+    return true;
+}
+
 bool PassScorer::prepare(const cov_grid_t *map) {
     const cov_grid_config_t *g = cov_grid_config(map);
     const bool same =
-        region_ && g->origin_x_m == geom_.origin_x_m && g->origin_y_m == geom_.origin_y_m &&
-        g->cell_m == geom_.cell_m && g->width_cells == geom_.width_cells &&
-        g->height_cells == geom_.height_cells && cov_levels_equal(&g->levels, &levels_);
+        region_ && g->origin_x_m == real_.origin_x_m && g->origin_y_m == real_.origin_y_m &&
+        g->cell_m == real_.cell_m && g->width_cells == real_.width_cells &&
+        g->height_cells == real_.height_cells && cov_levels_equal(&g->levels, &levels_);
     if (same)
         return true;
     lm_.reset();
     region_.reset();
-    geom_ = *g;
+    real_ = *g;
+    geom_ = survey_grid(*g, legs_);
     levels_ = g->levels;
     looks_[0].valid = looks_[1].valid = false;
     cov_lookmodel_t *lm = nullptr;
@@ -29,7 +83,7 @@ bool PassScorer::prepare(const cov_grid_t *map) {
         return false;
     lm_.reset(lm);
     cov_region_t *region = nullptr;
-    if (cov_region_create(&geom_, ws_, &region) != COV_OK)
+    if (cov_region_create(&real_, ws_, &region) != COV_OK)
         return false;
     region_.reset(region);
     if (cov_region_cells(region_.get()) == 0) {
@@ -115,9 +169,9 @@ const PassScorer::Column &PassScorer::column(int32_t ix) {
         rows > 0 ? cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1 : 0;
     col.ent.assign(static_cast<size_t>(eer_rows) * static_cast<size_t>(K + 1), 0.0);
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
-        if (!cov_region_contains_cell(region_.get(), ix, iy))
+        const cov_q16_t *c = nullptr;
+        if (!survey_cell(cache_map_, ix, iy, &c))
             continue;
-        const cov_q16_t *c = cov_grid_cell(cache_map_, ix, iy);
         col.mean[static_cast<size_t>(iy - cache_r0_)] = c ? cov_hist_mean(&levels_, c) : 0.5;
         const double y = geom_.origin_y_m + (iy + 0.5) * geom_.cell_m;
         if (iy % cache_eer_step_ != 0 || !(y >= ys && y < ye))
@@ -276,7 +330,8 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
         if (!lk.nonzero[at])
             continue;
         if (in_a && predict_row) {
-            const cov_q16_t *c = cov_grid_cell(s->map, ix, iy);
+            const cov_q16_t *c = nullptr;
+            survey_cell(s->map, ix, iy, &c); // a workspace cell: its mean is cached
             const cov_q16_t *q = &lk.q[at * K];
             for (int k = 0; k < K; k++)
                 fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];

@@ -8,6 +8,13 @@
 // table [band][cell offset] -> K miss probabilities (cov_look_miss_exact),
 // rebuilt (per direction, both kept) when the drift model changes.
 //
+// Survey grid: the scorer works on a grid aligned with the legs (leg_geometry.hpp:
+// x cross-track, y along-track), the map's grid turned to the survey heading,
+// with the map's cell size. A survey-grid cell reads the map cell under its
+// centre (nearest cell: a prediction, not a claim; the criteria are always
+// evaluated on the map itself). At heading 0 the survey grid is the map's grid
+// and every cell is read as before, bit for bit.
+//
 // A pass covers only the rows of its leg (a partial leg: its span), and its
 // along-track bands count from the leg's own start (drift_model.hpp).
 //
@@ -43,7 +50,7 @@ struct PassScore {
 };
 
 /// The strip A of (33): the workspace cells with x in (x_from_m, x_to_m] and
-/// y in [y_from_m, y_to_m) (m, local frame; the bounds may be infinite).
+/// y in [y_from_m, y_to_m) (m, survey frame; the bounds may be infinite).
 struct Strip {
     double x_from_m = -INFINITY, x_to_m = INFINITY;
     double y_from_m = -INFINITY, y_to_m = INFINITY;
@@ -81,8 +88,11 @@ class PassScorer {
     const DriftModel &drift() const { return drift_; }
     const cov_grid_config_t &grid() const { return geom_; }
     const cov_levels_t &levels() const { return levels_; }
-    /// The workspace's cells on the current grid (nullptr before prepare()).
+    /// The workspace's cells on the map's grid (nullptr before prepare()).
     const cov_region_t *region() const { return region_.get(); }
+    /// Whether survey-grid cell (ix, iy) is a workspace cell; if so *cell
+    /// receives the map cell under it (nullptr: never looked at). After prepare().
+    bool survey_cell(const cov_grid_t *map, int32_t ix, int32_t iy, const cov_q16_t **cell) const;
 
   private:
     struct Column {
@@ -104,6 +114,7 @@ class PassScorer {
     void build_looks(bool north);
     void build_band(bool north, int band);
     void scan_row(RowScan *s, int32_t iy) const;
+    bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
 
     PlanConfig cfg_;
     const cov_curve_t *curve_;
@@ -112,7 +123,8 @@ class PassScorer {
     DriftModel drift_;
     LookModelPtr lm_; ///< for the map's levels (rebuilt if they change)
     cov_levels_t levels_{};
-    cov_grid_config_t geom_{};
+    cov_grid_config_t real_{}; ///< the map's grid
+    cov_grid_config_t geom_{}; ///< the survey grid (the map's at heading 0)
     RegionPtr region_;
 
     // look tables per direction (0 north, 1 south): [band][offset + R] -> K values

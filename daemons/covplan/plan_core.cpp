@@ -36,6 +36,8 @@ const PlanConfig &checked(const PlanConfig &c) {
     require(c.candidate_step_m > 0, "candidate_step_m", num(c.candidate_step_m) + " m", "> 0");
     require(c.max_tracks >= 1, "max_tracks", std::to_string(c.max_tracks), ">= 1");
     require(c.eval_row_step >= 1, "eval_row_step", std::to_string(c.eval_row_step), ">= 1");
+    require(std::isfinite(c.survey_heading_rad), "survey_heading_rad", num(c.survey_heading_rad),
+            "finite");
     require(c.turn_radius_m >= 0 && std::isfinite(c.turn_radius_m), "turn_radius_m",
             num(c.turn_radius_m) + " m", "finite and >= 0");
     return c;
@@ -51,33 +53,43 @@ CurvePtr load_curve(const std::string &name) {
     throw ConfigError("[plan] curve = '" + name + "': neither a preset nor a readable CSV");
 }
 
-WorkspacePtr make_workspace(const std::vector<double> &xy) {
-    cov_workspace_t *ws = nullptr;
+/// The outer ring and the keep-out holes: the stop rule, (33) and B(d) count
+/// only the cells inside the ring and outside every hole.
+WorkspacePtr make_workspace(const PlanConfig &c) {
+    const std::vector<double> &xy = c.workspace_xy_m;
+    cov_workspace_t *w = nullptr;
     require(xy.size() >= 6 && xy.size() % 2 == 0 &&
-                cov_workspace_create(xy.data(), xy.size() / 2, &ws) == COV_OK,
+                cov_workspace_create(xy.data(), xy.size() / 2, &w) == COV_OK,
             "workspace", std::to_string(xy.size()) + " coordinates",
             "a valid polygon of >= 3 (x, y) vertices (m)");
-    return WorkspacePtr(ws);
-}
-
-LegGeometry legs_of(const cov_workspace_t *ws, double run_in_m) {
-    double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
-    cov_workspace_bounds(ws, &xmin, &ymin, &xmax, &ymax);
-    return LegGeometry(xmin, ymin, xmax, ymax, run_in_m);
+    WorkspacePtr ws(w);
+    for (size_t i = 0; i < c.holes_xy_m.size(); i++) {
+        const std::vector<double> &h = c.holes_xy_m[i];
+        require(h.size() >= 6 && h.size() % 2 == 0 &&
+                    cov_workspace_check_hole(w, h.data(), h.size() / 2, nullptr) == COV_OK &&
+                    cov_workspace_add_hole(w, h.data(), h.size() / 2) == COV_OK,
+                "holes",
+                "hole " + std::to_string(i) + " of " + std::to_string(h.size()) + " coordinates",
+                "a keep-out ring of >= 3 (x, y) vertices inside the workspace");
+    }
+    return ws;
 }
 
 } // namespace
 
 PlanCore::PlanCore(const PlanConfig &cfg)
-    : cfg_(checked(cfg)), curve_(load_curve(cfg_.curve)), ws_(make_workspace(cfg_.workspace_xy_m)),
-      legs_(legs_of(ws_.get(), cfg_.run_in_m)), scorer_(cfg_, curve_.get(), ws_.get(), legs_),
+    : cfg_(checked(cfg)), curve_(load_curve(cfg_.curve)), ws_(make_workspace(cfg_)),
+      legs_(LegGeometry::of_workspace(ws_.get(), survey_axis_rad(cfg_.survey_heading_rad),
+                                      cfg_.run_in_m)),
+      clip_(legs_, ws_.get(), cov_curve_reach_m(curve_.get())),
+      scorer_(cfg_, curve_.get(), ws_.get(), legs_),
       lawn_spacing_m_(ideal_lawnmower_spacing_m(curve_.get(), cfg_.objective)),
       behind_m_(no_gap_behind_m(curve_.get(), cfg_.objective.w_avg, cfg_.sigma0_m)) {
     if (lawn_spacing_m_ <= 0)
         throw ConfigError("[plan] curve = '" + cfg_.curve + "': cannot reach w_avg = " +
                           num(cfg_.objective.w_avg) + " even with touching tracks");
-    planner_ = make_planner(
-        cfg_.planner, PlanContext{cfg_, curve_.get(), legs_, scorer_, lawn_spacing_m_, behind_m_});
+    planner_ = make_planner(cfg_.planner, PlanContext{cfg_, curve_.get(), legs_, clip_, scorer_,
+                                                      lawn_spacing_m_, behind_m_});
 }
 
 PlanCore::~PlanCore() = default;
@@ -101,7 +113,10 @@ double PlanCore::drift_sigma_m(bool north, int band) const {
 void PlanCore::observe_trajectory(const std::vector<cov_pose_sample_t> &smoothed) {
     if (!have_last_ || smoothed.empty())
         return;
-    scorer_.observe(smoothed, last_offset_, last_north_, last_span_);
+    std::vector<cov_pose_sample_t> survey = smoothed; // the drift model's frame
+    for (cov_pose_sample_t &p : survey)
+        legs_.from_local(p.x_m, p.y_m, &p.x_m, &p.y_m);
+    scorer_.observe(survey, last_offset_, last_north_, last_span_);
 }
 
 bool PlanCore::evaluate(const cov_grid_t *map, double d_m, bool north, double *benefit,
@@ -130,11 +145,12 @@ void PlanCore::judge(const cov_grid_t *map, PlanDecision *d) const {
 }
 
 void PlanCore::hand_out(PlanDecision *d, const PlannedLeg &leg) {
+    const PlannedLeg local = legs_.leg_to_local(leg);
     d->offset_m = leg.offset_m;
-    d->start_x_m = leg.start_x_m;
-    d->start_y_m = leg.start_y_m;
-    d->end_x_m = leg.end_x_m;
-    d->end_y_m = leg.end_y_m;
+    d->start_x_m = local.start_x_m;
+    d->start_y_m = local.start_y_m;
+    d->end_x_m = local.end_x_m;
+    d->end_y_m = local.end_y_m;
     d->track_index = tracks_;
     tracks_++;
     last_offset_ = leg.offset_m;
@@ -142,6 +158,24 @@ void PlanCore::hand_out(PlanDecision *d, const PlannedLeg &leg) {
     last_north_ = leg.north;
     last_span_ =
         LegSpan{std::min(leg.start_y_m, leg.end_y_m), std::max(leg.start_y_m, leg.end_y_m)};
+}
+
+bool PlanCore::next_piece(PlanDecision *d) {
+    // the rest of a line the workspace cut: flown before anything new is chosen,
+    // unless the adaptive stop rule already holds (the baselines fly their list)
+    const bool stop = d->objective_met && cfg_.planner == PlannerKind::kAdaptive;
+    if (pending_.empty() || stop || tracks_ >= cfg_.max_tracks) {
+        pending_.clear();
+        return false;
+    }
+    const LegSpan piece = pending_.front();
+    pending_.erase(pending_.begin());
+    hand_out(d, LegGeometry::leg_on(pending_offset_, piece, last_north_));
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "the next piece of the line at d=%.1f m (y %.1f..%.1f m)",
+                  pending_offset_, piece.y0_m, piece.y1_m);
+    d->reason = buf;
+    return true;
 }
 
 PlanDecision PlanCore::decide(const cov_grid_t *map, double vx, double vy) {
@@ -153,12 +187,13 @@ PlanDecision PlanCore::decide(const cov_grid_t *map, double vx, double vy) {
     }
     scorer_.begin_decision(map); // the map changed since the last decision
     judge(map, &d);
+    if (next_piece(&d))
+        return d;
     PlanInput in;
     in.map = map;
-    in.vehicle_x_m = vx;
-    in.vehicle_y_m = vy;
+    legs_.from_local(vx, vy, &in.vehicle_x_m, &in.vehicle_y_m);
     in.objective_met = d.objective_met;
-    in.tracks_planned = tracks_;
+    in.tracks_planned = choices_;
     in.vehicle_heading_rad = have_last_ ? (last_north_ ? 0.0 : M_PI) : NAN;
     const PlanChoice c = planner_->decide(in);
     d.candidates = c.candidates;
@@ -166,8 +201,18 @@ PlanDecision PlanCore::decide(const cov_grid_t *map, double vx, double vy) {
     d.done = c.done;
     if (c.done)
         return d;
-    hand_out(&d, c.has_span ? LegGeometry::leg_on(c.offset_m, c.span, c.north)
-                            : legs_.leg_at(c.offset_m, vy));
+    choices_++;
+    const LegSpan span = c.has_span ? c.span : clip_.line_span(c.offset_m);
+    const PlannedLeg line = LegGeometry::leg_on(
+        c.offset_m, span, c.has_span ? c.north : LegGeometry::heads_north(span, in.vehicle_y_m));
+    std::vector<LegSpan> pieces = clip_.pieces(line.offset_m, span);
+    if (!line.north)
+        std::reverse(pieces.begin(), pieces.end()); // flown in the order of travel
+    pending_.assign(pieces.begin() + 1, pieces.end());
+    pending_offset_ = line.offset_m;
+    hand_out(&d, LegGeometry::leg_on(line.offset_m, pieces.front(), line.north));
+    if (pieces.size() > 1)
+        d.reason += ", piece 1 of " + std::to_string(pieces.size()) + " (the workspace cuts it)";
     d.benefit_bits = c.benefit_bits;
     d.predicted_area_mean = c.predicted_area_mean;
     return d;

@@ -5,9 +5,17 @@
 // window folded, map mirrored) the caller asks decide() for the next track.
 //
 // PlanCore owns what every strategy uses, and one strategy (planner.hpp):
-//   - the leg geometry (leg_geometry.hpp: north-south legs across the
-//     workspace's bounding box, run_in_m beyond it at both ends, starting at
-//     the end nearer the vehicle);
+//   - the leg geometry (leg_geometry.hpp: legs at the survey heading across
+//     the workspace's survey-frame extent, run_in_m beyond it at both ends,
+//     starting at the end nearer the vehicle), and the frame: the strategies
+//     work in the survey frame (x cross-track, y along-track), decide()
+//     converts the vehicle's position into it and the leg's end points out of
+//     it; observe_trajectory() converts the smoothed samples;
+//   - the clipping of each chosen line to the workspace (outer ring and
+//     keep-out holes): a line cut into several pieces becomes several tracks,
+//     handed out by the next decisions in the order of travel before the
+//     strategy is asked again (the transit between them is the helm's, counted
+//     in the path like any other);
 //   - the pass scorer (pass_scorer.hpp: B(d), the (33) strip mean, its
 //     per-decision column cache) with the drift feed-forward
 //     (drift_model.hpp), fed by observe_trajectory();
@@ -32,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "leg_clipper.hpp"
 #include "leg_geometry.hpp"
 #include "libcov/cov.h"
 #include "libcov/handles.hpp"
@@ -53,7 +62,8 @@ class PlanCore {
     PlanCore(const PlanCore &) = delete;
     PlanCore &operator=(const PlanCore &) = delete;
 
-    /// Next track given the current map (the mirror) and the vehicle position.
+    /// Next track given the current map (the mirror) and the vehicle position
+    /// (local frame, m); the decision's end points are in the local frame.
     PlanDecision decide(const cov_grid_t *map, double vehicle_x_m, double vehicle_y_m);
 
     /// B(d) and the predicted (33) mean for one offset, as decide() computes
@@ -85,11 +95,13 @@ class PlanCore {
   private:
     void judge(const cov_grid_t *map, PlanDecision *d) const;
     void hand_out(PlanDecision *d, const PlannedLeg &leg);
+    bool next_piece(PlanDecision *d);
 
     PlanConfig cfg_;
     CurvePtr curve_;
     WorkspacePtr ws_;
     LegGeometry legs_;
+    LegClipper clip_;
     PassScorer scorer_;
     double lawn_spacing_m_ = 0, behind_m_ = 0;
     std::unique_ptr<Planner> planner_;
@@ -97,7 +109,10 @@ class PlanCore {
     double last_offset_ = 0; ///< offset of the last track handed out
     bool have_last_ = false;
     bool last_north_ = true;
-    LegSpan last_span_; ///< span of the last track handed out
+    LegSpan last_span_;            ///< span of the last track handed out
+    int choices_ = 0;              ///< lines the strategy chose (a cut line gives several tracks)
+    std::vector<LegSpan> pending_; ///< the rest of the last line's pieces, in flying order
+    double pending_offset_ = 0;    ///< their offset
 };
 
 } // namespace cov

@@ -35,16 +35,21 @@ struct PlanConfig {
     StopRule stop_rule = StopRule::kExpectation;
     double confidence = 0.95; ///< for StopRule::kConfident
     cov_objective_t objective{0.9, 0.95, 0.95, 0.985};
-    std::vector<double> workspace_xy_m; ///< polygon, local metres (x0,y0,x1,y1,...)
-    std::string curve = "cobble-10m";   ///< seabed curve assumed for planning
-    double run_in_m = 20.0;             ///< leg extension beyond the box at each end
-    double sigma0_m = 2.0;              ///< predicted cross-track std at the start of a leg
-    double sigma_growth = 0.005;        ///< its growth per metre along the leg (m/m)
-    double candidate_step_m = 2.0;      ///< coarse candidate spacing
-    double gap_margin = 0.02;           ///< a column below w_avg - this is a gap
-    double gap_min_width_m = 5.0;       ///< narrower gaps are left to the cleanup
-    int max_tracks = 40;                ///< hard stop
-    double overlap_drift_m = 6.0;       ///< overlap baseline: worst expected drift per side
+    std::vector<double> workspace_xy_m;          ///< polygon, local metres (x0,y0,x1,y1,...)
+    std::vector<std::vector<double>> holes_xy_m; ///< keep-out rings, the same layout
+    /// the legs' compass heading (rad, clockwise from north; folded into [0, pi):
+    /// legs are flown either way); the callers that read [map] pass
+    /// survey_heading_deg or the workspace's long axis (map_config.hpp)
+    double survey_heading_rad = 0.0;
+    std::string curve = "cobble-10m"; ///< seabed curve assumed for planning
+    double run_in_m = 20.0;           ///< leg extension beyond the box at each end
+    double sigma0_m = 2.0;            ///< predicted cross-track std at the start of a leg
+    double sigma_growth = 0.005;      ///< its growth per metre along the leg (m/m)
+    double candidate_step_m = 2.0;    ///< coarse candidate spacing
+    double gap_margin = 0.02;         ///< a column below w_avg - this is a gap
+    double gap_min_width_m = 5.0;     ///< narrower gaps are left to the cleanup
+    int max_tracks = 40;              ///< hard stop
+    double overlap_drift_m = 6.0;     ///< overlap baseline: worst expected drift per side
     LawnmowerOrder lawnmower_order = LawnmowerOrder::kSequential; ///< the baselines' leg order
     /// the vehicle's minimum turn radius (1.5 m/s at 6 deg/s): lawnmower order, transit cost, m
     double turn_radius_m = 14.3;
@@ -58,7 +63,7 @@ struct PlanDecision {
     bool objective_met = false; ///< the stop rule holds
     int track_index = -1;       ///< 0, 1, ... of the returned track
     double start_x_m = 0, start_y_m = 0, end_x_m = 0, end_y_m = 0;
-    double offset_m = 0; ///< d: the leg's east coordinate
+    double offset_m = 0; ///< d: the leg's cross-track offset (survey frame, leg_geometry.hpp)
     std::string reason;
     double predicted_area_mean = 0; ///< (33) left side for the chosen d (adaptive)
     double benefit_bits = 0;        ///< B(d) for the chosen d (adaptive)

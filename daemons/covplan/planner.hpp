@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 
+#include "leg_clipper.hpp"
 #include "leg_geometry.hpp"
 #include "pass_scorer.hpp"
 #include "plan_types.hpp"
@@ -29,10 +30,11 @@ namespace cov {
 /// reset its column cache.
 struct PlanInput {
     const cov_grid_t *map = nullptr;
-    double vehicle_x_m = 0, vehicle_y_m = 0; ///< local frame
-    double vehicle_heading_rad = NAN;        ///< clockwise from north; NaN: unknown
+    double vehicle_x_m = 0, vehicle_y_m = 0; ///< survey frame (leg_geometry.hpp)
+    double vehicle_heading_rad = NAN;        ///< from the survey heading, clockwise; NaN: unknown
     bool objective_met = false;              ///< the host's stop rule holds on map
-    int tracks_planned = 0;                  ///< legs already handed out (the next is this index)
+    int tracks_planned = 0; ///< lines already chosen (the next is this index; a line the
+                            ///< workspace cuts is one line and several tracks)
 };
 
 /// A strategy's answer: stop, or fly the leg at offset_m.
@@ -55,6 +57,7 @@ struct PlanContext {
     const PlanConfig &cfg;
     const cov_curve_t *curve;
     const LegGeometry &legs;
+    const LegClipper &clip; ///< the spans and pieces of lines over the workspace
     PassScorer &scorer;
     double lawn_spacing_m; ///< the ideal lawnmower spacing (planner_lawnmower.hpp)
     double behind_m;       ///< a track's own nadir gap and ramp, left out of A(d) (m)

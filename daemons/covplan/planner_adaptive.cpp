@@ -34,7 +34,7 @@ const char *phase_name(AdaptivePlanner::Phase p) {
     return "?";
 }
 
-/// Per grid column: the sum and count of the workspace cell means, every
+/// Per survey-grid column: the sum and count of the workspace cell means, every
 /// second row (for gap detection).
 void column_means(const cov_grid_t *map, const PassScorer &sc, std::vector<double> *sum,
                   std::vector<double> *cnt) {
@@ -44,9 +44,9 @@ void column_means(const cov_grid_t *map, const PassScorer &sc, std::vector<doubl
     cnt->assign(static_cast<size_t>(nx), 0.0);
     for (int32_t iy = 0; iy < g.height_cells; iy += 2)
         for (int32_t ix = 0; ix < nx; ix++) {
-            if (!cov_region_contains_cell(sc.region(), ix, iy))
+            const cov_q16_t *c = nullptr;
+            if (!sc.survey_cell(map, ix, iy, &c))
                 continue;
-            const cov_q16_t *c = cov_grid_cell(map, ix, iy);
             (*sum)[static_cast<size_t>(ix)] += c ? cov_hist_mean(&sc.levels(), c) : 0.5;
             (*cnt)[static_cast<size_t>(ix)] += 1;
         }
@@ -62,24 +62,33 @@ bool AdaptivePlanner::score(const cov_grid_t *map, double d_m, bool north, PassS
     return score_behind(map, d_m, north, x_from, out);
 }
 
+namespace {
+/// a within line (a partial leg lies on its line's span); line if they miss
+LegSpan within(const LegSpan &a, const LegSpan &line) {
+    const LegSpan s{std::max(a.y0_m, line.y0_m), std::min(a.y1_m, line.y1_m)};
+    return s.y1_m > s.y0_m ? s : line;
+}
+} // namespace
+
 LegSpan AdaptivePlanner::span_for(Round *r, double d_m, Strip *a) const {
     const LegGeometry &legs = ctx_.legs;
+    const LegSpan line = ctx_.clip.line_span(d_m); // the full leg clipped to the workspace
     if (!ctx_.cfg.partial_legs)
-        return legs.full_span();
+        return line;
     if (r->phase == Phase::kGapRevisit) {
         if (!r->gap_rows)
-            return legs.full_span();
+            return line;
         a->y_from_m = r->gap_y0;
         a->y_to_m = r->gap_y1;
-        return legs.span_over(r->gap_y0, r->gap_y1);
+        return within(legs.span_over(r->gap_y0, r->gap_y1), line);
     }
     if (r->phase != Phase::kCleanup)
-        return legs.full_span();
+        return line;
     double y0 = 0, y1 = 0;
     if (!ctx_.scorer.low_rows(r->map, d_m - reach_m_, d_m + reach_m_, ctx_.cfg.objective.w_avg, &y0,
                               &y1))
-        return legs.full_span();
-    const LegSpan span = legs.span_over(y0, y1);
+        return line;
+    const LegSpan span = within(legs.span_over(y0, y1), line);
     a->y_from_m = span.y0_m;
     a->y_to_m = span.y1_m;
     return span;
@@ -97,9 +106,7 @@ AdaptivePlanner::Cand AdaptivePlanner::eval(Round *r, double d_m) {
         a.x_to_m = LegGeometry::snap_m(ctx_.scorer.grid(), d_m) - ctx_.behind_m;
     }
     c.span = span_for(r, d_m, &a);
-    const bool full =
-        c.span.y0_m == ctx_.legs.south_end_m() && c.span.y1_m == ctx_.legs.north_end_m();
-    c.north = full ? r->north : LegGeometry::heads_north(c.span, r->vehicle.y_m);
+    c.north = LegGeometry::heads_north(c.span, r->vehicle.y_m); // from the nearer end
     PassScore s;
     if (ctx_.scorer.score(r->map, d_m, c.north, a, c.span, &s)) {
         c.B = s.benefit_bits;
@@ -314,7 +321,6 @@ PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
     }
     Round r;
     r.map = in.map;
-    r.north = ctx_.legs.heads_north_from(in.vehicle_y_m);
     r.vehicle = TransitPose{in.vehicle_x_m, in.vehicle_y_m, in.vehicle_heading_rad};
     std::vector<Cand> cands;
     const Cand *best = first_choice(&r, &cands);
@@ -342,7 +348,8 @@ PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
     out.predicted_area_mean = chosen.area;
     out.candidates = r.candidates;
     out.reason = reason(r, chosen);
-    if (chosen.span.length_m() < ctx_.legs.length_m()) {
+    const LegSpan line = ctx_.clip.line_span(chosen.d);
+    if (chosen.span.y0_m > line.y0_m || chosen.span.y1_m < line.y1_m) {
         char buf[64];
         std::snprintf(buf, sizeof buf, ", partial leg y %.1f..%.1f m", chosen.span.y0_m,
                       chosen.span.y1_m);

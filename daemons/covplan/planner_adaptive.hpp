@@ -69,7 +69,6 @@ class AdaptivePlanner : public Planner {
     /// One decision: the map, the direction, the phase and its gap.
     struct Round {
         const cov_grid_t *map = nullptr;
-        bool north = true;
         Phase phase = Phase::kSweep;
         double gap_lo = 0, gap_hi = 0; ///< kGapRevisit: the gap's x extent (m)
         bool gap_rows = false;         ///< kGapRevisit, partial: the gap's y extent is known

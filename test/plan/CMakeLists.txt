@@ -24,3 +24,7 @@ endif()
 add_executable(test_plan_partial test_plan_partial.cpp)
 target_link_libraries(test_plan_partial PRIVATE cov_plan GTest::gtest_main)
 gtest_discover_tests(test_plan_partial TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
+
+add_executable(test_plan_geometry test_plan_geometry.cpp)
+target_link_libraries(test_plan_geometry PRIVATE cov_plan GTest::gtest_main)
+gtest_discover_tests(test_plan_geometry TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)

@@ -289,6 +289,8 @@ cov::MissionConfig load_config(const Options &o) {
     if (!o.seabed.empty())
         mc.map.default_curve = o.seabed;
     mc.plan = cov::load_plan_config(root, mc.map.workspace_xy_m, mc.map.objective);
+    mc.plan.holes_xy_m = mc.map.holes_xy_m;
+    mc.plan.survey_heading_rad = cov::survey_heading_rad(mc.map);
     mc.plan.curve = mc.map.default_curve;
     mc.sequencer = cov::load_sequencer_config(root);
     if (!o.stop_rule.empty() && !cov::parse_stop_rule(o.stop_rule, &mc.plan.stop_rule))

@@ -41,12 +41,18 @@ bool render_mission_pngs(const Mission &m, const MissionConfig &mc, const std::s
     const cov_grid_t *est = m.estimated();
     if (!est)
         return false;
-    std::vector<PolylineM> rings(1);
-    const auto &ws = mc.map.workspace_xy_m;
-    for (size_t i = 0; i + 1 < ws.size(); i += 2)
-        rings[0].push_back({ws[i], ws[i + 1]});
-    if (!rings[0].empty())
-        rings[0].push_back(rings[0].front());
+    std::vector<PolylineM> rings; // the workspace's outer ring, then its keep-out holes
+    auto add_ring = [&rings](const std::vector<double> &xy) {
+        PolylineM r;
+        for (size_t i = 0; i + 1 < xy.size(); i += 2)
+            r.push_back({xy[i], xy[i + 1]});
+        if (!r.empty())
+            r.push_back(r.front());
+        rings.push_back(r);
+    };
+    add_ring(mc.map.workspace_xy_m);
+    for (const auto &h : mc.map.holes_xy_m)
+        add_ring(h);
     auto input = [&](const cov_grid_t *g) {
         MapInput in;
         in.grid = g;

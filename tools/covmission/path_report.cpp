@@ -29,12 +29,14 @@ double ideal_lawnmower_path_m(const PlanConfig &plan, double spacing_m, double l
         throw ConfigError("[plan] workspace of " + std::to_string(xy.size()) +
                           " coordinates and spacing " + std::to_string(spacing_m) +
                           " m: not a valid polygon, or a spacing not > 0");
-    double xmin = 0, ymin = 0, xmax = 0, ymax = 0;
-    cov_workspace_bounds(ws.get(), &xmin, &ymin, &xmax, &ymax);
-    const LegGeometry legs(xmin, ymin, xmax, ymax, plan.run_in_m);
-    const std::vector<double> offsets = lawnmower_offsets(xmin, xmax, spacing_m);
-    double path_m = 0;
-    (void)cheapest_lawnmower_order(legs, offsets, launch_x_m, launch_y_m, radius_m, &path_m);
+    // the planner's legs: at the survey heading across the workspace's extent
+    // in that frame (the bounding box at heading 0), not clipped
+    const LegGeometry legs = LegGeometry::of_workspace(
+        ws.get(), survey_axis_rad(plan.survey_heading_rad), plan.run_in_m);
+    const std::vector<double> offsets = lawnmower_offsets(legs.xmin_m(), legs.xmax_m(), spacing_m);
+    double launch_c = 0, launch_s = 0, path_m = 0;
+    legs.from_local(launch_x_m, launch_y_m, &launch_c, &launch_s);
+    (void)cheapest_lawnmower_order(legs, offsets, launch_c, launch_s, radius_m, &path_m);
     return path_m;
 }
 

@@ -43,6 +43,8 @@ void load_replay_config(const std::string &path, const ConfigOverrides &ov, cons
     if (!seabed.empty())
         rc.map.default_curve = seabed;
     rc.plan = load_plan_config(root, rc.map.workspace_xy_m, rc.map.objective);
+    rc.plan.holes_xy_m = rc.map.holes_xy_m;
+    rc.plan.survey_heading_rad = survey_heading_rad(rc.map);
     rc.plan.curve = rc.map.default_curve;
     rc.sequencer = load_sequencer_config(root);
     const std::string planner = !ov.planner.empty() ? ov.planner : scan.planner;
