@@ -15,10 +15,9 @@
 // or a notch of the workspace, each piece extended by run_in_m (into the
 // hole: the helm settles on the line there; covmap maps only straight legs),
 // pieces whose extensions overlap merged. PlanCore flies the pieces as
-// consecutive tracks. The scorer predicts a pass over the whole span, also
-// across a hole: the cells beside a hole narrower than the swath may be
-// predicted looked at by the part of the line not flown; the map, never the
-// prediction, decides the stop rule and the gap revisits.
+// consecutive tracks, and the scorer predicts looks from the pieces only
+// (measured on the L of test/plan/test_plan_geometry.cpp: predicting the whole
+// span across a 40 m hole left a swept strip at 0.9848 < w_avg).
 //
 // Spans are cached per offset (offsets are snapped to survey-grid cells, so
 // the same few hundred recur). Not thread-safe; no I/O; never throws.

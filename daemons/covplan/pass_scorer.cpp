@@ -221,6 +221,14 @@ void PassScorer::fill_columns(const cov_grid_t *map, int c0, int c1) {
 
 bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Strip &a,
                        const LegSpan &span, PassScore *out) {
+    return score(map, d_m, north, a, std::vector<LegSpan>{span}, out);
+}
+
+bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Strip &a,
+                       const std::vector<LegSpan> &pieces, PassScore *out) {
+    if (pieces.empty())
+        return false;
+    const LegSpan span{pieces.front().y0_m, pieces.back().y1_m};
     if (!prepare(map))
         return false;
     build_looks(north);
@@ -241,7 +249,7 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Stri
         geom_.width_cells - 1,
         std::max(jd + R, std::isfinite(a.x_to_m) ? col_of(a.x_to_m) : col_of(legs_.xmax_m())) + 1);
     fill_columns(map, c0, c1);
-    RowScan s{map, north, jd, c0, c1, a, span};
+    RowScan s{map, north, jd, c0, c1, a, span, &pieces};
     // rows neither on the leg nor in the strip add nothing: a partial leg scans fewer
     auto row_of = [&](double y, int fallback) {
         return std::isfinite(y) ? static_cast<int>(std::floor((y - geom_.origin_y_m) / cell))
@@ -298,9 +306,16 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     const int K = levels_.k, R = lk.R, W = 2 * R + 1, r0 = cache_r0_;
     const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
     const double cell = geom_.cell_m;
-    const double ys = s->span.y0_m, ye = s->span.y1_m;
     const double y = geom_.origin_y_m + (iy + 0.5) * cell;
-    const bool on_leg = y >= ys && y < ye;
+    LegSpan on = s->span; // the piece flown over this row, if any
+    bool on_leg = false;
+    for (const LegSpan &p : *s->pieces)
+        if (y >= p.y0_m && y < p.y1_m) {
+            on = p;
+            on_leg = true;
+            break;
+        }
+    const double ys = on.y0_m, ye = on.y1_m;
     const int band = drift_.band_at(s->north ? y - ys : ye - y);
     const bool predict_row = on_leg && iy % step == 0;
     const bool eer_row = on_leg && iy % eer_step == 0;

@@ -76,6 +76,11 @@ class PassScorer {
     /// with the strip a.
     bool score(const cov_grid_t *map, double d_m, bool north, const Strip &a, const LegSpan &span,
                PassScore *out);
+    /// The same for a leg flown as pieces (in increasing y, not empty: a line
+    /// the workspace cuts, leg_clipper.hpp): only the pieces' rows are looked
+    /// at, each piece's bands from its own start.
+    bool score(const cov_grid_t *map, double d_m, bool north, const Strip &a,
+               const std::vector<LegSpan> &pieces, PassScore *out);
     /// The along-track extent [*y_lo_m, *y_hi_m] (row edges, m) of the rows of
     /// the full leg where the mean of the workspace cells with centres in
     /// [x_lo_m, x_hi_m] is below `below`. false (outputs unchanged) if no row is.
@@ -106,7 +111,8 @@ class PassScorer {
         bool north;
         int jd, c0, c1;
         Strip a;
-        LegSpan span;
+        LegSpan span;                       ///< from the first piece's start to the last's end
+        const std::vector<LegSpan> *pieces; ///< the pieces flown, in increasing y
         double area_sum = 0, area_n = 0, B = 0;
     };
     void fill_columns(const cov_grid_t *map, int c0, int c1);

@@ -108,7 +108,7 @@ AdaptivePlanner::Cand AdaptivePlanner::eval(Round *r, double d_m) {
     c.span = span_for(r, d_m, &a);
     c.north = LegGeometry::heads_north(c.span, r->vehicle.y_m); // from the nearer end
     PassScore s;
-    if (ctx_.scorer.score(r->map, d_m, c.north, a, c.span, &s)) {
+    if (ctx_.scorer.score(r->map, d_m, c.north, a, ctx_.clip.pieces(d_m, c.span), &s)) {
         c.B = s.benefit_bits;
         c.area = s.area_mean;
         c.feasible = c.area >= ctx_.cfg.objective.w_avg;

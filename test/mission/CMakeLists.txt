@@ -9,6 +9,9 @@ add_test(NAME mission.short_mission_completes_and_is_deterministic
 add_test(NAME mission.lossy_30pct_nav_and_tiles_completes_conservative_and_exact
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_lossy.sh $<TARGET_FILE:covmission>
                  ${CMAKE_CURRENT_SOURCE_DIR}/short.toml ${CMAKE_CURRENT_BINARY_DIR}/work-lossy)
+add_test(NAME mission.l_shape_with_a_hole_completes_honestly_inside_the_polygon
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_l_shape.sh $<TARGET_FILE:covmission>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/short.toml ${CMAKE_CURRENT_BINARY_DIR}/work-l-shape)
 add_test(NAME mission.drop_options_are_validated
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_options.sh $<TARGET_FILE:covmission>
                  ${CMAKE_CURRENT_BINARY_DIR}/work-options)
@@ -21,5 +24,6 @@ else()
 endif()
 set_tests_properties(mission.short_mission_completes_and_is_deterministic
                      mission.lossy_30pct_nav_and_tiles_completes_conservative_and_exact
+                     mission.l_shape_with_a_hole_completes_honestly_inside_the_polygon
                      PROPERTIES TIMEOUT ${_mission_timeout})
 set_tests_properties(mission.drop_options_are_validated PROPERTIES TIMEOUT 60)

@@ -21,10 +21,10 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// an L (120 m x 40 m foot, 50 m x 40 m upright) with a 30 m x 18 m hole in its foot
+// an L (120 m x 40 m foot, 50 m x 40 m upright) with a 40 m x 22 m hole in its foot
 const std::vector<double> kL = {0, 0, 120, 0, 120, 40, 50, 40, 50, 80, 0, 80};
-const std::vector<double> kHole = {70, 10, 100, 10, 100, 28, 70, 28};
-constexpr double kLArea = 120 * 40 + 50 * 40 - 30 * 18; // m^2
+const std::vector<double> kHole = {64, 8, 104, 8, 104, 30, 64, 30};
+constexpr double kLArea = 120 * 40 + 50 * 40 - 40 * 22; // m^2
 
 // fly the decided leg exactly, at any heading, with cross-track std sigma
 void fly_leg(Maps *m, const cov::PlanDecision &d, double sigma) {
@@ -63,9 +63,8 @@ struct Ws {
 // Every point of the leg (sampled each 0.1 m) inside the workspace, or within
 // run_in_m of a point of the leg inside it; *outside_m receives the longest
 // run outside (m).
-testing::AssertionResult inside_but_run_in(const cov_workspace_t *ws,
-                                           const cov::PlanDecision &d, double run_in_m,
-                                           double *outside_m) {
+testing::AssertionResult inside_but_run_in(const cov_workspace_t *ws, const cov::PlanDecision &d,
+                                           double run_in_m, double *outside_m) {
     const double len = std::hypot(d.end_x_m - d.start_x_m, d.end_y_m - d.start_y_m);
     const int n = static_cast<int>(len / 0.1) + 1;
     std::vector<double> in_at; // along-leg positions inside
