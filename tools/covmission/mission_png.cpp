@@ -35,13 +35,9 @@ PolylineM to_poly(const std::vector<std::pair<double, double>> &v, size_t n) {
     return p;
 }
 
-} // namespace
-
-bool render_mission_pngs(const Mission &m, const MissionConfig &mc, const std::string &dir) {
-    const cov_grid_t *est = m.estimated();
-    if (!est)
-        return false;
-    std::vector<PolylineM> rings; // the workspace's outer ring, then its keep-out holes
+/// The workspace's outer ring, then its keep-out holes, each closed.
+std::vector<PolylineM> workspace_rings(const MissionConfig &mc) {
+    std::vector<PolylineM> rings;
     auto add_ring = [&rings](const std::vector<double> &xy) {
         PolylineM r;
         for (size_t i = 0; i + 1 < xy.size(); i += 2)
@@ -53,6 +49,16 @@ bool render_mission_pngs(const Mission &m, const MissionConfig &mc, const std::s
     add_ring(mc.map.workspace_xy_m);
     for (const auto &h : mc.map.holes_xy_m)
         add_ring(h);
+    return rings;
+}
+
+} // namespace
+
+bool render_mission_pngs(const Mission &m, const MissionConfig &mc, const std::string &dir) {
+    const cov_grid_t *est = m.estimated();
+    if (!est)
+        return false;
+    const std::vector<PolylineM> rings = workspace_rings(mc);
     auto input = [&](const cov_grid_t *g) {
         MapInput in;
         in.grid = g;
