@@ -39,13 +39,6 @@ void LegGeometry::from_local(double x_m, double y_m, double *c_m, double *s_m) c
     cov_survey_from_local(&frame_, x_m, y_m, s_m, c_m);
 }
 
-double LegGeometry::heading_to_local(double rel_rad) const {
-    if (frame_.heading_rad == 0.0 || !std::isfinite(rel_rad))
-        return rel_rad; // the default frame: no rounding at all
-    const double h = std::fmod(rel_rad + frame_.heading_rad, 2 * M_PI);
-    return h < 0 ? h + 2 * M_PI : h;
-}
-
 PlannedLeg LegGeometry::leg_to_local(const PlannedLeg &l) const {
     PlannedLeg out = l;
     to_local(l.offset_m, l.start_y_m, &out.start_x_m, &out.start_y_m);

@@ -59,8 +59,6 @@ class LegGeometry {
     /// Local (east, north) <-> survey (c as x, s as y), m.
     void to_local(double c_m, double s_m, double *x_m, double *y_m) const;
     void from_local(double x_m, double y_m, double *c_m, double *s_m) const;
-    /// A compass heading (rad) relative to the survey heading, and back.
-    double heading_to_local(double rel_rad) const;
     /// The leg with its end points in the local frame.
     PlannedLeg leg_to_local(const PlannedLeg &survey_leg) const;
     /// The southern / northern end of every leg (m).
