@@ -763,7 +763,7 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
     x_ += K * y;
     P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();
     symmetrize(&P_);
-    Step &cur = win_.newest();
+    Step &cur = win_.edit_newest();
     cur.x_filt = x_;
     cur.P_filt = P_;
     cur.updated = true;
@@ -832,8 +832,9 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     P_(kDevCos, kDevCos) = std::max(P_(kDevCos, kDevCos), keepP(kDevCos, kDevCos));
     P_(kDevSin, kDevSin) = std::max(P_(kDevSin, kDevSin), keepP(kDevSin, kDevSin));
     P_(kScale, kScale) += (dscale_raw - 1.0) * (dscale_raw - 1.0);
-    win_.at(0).x_pred = win_.at(0).x_filt = x_;
-    win_.at(0).P_pred = win_.at(0).P_filt = P_;
+    Step &first_now = win_.edit(0);
+    first_now.x_pred = first_now.x_filt = x_;
+    first_now.P_pred = first_now.P_filt = P_;
     gated_fixes_.clear();
     ++counters_.resets;
     r->outcome = FixOutcome::kReset;

@@ -1,6 +1,5 @@
 #include "covnav/step_window.hpp"
 
-#include <cstring>
 #include <stdexcept>
 
 namespace cov::nav {
@@ -9,45 +8,57 @@ StepWindow::StepWindow(int64_t capacity) {
     if (capacity < 16)
         throw std::invalid_argument("nav: window capacity below 16 steps");
     buf_.resize(static_cast<size_t>(capacity));
+    serial_.assign(static_cast<size_t>(capacity), 0);
     memo_.reset(new GainMemo[static_cast<size_t>(capacity)]);
     memo_ok_.assign(static_cast<size_t>(capacity), 0);
 }
 
-namespace {
-bool same_bits(const StateMat &a, const StateMat &b) {
-    return std::memcmp(a.data(), b.data(), sizeof(double) * kStateDim * kStateDim) == 0;
-}
-} // namespace
-
-// C^T = P_p(i+1)^-1 F(i+1) P_f(i), from the memo if its inputs are the same bits.
+// C^T = P_p(i+1)^-1 F(i+1) P_f(i), from the memo if neither step changed since.
 const StateMat &StepWindow::gain_t(size_t i) const {
     const Step &a = buf_[i];
     const Step &b = buf_[i + 1];
     GainMemo &m = memo_[i];
-    if (memo_ok_[i] && same_bits(m.P_filt, a.P_filt) && same_bits(m.F, b.F) &&
-        same_bits(m.P_pred, b.P_pred)) {
+    if (memo_ok_[i] && m.serial_a == serial_[i] && m.serial_b == serial_[i + 1]) {
         ++gains_reused_;
         return m.Ct;
     }
     m.Ct = b.P_pred.ldlt().solve(b.F * a.P_filt);
-    m.P_filt = a.P_filt;
-    m.F = b.F;
-    m.P_pred = b.P_pred;
+    m.serial_a = serial_[i];
+    m.serial_b = serial_[i + 1];
     memo_ok_[i] = 1;
     ++gains_computed_;
     return m.Ct;
 }
 
+Step &StepWindow::edit(int64_t i) {
+    const size_t k = static_cast<size_t>(i);
+    serial_[k] = next_serial();
+    return buf_[k];
+}
+
+void StepWindow::move_step(size_t to, size_t from) {
+    buf_[to] = buf_[from];
+    serial_[to] = serial_[from];
+}
+
 void StepWindow::restart(const Step &s) {
     n_ = 1;
     buf_[0] = s;
+    serial_[0] = next_serial();
 }
 
 void StepWindow::drop_before(int64_t i) {
     if (i <= 0 || i >= n_)
         return;
-    for (int64_t k = i; k < n_; k++)
-        buf_[static_cast<size_t>(k - i)] = buf_[static_cast<size_t>(k)];
+    // the memo follows its steps: the kept pairs' gains stay valid
+    for (int64_t k = i; k < n_; k++) {
+        const size_t to = static_cast<size_t>(k - i), from = static_cast<size_t>(k);
+        move_step(to, from);
+        if (k + 1 < n_) {
+            memo_[to] = memo_[from];
+            memo_ok_[to] = memo_ok_[from];
+        }
+    }
     n_ -= i;
 }
 
@@ -66,10 +77,11 @@ void StepWindow::push(const Step &s) {
         // during a dive, where only the window's first step is updated)
         const int64_t keep = n_ / 2;
         for (int64_t i = 0; i < keep; i++)
-            buf_[static_cast<size_t>(i)] = buf_[static_cast<size_t>(n_ - keep + i)];
+            move_step(static_cast<size_t>(i), static_cast<size_t>(n_ - keep + i));
         n_ = keep;
         merges_++;
     }
+    serial_[static_cast<size_t>(n_)] = next_serial();
     buf_[static_cast<size_t>(n_++)] = s;
 }
 
@@ -80,14 +92,15 @@ void StepWindow::merge_pairs() {
     int64_t out = 1; // the first step (the previous fix) is always kept
     int64_t i = 1;
     while (i < n_) {
-        Step &a = buf_[static_cast<size_t>(i)];
+        const Step &a = buf_[static_cast<size_t>(i)];
         if (!a.updated && i + 1 < n_) {
             Step b = buf_[static_cast<size_t>(i + 1)];
             b.F = b.F * a.F;
+            serial_[static_cast<size_t>(out)] = next_serial();
             buf_[static_cast<size_t>(out++)] = b;
             i += 2;
         } else {
-            buf_[static_cast<size_t>(out++)] = a;
+            move_step(static_cast<size_t>(out++), static_cast<size_t>(i));
             i += 1;
         }
     }

@@ -10,7 +10,9 @@
 // sampled more coarsely. Each such merge is counted (`merges`).
 //
 // No allocation after construction. Smoothing again after another fix reuses
-// the gains of the steps that did not change (GainMemo).
+// the gains of the steps that did not change (GainMemo). A step is changed
+// only through edit() or edit_newest(), so that the window knows which steps
+// changed without comparing their bytes.
 #ifndef COV_NAV_STEP_WINDOW_HPP
 #define COV_NAV_STEP_WINDOW_HPP
 
@@ -61,9 +63,11 @@ class StepWindow {
     int64_t last_updated_index() const;
 
     int64_t size() const { return n_; }
-    Step &at(int64_t i) { return buf_[static_cast<size_t>(i)]; }
     const Step &at(int64_t i) const { return buf_[static_cast<size_t>(i)]; }
-    Step &newest() { return buf_[static_cast<size_t>(n_ - 1)]; }
+    const Step &newest() const { return buf_[static_cast<size_t>(n_ - 1)]; }
+    /** Step i, to be changed: the gains that read it are computed again. */
+    Step &edit(int64_t i);
+    Step &edit_newest() { return edit(n_ - 1); }
     int64_t merges() const { return merges_; }
 
     /** RTS pass over the window: xs[i], Ps[i] for every step i (sized size()).
@@ -78,17 +82,25 @@ class StepWindow {
     const StateMat &gain_t(size_t i) const;
 
     /// The smoother gain of the pair (i, i + 1), C^T = P_pred(i+1)^-1 F(i+1)
-    /// P_filt(i), with the three inputs it was computed from. A surfacing
-    /// smooths the window again at every fix, and only the newest steps
-    /// change between fixes: a gain whose inputs are bit for bit the same is
-    /// taken from here (the same doubles: the same computation on the same
-    /// inputs), any other is computed again. Not initialised (memo_ok_ says
-    /// which are), so that its pages are only touched up to the longest window.
+    /// P_filt(i), with the serials of the two steps it was computed from. A
+    /// surfacing smooths the window again at every fix, and only the newest
+    /// steps change between fixes: a gain of the same two steps, unchanged
+    /// since (the same serials: the same input bits, so the same doubles), is
+    /// taken from here; any other is computed again. Not initialised (memo_ok_
+    /// says which are), so that its pages are only touched up to the longest
+    /// window.
     struct GainMemo {
         GainMemo() {} // no value-initialisation (see above)
-        StateMat Ct, P_filt, F, P_pred;
+        StateMat Ct;
+        uint64_t serial_a, serial_b; ///< of steps i and i + 1
     };
+    /// A step's content enters the window at a new serial (push, restart, a
+    /// merge, edit) and keeps it while it is only moved within the buffer.
+    uint64_t next_serial() { return ++serials_; }
+    void move_step(size_t to, size_t from);
     std::vector<Step> buf_;
+    std::vector<uint64_t> serial_;         ///< per buffer entry, its step's serial
+    uint64_t serials_ = 0;                 ///< the last serial handed out
     std::unique_ptr<GainMemo[]> memo_;     ///< capacity entries
     mutable std::vector<uint8_t> memo_ok_; ///< memo_[i] holds a computed gain
     mutable int64_t gains_reused_ = 0, gains_computed_ = 0;

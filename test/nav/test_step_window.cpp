@@ -75,8 +75,8 @@ Smoothed smooth_fresh(const StepWindow &w) {
 // WHEN 10 fixes follow, each adding 2 steps and smoothing the whole window
 //      again (as a surfacing does), and then an old step's P_filt is changed
 // THEN every smoothing equals a fresh smoother's over the same steps, bit for
-//      bit; the repeated ones reuse all but the new steps' gains; the changed
-//      step's gain is computed again, not reused.
+//      bit; the repeated ones reuse all but the new steps' gains; the two
+//      gains that read the changed step are computed again, not reused.
 TEST(StepWindow, GainMemoSmoothsBitForBitAsWithoutIt) {
     std::mt19937_64 rng(11);
     StepWindow w(256);
@@ -93,8 +93,44 @@ TEST(StepWindow, GainMemoSmoothsBitForBitAsWithoutIt) {
         EXPECT_EQ(w.gains_computed() - before, 2) << "fix " << fix; // the new pairs only
     }
     EXPECT_EQ(w.gains_reused(), 10 * 119 + 2 * (0 + 1 + 2 + 3 + 4 + 5 + 6 + 7 + 8 + 9));
-    w.at(40).P_filt(0, 0) *= 1.5;
+    w.edit(40).P_filt(0, 0) *= 1.5;
     const int64_t before = w.gains_computed();
     ASSERT_TRUE(SameBits(smooth(w), smooth_fresh(w))) << "after a change of step 40";
-    EXPECT_EQ(w.gains_computed() - before, 1);
+    EXPECT_EQ(w.gains_computed() - before, 2); // the pairs (39, 40) and (40, 41)
+}
+
+// GIVEN a window of 120 seeded steps, smoothed once
+// WHEN a new window begins at step 50 (drop_before) and is smoothed again
+// THEN the smoothing equals a fresh smoother's, bit for bit, and every gain of
+//      the 69 kept pairs is taken from the memo (it moved with its steps).
+TEST(StepWindow, GainMemoFollowsTheStepsAcrossDropBefore) {
+    std::mt19937_64 rng(12);
+    StepWindow w(256);
+    w.restart(random_step(rng, 0));
+    for (int i = 1; i < 120; i++)
+        w.push(random_step(rng, i));
+    smooth(w);
+    const int64_t computed = w.gains_computed(), reused = w.gains_reused();
+    w.drop_before(50);
+    ASSERT_EQ(w.size(), 70);
+    ASSERT_TRUE(SameBits(smooth(w), smooth_fresh(w)));
+    EXPECT_EQ(w.gains_computed() - computed, 0);
+    EXPECT_EQ(w.gains_reused() - reused, 69);
+}
+
+// GIVEN a window of capacity 16, smoothed after every push
+// WHEN 60 steps are pushed (the full buffer merges prediction-only pairs, so
+//      steps move and merged ones change)
+// THEN every smoothing equals a fresh smoother's over the same steps, bit for
+//      bit: no gain of a merged or moved pair is reused wrongly.
+TEST(StepWindow, GainMemoStaysExactThroughMerges) {
+    std::mt19937_64 rng(13);
+    StepWindow w(16);
+    w.restart(random_step(rng, 0));
+    for (int i = 1; i < 60; i++) {
+        w.push(random_step(rng, i));
+        ASSERT_TRUE(SameBits(smooth(w), smooth_fresh(w))) << "push " << i;
+    }
+    EXPECT_GT(w.merges(), 0);
+    EXPECT_GT(w.gains_reused(), 0);
 }
