@@ -152,38 +152,38 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
                  static_cast<int>(std::ceil((legs_.ymax_m() - geom_.origin_y_m) / cell)) + 1);
     const int step = cfg_.eval_row_step;
     cache_eer_step_ = step == 1 ? 1 : 2 * step;
-    columns_.resize(static_cast<size_t>(geom_.width_cells));
-    for (Column &c : columns_)
-        c.ready = false;
+    const size_t width = static_cast<size_t>(geom_.width_cells);
+    const size_t rows = static_cast<size_t>(std::max(cache_r1_ - cache_r0_ + 1, 0));
+    const size_t eer_rows =
+        rows > 0 ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
+                 : 0;
+    column_ready_.assign(width, 0);
+    // sized once per geometry; a column's values are written when it is filled
+    mean_.resize(rows * width);
+    ent_.resize(eer_rows * width * static_cast<size_t>(levels_.k + 1));
 }
 
-const PassScorer::Column &PassScorer::column(int32_t ix) {
-    Column &col = columns_[static_cast<size_t>(ix)];
-    if (col.ready)
-        return col;
+void PassScorer::fill_column(int32_t ix) {
     const int K = levels_.k;
     const double ys = legs_.south_end_m(), ye = legs_.north_end_m();
-    const int rows = cache_r1_ - cache_r0_ + 1;
-    col.mean.assign(static_cast<size_t>(std::max(rows, 0)), std::nan(""));
-    const int eer_rows =
-        rows > 0 ? cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1 : 0;
-    col.ent.assign(static_cast<size_t>(eer_rows) * static_cast<size_t>(K + 1), 0.0);
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
+        double &mean = mean_[mean_at(ix, iy)];
+        mean = std::nan("");
+        const bool eer = iy % cache_eer_step_ == 0;
+        double *e = eer ? &ent_[ent_at(ix, iy)] : nullptr;
+        if (e)
+            std::fill(e, e + K + 1, 0.0);
         const cov_q16_t *c = nullptr;
         if (!survey_cell(cache_map_, ix, iy, &c))
             continue;
-        col.mean[static_cast<size_t>(iy - cache_r0_)] = c ? cov_hist_mean(&levels_, c) : 0.5;
+        mean = c ? cov_hist_mean(&levels_, c) : 0.5;
         const double y = geom_.origin_y_m + (iy + 0.5) * geom_.cell_m;
-        if (iy % cache_eer_step_ != 0 || !(y >= ys && y < ye))
+        if (!e || !(y >= ys && y < ye))
             continue;
-        double *e =
-            &col.ent[static_cast<size_t>(iy / cache_eer_step_ - cache_r0_ / cache_eer_step_) *
-                     static_cast<size_t>(K + 1)];
         for (int k = -1; k < K; k++)
             e[k + 1] = cov_entropy_bits(cov_hist_mean_max(&levels_, c, k));
     }
-    col.ready = true;
-    return col;
+    column_ready_[static_cast<size_t>(ix)] = 1;
 }
 
 namespace {
@@ -213,10 +213,11 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, double x_f
 }
 
 void PassScorer::fill_columns(const cov_grid_t *map, int c0, int c1) {
-    if (cache_map_ != map || columns_.size() != static_cast<size_t>(geom_.width_cells))
+    if (cache_map_ != map || column_ready_.size() != static_cast<size_t>(geom_.width_cells))
         begin_decision(map);
     for (int32_t ix = c0; ix <= c1; ix++)
-        column(ix); // each filled once per decision
+        if (!column_ready_[static_cast<size_t>(ix)])
+            fill_column(ix); // each filled once per decision
 }
 
 bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Strip &a,
@@ -282,8 +283,7 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
         double sum = 0, n = 0;
         for (int32_t ix = c0; ix <= c1; ix++) {
-            const double m =
-                columns_[static_cast<size_t>(ix)].mean[static_cast<size_t>(iy - cache_r0_)];
+            const double m = mean_[mean_at(ix, iy)];
             if (!std::isnan(m)) {
                 sum += m;
                 n += 1;
@@ -303,7 +303,7 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
 
 void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     const Looks &lk = looks_[s->north ? 0 : 1];
-    const int K = levels_.k, R = lk.R, W = 2 * R + 1, r0 = cache_r0_;
+    const int K = levels_.k, R = lk.R, W = 2 * R + 1;
     const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
     const double cell = geom_.cell_m;
     const double y = geom_.origin_y_m + (iy + 0.5) * cell;
@@ -320,9 +320,8 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     const bool predict_row = on_leg && iy % step == 0;
     const bool eer_row = on_leg && iy % eer_step == 0;
     const bool row_in_a = y >= s->a.y_from_m && y < s->a.y_to_m;
-    const size_t mrow = static_cast<size_t>(iy - r0);
-    const size_t erow = static_cast<size_t>(iy / cache_eer_step_ - r0 / cache_eer_step_) *
-                        static_cast<size_t>(K + 1);
+    const double *mean_row = &mean_[mean_at(0, iy)];
+    const double *ent_row = eer_row ? &ent_[ent_at(0, iy)] : nullptr;
     cov_q16_t fused[COV_K_MAX];
     for (int32_t ix = s->c0; ix <= s->c1; ix++) {
         const double x = geom_.origin_x_m + (ix + 0.5) * cell;
@@ -331,8 +330,7 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
         const bool affected = on_leg && o >= -R && o <= R;
         if (!in_a && !(affected && eer_row))
             continue;
-        const Column &col = columns_[static_cast<size_t>(ix)];
-        const double now = col.mean[mrow];
+        const double now = mean_row[ix];
         if (std::isnan(now))
             continue; // outside the workspace
         if (in_a) {
@@ -353,7 +351,9 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
             s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
         }
         if (eer_row)
-            s->B += eer_cached(K, &col.ent[erow], &lk.d[at * K]) * eer_step;
+            s->B += eer_cached(K, &ent_row[static_cast<size_t>(ix) * static_cast<size_t>(K + 1)],
+                               &lk.d[at * K]) *
+                    eer_step;
     }
 }
 

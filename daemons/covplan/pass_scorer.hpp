@@ -24,7 +24,9 @@
 // cov_eer_from_look for a look in each bin. A candidate then costs O(K) per
 // cell instead of O(K^2) + 2(K+1) log2, and the ~40 candidates of a decision
 // share the work. The same doubles in the same order as cov_eer_from_look /
-// cov_hist_mean: the same decisions as without the cache.
+// cov_hist_mean: the same decisions as without the cache. The cache is laid
+// out row by row (a candidate reads it along grid rows, the cells of a row next
+// to each other), though it is filled column by column.
 //
 // Not thread-safe; no I/O; never throws after construction.
 #ifndef COV_COVPLAN_PASS_SCORER_HPP
@@ -100,11 +102,6 @@ class PassScorer {
     bool survey_cell(const cov_grid_t *map, int32_t ix, int32_t iy, const cov_q16_t **cell) const;
 
   private:
-    struct Column {
-        bool ready = false;
-        std::vector<double> mean; ///< rows cache_r0_.., NaN outside the workspace
-        std::vector<double> ent;  ///< EER rows (iy % eer_step == 0): K+1 values each
-    };
     /// One grid row's contribution to a candidate.
     struct RowScan {
         const cov_grid_t *map;
@@ -116,7 +113,19 @@ class PassScorer {
         double area_sum = 0, area_n = 0, B = 0;
     };
     void fill_columns(const cov_grid_t *map, int c0, int c1);
-    const Column &column(int32_t ix);
+    void fill_column(int32_t ix);
+    /// The cached mean of survey cell (ix, iy) (a row of the cache), NaN outside the workspace.
+    size_t mean_at(int32_t ix, int32_t iy) const {
+        return static_cast<size_t>(iy - cache_r0_) * static_cast<size_t>(geom_.width_cells) +
+               static_cast<size_t>(ix);
+    }
+    /// The first of the K+1 cached entropies of (ix, EER row iy).
+    size_t ent_at(int32_t ix, int32_t iy) const {
+        return (static_cast<size_t>(iy / cache_eer_step_ - cache_r0_ / cache_eer_step_) *
+                    static_cast<size_t>(geom_.width_cells) +
+                static_cast<size_t>(ix)) *
+               static_cast<size_t>(levels_.k + 1);
+    }
     void build_looks(bool north);
     void build_band(bool north, int band);
     void scan_row(RowScan *s, int32_t iy) const;
@@ -147,7 +156,9 @@ class PassScorer {
     // the per-decision column cache (begin_decision() at each decide/evaluate)
     const cov_grid_t *cache_map_ = nullptr;
     int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
-    std::vector<Column> columns_;
+    std::vector<uint8_t> column_ready_; ///< per grid column: filled this decision
+    std::vector<double> mean_;          ///< [row - cache_r0_][column], NaN outside the workspace
+    std::vector<double> ent_; ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
 };
 
 } // namespace cov

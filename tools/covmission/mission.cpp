@@ -296,17 +296,33 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     void on_fix(const GpsSample &g, const nav::GpsResult &r) override { report.add_fix(g, r); }
 
     // The truth at `utime`, linearly interpolated; false outside the history.
-    bool truth_at(int64_t utime, double *x, double *y) const {
-        auto it = std::lower_bound(truth_hist.begin(), truth_hist.end(), utime,
-                                   [](const TruthPos &p, int64_t u) { return p.utime < u; });
-        if (it == truth_hist.end() || (it == truth_hist.begin() && it->utime != utime))
+    // *from: an index into the history where the search may start (every
+    // entry before it is earlier than utime, else it starts over), set to the
+    // entry found: a window's samples, in increasing time, walk the history
+    // once instead of searching it per sample.
+    bool truth_at(int64_t utime, double *x, double *y, size_t *from) const {
+        size_t k = *from;
+        if (k > truth_hist.size() || (k > 0 && truth_hist[k - 1].utime >= utime))
+            k = 0;
+        for (int steps = 0; k < truth_hist.size() && truth_hist[k].utime < utime; ++k)
+            if (++steps == 16) { // far ahead: search the rest
+                k = static_cast<size_t>(
+                    std::lower_bound(truth_hist.begin() + static_cast<std::ptrdiff_t>(k),
+                                     truth_hist.end(), utime,
+                                     [](const TruthPos &p, int64_t u) { return p.utime < u; }) -
+                    truth_hist.begin());
+                break;
+            }
+        *from = k;
+        if (k == truth_hist.size() || (k == 0 && truth_hist[0].utime != utime))
             return false;
-        if (it->utime == utime) {
-            *x = it->x_m;
-            *y = it->y_m;
+        const TruthPos &b = truth_hist[k];
+        if (b.utime == utime) {
+            *x = b.x_m;
+            *y = b.y_m;
             return true;
         }
-        const TruthPos &b = *it, &a = *(it - 1);
+        const TruthPos &a = truth_hist[k - 1];
         const double f = dt_s(a.utime, utime) / dt_s(a.utime, b.utime);
         *x = a.x_m + f * (b.x_m - a.x_m);
         *y = a.y_m + f * (b.y_m - a.y_m);
@@ -322,10 +338,11 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
             t.window_start_utime + (t.window_end_utime - t.window_start_utime) / 2;
         int64_t best = -1;
         double sum = 0.0;
+        size_t from = 0;
         for (int i = 0; i < t.n_samples; i++) {
             const nav::PoseSample &p = t.samples[i];
             double tx = 0, ty = 0;
-            if (!truth_at(p.utime, &tx, &ty))
+            if (!truth_at(p.utime, &tx, &ty, &from))
                 continue;
             const double ex = p.x_m - tx, ey = p.y_m - ty;
             const double a = p.pos_cov[0], b = 0.5 * (p.pos_cov[1] + p.pos_cov[2]),

@@ -184,11 +184,10 @@ TileMirror::Result TileMirror::apply(const coverage_tile_t &t) {
     if (!same_geometry(t) || t.tx < 0 || t.ty < 0 || t.tx >= tiles_x_ || t.ty >= tiles_y_)
         return refuse("tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) +
                       "): not a tile of the mirror's grid");
-    std::vector<cov_q16_t> v;
     std::string err;
-    if (!decode_tile_values(t, &v, &err))
+    if (!decode_tile_values(t, &decoded_, &err))
         return refuse("tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) + "): " + err);
-    if (!store(t, v)) {
+    if (!store(t, decoded_)) {
         invalid_++;
         return Result::kInvalid;
     }

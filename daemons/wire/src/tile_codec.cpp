@@ -7,6 +7,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <memory>
 
 namespace cov {
@@ -55,30 +56,57 @@ int8_t compressed_encoding(int format_version) {
                                : coverage_tile_t::ENCODING_ZSTD_LE16;
 }
 
-bool inflate_zlib(const std::vector<uint8_t> &in, std::vector<uint8_t> *raw) {
-    uLongf len = static_cast<uLongf>(raw->size());
-    return uncompress(raw->data(), &len, in.data(), static_cast<uLong>(in.size())) == Z_OK &&
-           len == raw->size();
+bool inflate_zlib(const std::vector<uint8_t> &in, uint8_t *raw, size_t size) {
+    uLongf len = static_cast<uLongf>(size);
+    return uncompress(raw, &len, in.data(), static_cast<uLong>(in.size())) == Z_OK && len == size;
 }
 
-// Exactly raw->size() bytes, as the frame header says: a frame claiming another
-// size is refused before anything is inflated.
-bool inflate_zstd(const std::vector<uint8_t> &in, std::vector<uint8_t> *raw) {
-    if (ZSTD_getFrameContentSize(in.data(), in.size()) != raw->size())
+// Exactly size bytes, as the frame header says: a frame claiming another size
+// is refused before anything is inflated.
+bool inflate_zstd(const std::vector<uint8_t> &in, uint8_t *raw, size_t size) {
+    if (ZSTD_getFrameContentSize(in.data(), in.size()) != size)
         return false;
     ZSTD_DCtx *d = zstd_dctx();
-    return d &&
-           ZSTD_decompressDCtx(d, raw->data(), raw->size(), in.data(), in.size()) == raw->size();
+    return d && ZSTD_decompressDCtx(d, raw, size, in.data(), in.size()) == size;
+}
+
+// The wire's values are little-endian 16-bit; on a host that stores a
+// cov_q16_t so, values and payload bytes convert by a copy (the compiler folds
+// this test), elsewhere byte by byte.
+bool host_is_le16() {
+    const uint16_t one = 1;
+    uint8_t first = 0;
+    std::memcpy(&first, &one, 1);
+    return first == 1;
+}
+
+void values_to_le16(const cov_q16_t *v, size_t n, uint8_t *raw) {
+    if (host_is_le16()) {
+        std::memcpy(raw, v, 2 * n);
+        return;
+    }
+    for (size_t i = 0; i < n; i++) {
+        raw[2 * i] = static_cast<uint8_t>(v[i] & 0xFFu);
+        raw[2 * i + 1] = static_cast<uint8_t>(v[i] >> 8);
+    }
+}
+
+// In place: raw holds n little-endian values where v is (the same memory).
+void le16_to_values(cov_q16_t *v, size_t n) {
+    if (host_is_le16())
+        return;
+    const uint8_t *raw = reinterpret_cast<const uint8_t *>(v);
+    for (size_t i = 0; i < n; i++) {
+        uint8_t lo = raw[2 * i], hi = raw[2 * i + 1];
+        v[i] = static_cast<cov_q16_t>(lo | (hi << 8));
+    }
 }
 
 } // namespace
 
 void encode_tile_values(const cov_q16_t *v, size_t n, coverage_tile_t *t) {
     std::vector<uint8_t> raw(2 * n);
-    for (size_t i = 0; i < n; i++) {
-        raw[2 * i] = static_cast<uint8_t>(v[i] & 0xFFu);
-        raw[2 * i + 1] = static_cast<uint8_t>(v[i] >> 8);
-    }
+    values_to_le16(v, n, raw.data());
     t->format_version = coverage_tile_t::FORMAT_VERSION;
     t->n_values = static_cast<int32_t>(n);
     std::vector<uint8_t> z(ZSTD_compressBound(raw.size()));
@@ -133,28 +161,28 @@ bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, s
         return false;
     }
     const size_t n = static_cast<size_t>(t.n_values);
-    std::vector<uint8_t> raw;
+    if (t.encoding == coverage_tile_t::ENCODING_RAW_LE16 && t.data.size() != 2 * n) {
+        if (err)
+            *err = "raw tile payload has " + std::to_string(t.data.size()) + " bytes, want " +
+                   std::to_string(2 * n);
+        return false;
+    }
+    // inflated straight into out (a mirror reuses its buffer: no allocation per tile)
+    out->resize(n);
+    uint8_t *raw = reinterpret_cast<uint8_t *>(out->data());
     if (t.encoding == coverage_tile_t::ENCODING_RAW_LE16) {
-        if (t.data.size() != 2 * n) {
-            if (err)
-                *err = "raw tile payload has " + std::to_string(t.data.size()) + " bytes, want " +
-                       std::to_string(2 * n);
-            return false;
-        }
-        raw = t.data;
+        if (n > 0)
+            std::memcpy(raw, t.data.data(), 2 * n);
     } else {
-        raw.resize(2 * n);
         const bool zlib = t.encoding == coverage_tile_t::ENCODING_ZLIB_LE16;
-        if (!(zlib ? inflate_zlib(t.data, &raw) : inflate_zstd(t.data, &raw))) {
+        if (!(zlib ? inflate_zlib(t.data, raw, 2 * n) : inflate_zstd(t.data, raw, 2 * n))) {
             if (err)
                 *err = tile_name(t) + ": " + encoding_name(t.encoding) +
                        " payload corrupt or not of " + std::to_string(2 * n) + " bytes";
             return false;
         }
     }
-    out->resize(n);
-    for (size_t i = 0; i < n; i++)
-        (*out)[i] = static_cast<cov_q16_t>(raw[2 * i] | (raw[2 * i + 1] << 8));
+    le16_to_values(out->data(), n);
     return true;
 }
 

@@ -128,6 +128,7 @@ class TileMirror {
 
     GridPtr grid_;
     int32_t tiles_x_ = 0, tiles_y_ = 0; ///< of grid_
+    std::vector<cov_q16_t> decoded_;    ///< the latest tile's values (reused per tile)
     std::string last_error_;
     // loss counting (gaps_ only)
     int64_t next_seq_ = -1;       ///< seq after the latest tile (-1: nothing yet)

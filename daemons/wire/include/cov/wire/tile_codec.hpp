@@ -65,7 +65,8 @@ bool tile_format_supported(const coverage_tile_t &t, std::string *err);
 bool tile_encoding_supported(const coverage_tile_t &t, std::string *err);
 /// Decode t's payload into out (exactly t.n_values values). false and *err
 /// on a format version or encoding tile_encoding_supported() refuses, a size
-/// mismatch or a corrupt zlib or zstd payload.
+/// mismatch or a corrupt zlib or zstd payload (then out's content is
+/// unspecified).
 bool decode_tile_values(const coverage_tile_t &t, std::vector<cov_q16_t> *out, std::string *err);
 
 /// One entry of the status tile table.
