@@ -1,6 +1,8 @@
 // pass_scorer.cpp - see pass_scorer.hpp.
 #include "pass_scorer.hpp"
 
+#include "cell_entropies.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -180,8 +182,7 @@ void PassScorer::fill_column(int32_t ix) {
         const double y = geom_.origin_y_m + (iy + 0.5) * geom_.cell_m;
         if (!e || !(y >= ys && y < ye))
             continue;
-        for (int k = -1; k < K; k++)
-            e[k + 1] = cov_entropy_bits(cov_hist_mean_max(&levels_, c, k));
+        cell_entropies(levels_, c, e);
     }
     column_ready_[static_cast<size_t>(ix)] = 1;
 }
