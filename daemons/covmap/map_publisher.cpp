@@ -69,6 +69,8 @@ std::vector<MapPublisher::Send> MapPublisher::select_tiles(const cov_grid_t *liv
             const bool asked = any_requested_ && requested_[i];
             const bool written = cov_grid_tile_generation(live, tx, ty) > live_pub_gen_;
             const bool changed = written && differs_from_published(live, tx, ty);
+            if (written && !changed)
+                keep_part(live, tx, ty);
             if (written && cov_grid_tile_share(pub_.get(), live, tx, ty) != COV_OK)
                 status_error_ = "map tile share failed";
             if (full ? cov_grid_tile_allocated(live, tx, ty)
@@ -139,8 +141,18 @@ void MapPublisher::send_tiles(const cov_grid_t *live, const std::vector<Send> &s
     }
 }
 
+// A tile written since the last publication but, byte for byte, the one
+// published: its part (computed at that publication, on those bytes) still
+// holds, so update_criteria() need not compute it again.
+void MapPublisher::keep_part(const cov_grid_t *live, int32_t tx, int32_t ty) {
+    const size_t i = slot(tx, ty);
+    if (parts_current_ && i < parts_stamp_.size())
+        parts_stamp_[i] = cov_grid_tile_generation(live, tx, ty);
+}
+
 // Per tile: only the tiles written since their part was computed.
 void MapPublisher::update_criteria(const cov_grid_t *live) {
+    parts_current_ = false;
     if (!live_changed_ && have_criteria_)
         return;
     const size_t n_slots = static_cast<size_t>(tiles_x_) * static_cast<size_t>(tiles_y_);
@@ -161,6 +173,7 @@ void MapPublisher::update_criteria(const cov_grid_t *live) {
     if (cov_criteria_from_parts(parts_.data(), n_slots, region_, &objective_, &criteria_) != COV_OK)
         status_error_ = "coverage criteria failed";
     have_criteria_ = true;
+    parts_current_ = true;
 }
 
 void MapPublisher::publish(const cov_grid_t *live, const MapState &st, int64_t utime,

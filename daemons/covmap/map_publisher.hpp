@@ -84,6 +84,7 @@ class MapPublisher {
     void set_versions(const cov_grid_t *live, const std::vector<Send> &send, bool full);
     void send_tiles(const cov_grid_t *live, const std::vector<Send> &send, bool full, int64_t utime,
                     MapSink &sink);
+    void keep_part(const cov_grid_t *live, int32_t tx, int32_t ty);
     void update_criteria(const cov_grid_t *live);
     void send_status(const cov_grid_t *live, const MapState &st, int64_t utime, MapSink &sink);
 
@@ -105,6 +106,7 @@ class MapPublisher {
     bool full_ = true;         ///< the first publication is a full one
     bool live_changed_ = true; ///< live written since the last publication
     bool have_criteria_ = false;
+    bool parts_current_ = false; ///< every part was brought up to live at the last publication
     cov_criteria_t criteria_{};              ///< of live at the last publication
     std::vector<cov_criteria_part_t> parts_; ///< per tile, of live at parts_stamp_
     std::vector<uint64_t> parts_stamp_;      ///< live's tile stamp when its part was computed

@@ -22,7 +22,8 @@ const StateMat &StepWindow::gain_t(size_t i) const {
         ++gains_reused_;
         return m.Ct;
     }
-    m.Ct = b.P_pred.ldlt().solve(b.F * a.P_filt);
+    const StateMat FP = b.F.lazyProduct(a.P_filt); // as F * P_filt (see smooth())
+    m.Ct = b.P_pred.ldlt().solve(FP);
     m.serial_a = serial_[i];
     m.serial_b = serial_[i + 1];
     memo_ok_[i] = 1;
@@ -121,7 +122,12 @@ void StepWindow::smooth(std::vector<StateVec> *xs, std::vector<StateMat> *Ps) co
         const StateMat &Ct = gain_t(i);
         const StateMat C = Ct.transpose();
         (*xs)[i] = a.x_filt + C * ((*xs)[i + 1] - b.x_pred);
-        StateMat P = a.P_filt + C * ((*Ps)[i + 1] - b.P_pred) * Ct;
+        // Eigen's coefficient-based product: each element the same sum in the
+        // same order as its blocked one gives for 8 x 8 (test_step_window
+        // checks against operator*), without the blocking's packing and setup.
+        const StateMat CD = C.lazyProduct((*Ps)[i + 1] - b.P_pred);
+        const StateMat CDCt = CD.lazyProduct(Ct);
+        StateMat P = a.P_filt + CDCt;
         (*Ps)[i] = 0.5 * (P + P.transpose());
     }
 }

@@ -18,12 +18,14 @@ static inline double hist_q16_to_miss(cov_q16_t q) {
     return ((double)q + 1.0) / COV_Q16_SCALE;
 }
 
-/* cov_hist_mean: the lower Riemann sum, level by level in order. */
+/* cov_hist_mean: the lower Riemann sum, level by level in order. A level at
+ * COV_Q16_ONE (M = 1 exactly) adds (w_i - w_{i-1}) * 0 = +0, which leaves the
+ * sum (>= 0.5) as it is, bit for bit: no branch per level, whose outcome
+ * changes within a cell and so was mispredicted about once per cell. */
 static inline double hist_mean(const cov_levels_t *levels, const cov_q16_t *cell) {
     double sum = 0.5, prev = 0.5;
     for (int i = 0; i < levels->k; i++) {
-        if (cell[i] != COV_Q16_ONE)
-            sum += (levels->w[i] - prev) * (1.0 - hist_q16_to_miss(cell[i]));
+        sum += (levels->w[i] - prev) * (1.0 - hist_q16_to_miss(cell[i]));
         prev = levels->w[i];
     }
     return sum;

@@ -3,6 +3,7 @@
 // reuses the gains of the steps that did not change.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -17,8 +18,8 @@ using cov::nav::StepWindow;
 namespace {
 
 // A seeded filter-like step: a random SPD P_pred, P_filt = 0.9 P_pred, a
-// random near-identity transition.
-Step random_step(std::mt19937_64 &rng, int64_t utime) {
+// random transition, identity plus f_noise times a standard normal.
+Step random_step(std::mt19937_64 &rng, int64_t utime, double f_noise = 0.01) {
     std::normal_distribution<double> n(0.0, 1.0);
     Step s;
     s.utime = utime;
@@ -28,7 +29,7 @@ Step random_step(std::mt19937_64 &rng, int64_t utime) {
     s.P_pred = A * A.transpose() + StateMat::Identity();
     s.P_filt = 0.9 * s.P_pred;
     for (int i = 0; i < s.F.size(); i++)
-        s.F.data()[i] += 0.01 * n(rng);
+        s.F.data()[i] += f_noise * n(rng);
     for (int i = 0; i < s.x_pred.size(); i++) {
         s.x_pred(i) = n(rng);
         s.x_filt(i) = s.x_pred(i) + 0.1 * n(rng);
@@ -133,4 +134,49 @@ TEST(StepWindow, GainMemoStaysExactThroughMerges) {
     }
     EXPECT_GT(w.merges(), 0);
     EXPECT_GT(w.gains_reused(), 0);
+}
+
+namespace {
+// The RTS smoother as written in the textbook, with Eigen's operator* (its
+// blocked products for 8 x 8) and no memo: the reference smooth() must match.
+Smoothed smooth_reference(const StepWindow &w) {
+    const size_t n = static_cast<size_t>(w.size());
+    Smoothed r{std::vector<StateVec>(n), std::vector<StateMat>(n)};
+    r.xs[n - 1] = w.at(static_cast<int64_t>(n - 1)).x_filt;
+    r.Ps[n - 1] = w.at(static_cast<int64_t>(n - 1)).P_filt;
+    for (size_t i = n - 1; i-- > 0;) {
+        const Step &a = w.at(static_cast<int64_t>(i)), &b = w.at(static_cast<int64_t>(i + 1));
+        const StateMat Ct = b.P_pred.ldlt().solve(b.F * a.P_filt);
+        const StateMat C = Ct.transpose();
+        r.xs[i] = a.x_filt + C * (r.xs[i + 1] - b.x_pred);
+        const StateMat P = a.P_filt + C * (r.Ps[i + 1] - b.P_pred) * Ct;
+        r.Ps[i] = 0.5 * (P + P.transpose());
+    }
+    return r;
+}
+} // namespace
+
+// GIVEN 20 windows of 200 seeded steps with covariances over 6 decades and
+//       transitions far from the identity
+// WHEN each is smoothed
+// THEN the smoothed states and covariances equal the textbook smoother's with
+//      Eigen's operator* products, bit for bit (smooth() uses the
+//      coefficient-based products, which must sum in the same order).
+TEST(StepWindow, SmoothsBitForBitAsTheTextbookProducts) {
+    std::mt19937_64 rng(14);
+    std::uniform_real_distribution<double> decade(-3.0, 3.0);
+    for (int win = 0; win < 20; win++) {
+        StepWindow w(256);
+        for (int i = 0; i < 200; i++) {
+            Step s = random_step(rng, i, 0.5);
+            const double scale = std::pow(10.0, decade(rng));
+            s.P_pred *= scale;
+            s.P_filt *= scale;
+            if (i == 0)
+                w.restart(s);
+            else
+                w.push(s);
+        }
+        ASSERT_TRUE(SameBits(smooth(w), smooth_reference(w))) << "window " << win;
+    }
 }
