@@ -252,6 +252,7 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Stri
         std::max(jd + R, std::isfinite(a.x_to_m) ? col_of(a.x_to_m) : col_of(legs_.xmax_m())) + 1);
     fill_columns(map, c0, c1);
     RowScan s{map, north, jd, c0, c1, a, span, &pieces};
+    strip_columns(c0, c1, a.x_from_m, a.x_to_m, &s.a_lo, &s.a_hi);
     // rows neither on the leg nor in the strip add nothing: a partial leg scans fewer
     auto row_of = [&](double y, int fallback) {
         return std::isfinite(y) ? static_cast<int>(std::floor((y - geom_.origin_y_m) / cell))
@@ -302,60 +303,111 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
     return true;
 }
 
+// The columns in [c0, c1] whose cell centres x = origin + (ix + 0.5) cell (as
+// scan_row computes them) satisfy x_from < x <= x_to, as [*lo, *hi] (empty:
+// *lo > *hi). x is nondecreasing in ix, so both tests flip once: bisection.
+void PassScorer::strip_columns(int c0, int c1, double x_from, double x_to, int *lo,
+                               int *hi) const {
+    auto x_of = [&](int ix) { return geom_.origin_x_m + (ix + 0.5) * geom_.cell_m; };
+    int l = c0, h = c1 + 1; // the first ix with x > x_from
+    while (l < h) {
+        const int m = l + (h - l) / 2;
+        if (x_of(m) > x_from)
+            h = m;
+        else
+            l = m + 1;
+    }
+    *lo = l;
+    h = c1 + 1; // the first ix with x > x_to
+    while (l < h) {
+        const int m = l + (h - l) / 2;
+        if (x_of(m) <= x_to)
+            l = m + 1;
+        else
+            h = m;
+    }
+    *hi = l - 1;
+}
+
+namespace {
+/// The strip's cells of a row that no look reaches, [from, to]: their mean as it is.
+void add_strip(const double *mean_row, int from, int to, double *sum, double *n) {
+    double s = *sum, c = *n; // locals: mean_row could alias the sums
+    for (int ix = from; ix <= to; ix++) {
+        const double now = mean_row[ix];
+        if (!std::isnan(now)) { // NaN: outside the workspace
+            s += now;
+            c += 1;
+        }
+    }
+    *sum = s;
+    *n = c;
+}
+} // namespace
+
+// A row's cells in increasing ix, so the sums take the same doubles in the
+// same order as one loop over [c0, c1] testing each cell: the strip's cells
+// left of the swath, the swath's cells, the strip's cells right of it.
 void PassScorer::scan_row(RowScan *s, int32_t iy) const {
+    const Looks &lk = looks_[s->north ? 0 : 1];
+    const double y = geom_.origin_y_m + (iy + 0.5) * geom_.cell_m;
+    RowLook r{};
+    r.on = s->span; // the piece flown over this row, if any
+    for (const LegSpan &p : *s->pieces)
+        if (y >= p.y0_m && y < p.y1_m) {
+            r.on = p;
+            r.on_leg = true;
+            break;
+        }
+    const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
+    r.band = drift_.band_at(s->north ? y - r.on.y0_m : r.on.y1_m - y);
+    r.predict = r.on_leg && iy % step == 0;
+    r.eer = r.on_leg && iy % eer_step == 0;
+    r.in_a = y >= s->a.y_from_m && y < s->a.y_to_m;
+    if (!r.in_a && !r.eer)
+        return; // no cell of the row adds anything
+    const double *mean_row = &mean_[mean_at(0, iy)];
+    const int shift = s->jd + lk.shift[r.band];
+    const int f0 = r.on_leg ? std::max(s->c0, shift - lk.R) : s->c1 + 1;
+    const int f1 = r.on_leg ? std::min(s->c1, shift + lk.R) : s->c1;
+    if (r.in_a)
+        add_strip(mean_row, std::max(s->c0, s->a_lo), std::min(f0 - 1, s->a_hi), &s->area_sum,
+                  &s->area_n);
+    for (int32_t ix = f0; ix <= f1; ix++)
+        swath_cell(s, r, iy, ix, mean_row[ix]);
+    if (r.in_a)
+        add_strip(mean_row, std::max(f1 + 1, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
+                  &s->area_n);
+}
+
+// One cell of the swath (ix within R of the row's drift-shifted offset).
+void PassScorer::swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix,
+                            double now) const {
     const Looks &lk = looks_[s->north ? 0 : 1];
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
     const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
-    const double cell = geom_.cell_m;
-    const double y = geom_.origin_y_m + (iy + 0.5) * cell;
-    LegSpan on = s->span; // the piece flown over this row, if any
-    bool on_leg = false;
-    for (const LegSpan &p : *s->pieces)
-        if (y >= p.y0_m && y < p.y1_m) {
-            on = p;
-            on_leg = true;
-            break;
-        }
-    const double ys = on.y0_m, ye = on.y1_m;
-    const int band = drift_.band_at(s->north ? y - ys : ye - y);
-    const bool predict_row = on_leg && iy % step == 0;
-    const bool eer_row = on_leg && iy % eer_step == 0;
-    const bool row_in_a = y >= s->a.y_from_m && y < s->a.y_to_m;
-    const double *mean_row = &mean_[mean_at(0, iy)];
-    const double *ent_row = eer_row ? &ent_[ent_at(0, iy)] : nullptr;
-    cov_q16_t fused[COV_K_MAX];
-    for (int32_t ix = s->c0; ix <= s->c1; ix++) {
-        const double x = geom_.origin_x_m + (ix + 0.5) * cell;
-        const bool in_a = row_in_a && x <= s->a.x_to_m && x > s->a.x_from_m;
-        const int o = ix - s->jd - lk.shift[band];
-        const bool affected = on_leg && o >= -R && o <= R;
-        if (!in_a && !(affected && eer_row))
-            continue;
-        const double now = mean_row[ix];
-        if (std::isnan(now))
-            continue; // outside the workspace
-        if (in_a) {
-            s->area_sum += now;
-            s->area_n += 1;
-        }
-        if (!affected)
-            continue;
-        const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(o + R);
-        if (!lk.nonzero[at])
-            continue;
-        if (in_a && predict_row) {
-            const cov_q16_t *c = nullptr;
-            survey_cell(s->map, ix, iy, &c); // a workspace cell: its mean is cached
-            const cov_q16_t *q = &lk.q[at * K];
-            for (int k = 0; k < K; k++)
-                fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
-            s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
-        }
-        if (eer_row)
-            s->B += eer_cached(K, &ent_row[static_cast<size_t>(ix) * static_cast<size_t>(K + 1)],
-                               &lk.d[at * K]) *
-                    eer_step;
+    const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
+    if ((!in_a && !r.eer) || std::isnan(now))
+        return; // nothing to add, or outside the workspace
+    if (in_a) {
+        s->area_sum += now;
+        s->area_n += 1;
     }
+    const int o = ix - s->jd - lk.shift[r.band];
+    const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
+    if (!lk.nonzero[at])
+        return;
+    if (in_a && r.predict) {
+        const cov_q16_t *c = nullptr;
+        survey_cell(s->map, ix, iy, &c); // a workspace cell: its mean is cached
+        const cov_q16_t *q = &lk.q[at * K];
+        cov_q16_t fused[COV_K_MAX];
+        for (int k = 0; k < K; k++)
+            fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
+        s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
+    }
+    if (r.eer)
+        s->B += eer_cached(K, &ent_[ent_at(ix, iy)], &lk.d[at * K]) * eer_step;
 }
 
 } // namespace cov

@@ -110,7 +110,14 @@ class PassScorer {
         Strip a;
         LegSpan span;                       ///< from the first piece's start to the last's end
         const std::vector<LegSpan> *pieces; ///< the pieces flown, in increasing y
+        int a_lo = 0, a_hi = -1; ///< the columns of a's x range (strip_columns)
         double area_sum = 0, area_n = 0, B = 0;
+    };
+    /// What one row of a candidate is: the piece over it, its band, which sums it feeds.
+    struct RowLook {
+        LegSpan on;
+        bool on_leg = false, predict = false, eer = false, in_a = false;
+        int band = 0;
     };
     void fill_columns(const cov_grid_t *map, int c0, int c1);
     void fill_column(int32_t ix);
@@ -128,7 +135,9 @@ class PassScorer {
     }
     void build_looks(bool north);
     void build_band(bool north, int band);
+    void strip_columns(int c0, int c1, double x_from, double x_to, int *lo, int *hi) const;
     void scan_row(RowScan *s, int32_t iy) const;
+    void swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix, double now) const;
     bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
 
     PlanConfig cfg_;
