@@ -160,6 +160,8 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
         rows > 0 ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
                  : 0;
     column_ready_.assign(width, 0);
+    unseen_ent_.resize(static_cast<size_t>(levels_.k + 1));
+    cell_entropies(levels_, nullptr, unseen_ent_.data());
     // sized once per geometry; a column's values are written when it is filled
     mean_.resize(rows * width);
     ent_.resize(eer_rows * width * static_cast<size_t>(levels_.k + 1));
@@ -178,11 +180,16 @@ void PassScorer::fill_column(int32_t ix) {
         const cov_q16_t *c = nullptr;
         if (!survey_cell(cache_map_, ix, iy, &c))
             continue;
+        if (c && never_seen(c, K))
+            c = nullptr; // the same doubles as no tile: every level is COV_Q16_ONE
         mean = c ? cov_hist_mean(&levels_, c) : 0.5;
         const double y = geom_.origin_y_m + (iy + 0.5) * geom_.cell_m;
         if (!e || !(y >= ys && y < ye))
             continue;
-        cell_entropies(levels_, c, e);
+        if (c)
+            cell_entropies(levels_, c, e);
+        else
+            std::copy(unseen_ent_.begin(), unseen_ent_.end(), e);
     }
     column_ready_[static_cast<size_t>(ix)] = 1;
 }

@@ -168,6 +168,7 @@ class PassScorer {
     std::vector<uint8_t> column_ready_; ///< per grid column: filled this decision
     std::vector<double> mean_;          ///< [row - cache_r0_][column], NaN outside the workspace
     std::vector<double> ent_; ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
+    std::vector<double> unseen_ent_; ///< the K+1 entropies of a never-seen cell
 };
 
 } // namespace cov

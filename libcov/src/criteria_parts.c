@@ -50,7 +50,19 @@ typedef struct {
     cov_shortfall_part_t s;
 } acc_t;
 
+/* 1 if every level of the cell is COV_Q16_ONE (never seen): its mean is 0.5
+ * exactly (hist_inline.h) and M_1 = 1, so it adds nothing to either part. No
+ * floating point: cheaper than finding that out through the mean. */
+static inline int never_seen(const cov_q16_t *c, int k) {
+    unsigned miss = 0;
+    for (int i = 0; i < k; i++)
+        miss |= (unsigned)(cov_q16_t)~c[i];
+    return miss == 0;
+}
+
 static inline void add_cell(acc_t *a, const cov_q16_t *c) {
+    if (never_seen(c, a->lv->k))
+        return;
     if (a->crit) {
         const double gain = hist_mean(a->lv, c) - 0.5;
         if (gain > 0.0) { /* else nothing seen */

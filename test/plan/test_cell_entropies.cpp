@@ -47,3 +47,22 @@ TEST(CellEntropies, EqualTheReferenceBitForBit) {
         }
     }
 }
+
+// GIVEN a cell whose K = 16 levels are all COV_Q16_ONE (never seen) and a seen one
+// WHEN never_seen() classifies them
+// THEN only the first is never seen, and it has the mean and the entropies of
+//      "no tile" (what the scorer caches for it instead), bit for bit.
+TEST(CellEntropies, ANeverSeenCellReadsAsNoTile) {
+    cov_levels_t lv{};
+    ASSERT_EQ(cov_levels_default(16, nullptr, 0, &lv), COV_OK);
+    std::vector<cov_q16_t> unseen(16, COV_Q16_ONE), seen(16, COV_Q16_ONE);
+    seen[15] = COV_Q16_ONE - 1;
+    EXPECT_TRUE(cov::never_seen(unseen.data(), 16));
+    EXPECT_FALSE(cov::never_seen(seen.data(), 16));
+    EXPECT_TRUE(same_bits(cov_hist_mean(&lv, unseen.data()), 0.5));
+    double a[COV_K_MAX + 1], b[COV_K_MAX + 1];
+    cov::cell_entropies(lv, unseen.data(), a);
+    cov::cell_entropies(lv, nullptr, b);
+    for (int k = 0; k <= 16; k++)
+        EXPECT_TRUE(same_bits(a[k], b[k])) << "bin " << k - 1;
+}
