@@ -101,6 +101,21 @@ void PassScorer::observe(const std::vector<cov_pose_sample_t> &smoothed, double 
     looks_[0].valid = looks_[1].valid = false;
 }
 
+namespace {
+/// The weights of cov_eer_from_look's terms for a look of miss probabilities
+/// miss[0..K-1]: p[0] = miss[0] (no detection above w_1), p[k + 1] =
+/// miss[k + 1] - miss[k] (miss[K] = 1), or 0 where that is <= 0 (a bin
+/// cov_eer_from_look skips).
+void look_bin_weights(int K, const double *miss, double *p) {
+    p[0] = miss[0];
+    for (int k = 0; k < K; k++) {
+        const double next = k + 1 < K ? miss[k + 1] : 1.0;
+        const double pk = next - miss[k];
+        p[k + 1] = pk <= 0.0 ? 0.0 : pk; // (a NaN stays NaN, as there)
+    }
+}
+} // namespace
+
 void PassScorer::build_band(bool north, int b) {
     Looks &lk = looks_[north ? 0 : 1];
     const int K = levels_.k;
@@ -117,6 +132,7 @@ void PassScorer::build_band(bool north, int b) {
             nz |= lk.q[at * K + k] != COV_Q16_ONE;
         }
         lk.nonzero[at] = static_cast<uint8_t>(nz);
+        look_bin_weights(K, &lk.d[at * K], &lk.p[at * (K + 1)]);
     }
 }
 
@@ -139,6 +155,7 @@ void PassScorer::build_looks(bool north) {
     lk.q.assign(static_cast<size_t>(bands) * W * K, COV_Q16_ONE);
     lk.d.assign(static_cast<size_t>(bands) * W * K, 1.0);
     lk.nonzero.assign(static_cast<size_t>(bands) * W, 0);
+    lk.p.assign(static_cast<size_t>(bands) * W * (K + 1), 0.0);
     for (int b = 0; b < bands; b++)
         build_band(north, b);
     lk.valid = true;
@@ -196,17 +213,14 @@ void PassScorer::fill_column(int32_t ix) {
 
 namespace {
 /// cov_eer_from_look on the cached entropies (ent[0]: no look in any bin,
-/// ent[k + 1]: a look in bin k), the same operations in the same order.
-double eer_cached(int K, const double *ent, const double *miss) {
+/// ent[k + 1]: a look in bin k) and the look's bin weights (look_bin_weights),
+/// the same operations in the same order: a bin it skips has weight 0, and
+/// adding 0 * ent (finite, >= 0) to eh (>= +0) leaves eh as it is.
+double eer_cached(int K, const double *ent, const double *p) {
     const double h0 = ent[0];
-    double eh = miss[0] * h0;
-    for (int k = 0; k < K; k++) {
-        const double next = k + 1 < K ? miss[k + 1] : 1.0;
-        const double pk = next - miss[k];
-        if (pk <= 0.0)
-            continue;
-        eh += pk * ent[k + 1];
-    }
+    double eh = p[0] * h0;
+    for (int k = 0; k < K; k++)
+        eh += p[k + 1] * ent[k + 1];
     const double eer = h0 - eh;
     return eer > 0.0 ? eer : 0.0;
 }
@@ -414,7 +428,7 @@ void PassScorer::swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix
         s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
     }
     if (r.eer)
-        s->B += eer_cached(K, &ent_[ent_at(ix, iy)], &lk.d[at * K]) * eer_step;
+        s->B += eer_cached(K, &ent_[ent_at(ix, iy)], &lk.p[at * (K + 1)]) * eer_step;
 }
 
 } // namespace cov

@@ -158,6 +158,7 @@ class PassScorer {
         bool valid = false;
         std::vector<cov_q16_t> q;
         std::vector<double> d;
+        std::vector<double> p; ///< [band][offset + R] -> K+1 bin weights (look_bin_weights)
         std::vector<uint8_t> nonzero;
     };
     Looks looks_[2];
