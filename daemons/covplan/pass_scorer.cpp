@@ -394,19 +394,37 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     if (r.in_a)
         add_strip(mean_row, std::max(s->c0, s->a_lo), std::min(f0 - 1, s->a_hi), &s->area_sum,
                   &s->area_n);
+    if (r.eer && f0 <= f1)
+        swath_eer(lk, r.band, shift, iy, f0, f1);
     for (int32_t ix = f0; ix <= f1; ix++)
-        swath_cell(s, r, iy, ix, mean_row[ix]);
+        swath_cell(s, r, iy, ix, mean_row[ix], r.eer ? eer_[static_cast<size_t>(ix - f0)] : 0.0);
     if (r.in_a)
         add_strip(mean_row, std::max(f1 + 1, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
                   &s->area_n);
 }
 
-// One cell of the swath (ix within R of the row's drift-shifted offset).
-void PassScorer::swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix,
-                            double now) const {
-    const Looks &lk = looks_[s->north ? 0 : 1];
+// The EER term of every swath cell of an EER row, [f0, f1], before any is
+// added: the cells' sums do not depend on each other, so the processor works
+// on several at once (they are added to B in order, by swath_cell).
+void PassScorer::swath_eer(const Looks &lk, int band, int shift, int32_t iy, int32_t f0,
+                           int32_t f1) const {
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
     const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
+    eer_.resize(static_cast<size_t>(W));
+    for (int32_t ix = f0; ix <= f1; ix++) {
+        const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(ix - shift + R);
+        eer_[static_cast<size_t>(ix - f0)] =
+            eer_cached(K, &ent_[ent_at(ix, iy)], &lk.p[at * (K + 1)]) * eer_step;
+    }
+}
+
+// One cell of the swath (ix within R of the row's drift-shifted offset);
+// eer_bits: its EER term (swath_eer), on an EER row.
+void PassScorer::swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix, double now,
+                            double eer_bits) const {
+    const Looks &lk = looks_[s->north ? 0 : 1];
+    const int K = levels_.k, R = lk.R, W = 2 * R + 1;
+    const int step = cfg_.eval_row_step;
     const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
     if ((!in_a && !r.eer) || std::isnan(now))
         return; // nothing to add, or outside the workspace
@@ -428,7 +446,7 @@ void PassScorer::swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix
         s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
     }
     if (r.eer)
-        s->B += eer_cached(K, &ent_[ent_at(ix, iy)], &lk.p[at * (K + 1)]) * eer_step;
+        s->B += eer_bits;
 }
 
 } // namespace cov

@@ -137,7 +137,8 @@ class PassScorer {
     void build_band(bool north, int band);
     void strip_columns(int c0, int c1, double x_from, double x_to, int *lo, int *hi) const;
     void scan_row(RowScan *s, int32_t iy) const;
-    void swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix, double now) const;
+    void swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix, double now,
+                    double eer_bits) const;
     bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
 
     PlanConfig cfg_;
@@ -162,6 +163,8 @@ class PassScorer {
         std::vector<uint8_t> nonzero;
     };
     Looks looks_[2];
+    void swath_eer(const Looks &lk, int band, int shift, int32_t iy, int32_t f0, int32_t f1) const;
+    mutable std::vector<double> eer_; ///< swath_eer's terms of the row being scanned
 
     // the per-decision column cache (begin_decision() at each decide/evaluate)
     const cov_grid_t *cache_map_ = nullptr;
