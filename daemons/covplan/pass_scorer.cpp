@@ -396,8 +396,7 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
                   &s->area_n);
     if (r.eer && f0 <= f1)
         swath_eer(lk, r.band, shift, iy, f0, f1);
-    for (int32_t ix = f0; ix <= f1; ix++)
-        swath_cell(s, r, iy, ix, mean_row[ix], r.eer ? eer_[static_cast<size_t>(ix - f0)] : 0.0);
+    swath_cells(s, r, iy, f0, f1, mean_row);
     if (r.in_a)
         add_strip(mean_row, std::max(f1 + 1, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
                   &s->area_n);
@@ -418,35 +417,44 @@ void PassScorer::swath_eer(const Looks &lk, int band, int shift, int32_t iy, int
     }
 }
 
-// One cell of the swath (ix within R of the row's drift-shifted offset);
-// eer_bits: its EER term (swath_eer), on an EER row.
-void PassScorer::swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix, double now,
-                            double eer_bits) const {
+// The swath's cells [f0, f1] of a row (within R of its drift-shifted
+// offset), in increasing ix; eer_[ix - f0]: a cell's EER term (swath_eer).
+void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1,
+                             const double *mean_row) const {
     const Looks &lk = looks_[s->north ? 0 : 1];
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
     const int step = cfg_.eval_row_step;
-    const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
-    if ((!in_a && !r.eer) || std::isnan(now))
-        return; // nothing to add, or outside the workspace
-    if (in_a) {
-        s->area_sum += now;
-        s->area_n += 1;
+    const int shift = s->jd + lk.shift[r.band];
+    const uint8_t *nonzero = &lk.nonzero[static_cast<size_t>(r.band) * W];
+    double area_sum = s->area_sum, area_n = s->area_n, B = s->B; // locals: no aliasing
+    for (int32_t ix = f0; ix <= f1; ix++) {
+        const double now = mean_row[ix];
+        const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
+        if ((!in_a && !r.eer) || std::isnan(now))
+            continue; // nothing to add, or outside the workspace
+        if (in_a) {
+            area_sum += now;
+            area_n += 1;
+        }
+        const int o = ix - shift;
+        if (!nonzero[o + R])
+            continue;
+        if (in_a && r.predict) {
+            const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
+            const cov_q16_t *c = nullptr;
+            survey_cell(s->map, ix, iy, &c); // a workspace cell: its mean is cached
+            const cov_q16_t *q = &lk.q[at * K];
+            cov_q16_t fused[COV_K_MAX];
+            for (int k = 0; k < K; k++)
+                fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
+            area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
+        }
+        if (r.eer)
+            B += eer_[static_cast<size_t>(ix - f0)];
     }
-    const int o = ix - s->jd - lk.shift[r.band];
-    const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
-    if (!lk.nonzero[at])
-        return;
-    if (in_a && r.predict) {
-        const cov_q16_t *c = nullptr;
-        survey_cell(s->map, ix, iy, &c); // a workspace cell: its mean is cached
-        const cov_q16_t *q = &lk.q[at * K];
-        cov_q16_t fused[COV_K_MAX];
-        for (int k = 0; k < K; k++)
-            fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
-        s->area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
-    }
-    if (r.eer)
-        s->B += eer_bits;
+    s->area_sum = area_sum;
+    s->area_n = area_n;
+    s->B = B;
 }
 
 } // namespace cov

@@ -137,8 +137,8 @@ class PassScorer {
     void build_band(bool north, int band);
     void strip_columns(int c0, int c1, double x_from, double x_to, int *lo, int *hi) const;
     void scan_row(RowScan *s, int32_t iy) const;
-    void swath_cell(RowScan *s, const RowLook &r, int32_t iy, int32_t ix, double now,
-                    double eer_bits) const;
+    void swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1,
+                     const double *mean_row) const;
     bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
 
     PlanConfig cfg_;
