@@ -107,7 +107,7 @@ class MapPublisher {
     bool live_changed_ = true; ///< live written since the last publication
     bool have_criteria_ = false;
     bool parts_current_ = false; ///< every part was brought up to live at the last publication
-    cov_criteria_t criteria_{};              ///< of live at the last publication
+    cov_criteria_t criteria_{};  ///< of live at the last publication
     std::vector<cov_criteria_part_t> parts_; ///< per tile, of live at parts_stamp_
     std::vector<uint64_t> parts_stamp_;      ///< live's tile stamp when its part was computed
     std::string status_error_;

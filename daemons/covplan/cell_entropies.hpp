@@ -34,7 +34,6 @@ inline void cell_entropies(const cov_levels_t &lv, const cov_q16_t *c, double *e
     }
 }
 
-
 /// Every level of the cell is COV_Q16_ONE (never seen): it reads as no tile
 /// (cov_hist_mean 0.5, cell_entropies as for nullptr), bit for bit.
 inline bool never_seen(const cov_q16_t *c, int k) {

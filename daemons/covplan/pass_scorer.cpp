@@ -174,8 +174,9 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     const size_t width = static_cast<size_t>(geom_.width_cells);
     const size_t rows = static_cast<size_t>(std::max(cache_r1_ - cache_r0_ + 1, 0));
     const size_t eer_rows =
-        rows > 0 ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
-                 : 0;
+        rows > 0
+            ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
+            : 0;
     column_ready_.assign(width, 0);
     unseen_ent_.resize(static_cast<size_t>(levels_.k + 1));
     cell_entropies(levels_, nullptr, unseen_ent_.data());
@@ -327,8 +328,7 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
 // The columns in [c0, c1] whose cell centres x = origin + (ix + 0.5) cell (as
 // scan_row computes them) satisfy x_from < x <= x_to, as [*lo, *hi] (empty:
 // *lo > *hi). x is nondecreasing in ix, so both tests flip once: bisection.
-void PassScorer::strip_columns(int c0, int c1, double x_from, double x_to, int *lo,
-                               int *hi) const {
+void PassScorer::strip_columns(int c0, int c1, double x_from, double x_to, int *lo, int *hi) const {
     auto x_of = [&](int ix) { return geom_.origin_x_m + (ix + 0.5) * geom_.cell_m; };
     int l = c0, h = c1 + 1; // the first ix with x > x_from
     while (l < h) {

@@ -110,7 +110,7 @@ class PassScorer {
         Strip a;
         LegSpan span;                       ///< from the first piece's start to the last's end
         const std::vector<LegSpan> *pieces; ///< the pieces flown, in increasing y
-        int a_lo = 0, a_hi = -1; ///< the columns of a's x range (strip_columns)
+        int a_lo = 0, a_hi = -1;            ///< the columns of a's x range (strip_columns)
         double area_sum = 0, area_n = 0, B = 0;
     };
     /// What one row of a candidate is: the piece over it, its band, which sums it feeds.
@@ -171,8 +171,8 @@ class PassScorer {
     int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
     std::vector<uint8_t> column_ready_; ///< per grid column: filled this decision
     std::vector<double> mean_;          ///< [row - cache_r0_][column], NaN outside the workspace
-    std::vector<double> ent_; ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
-    std::vector<double> unseen_ent_; ///< the K+1 entropies of a never-seen cell
+    std::vector<double> ent_;           ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
+    std::vector<double> unseen_ent_;    ///< the K+1 entropies of a never-seen cell
 };
 
 } // namespace cov

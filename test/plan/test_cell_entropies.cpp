@@ -24,7 +24,9 @@ std::vector<cov_q16_t> random_cell(std::mt19937_64 &rng, int K) {
     return c;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 } // namespace
 
