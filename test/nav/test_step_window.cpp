@@ -60,6 +60,13 @@ Smoothed smooth_fresh(const StepWindow &w) {
     return r;
 }
 
+// A window of n seeded steps from rng.
+void fill_window(std::mt19937_64 &rng, int n, StepWindow *w) {
+    w->restart(random_step(rng, 0));
+    for (int i = 1; i < n; i++)
+        w->push(random_step(rng, i));
+}
+
 ::testing::AssertionResult SameBits(const Smoothed &a, const Smoothed &b) {
     if (a.xs.size() != b.xs.size())
         return ::testing::AssertionFailure() << "sizes " << a.xs.size() << " vs " << b.xs.size();
@@ -81,9 +88,7 @@ Smoothed smooth_fresh(const StepWindow &w) {
 TEST(StepWindow, GainMemoSmoothsBitForBitAsWithoutIt) {
     std::mt19937_64 rng(11);
     StepWindow w(256);
-    w.restart(random_step(rng, 0));
-    for (int i = 1; i < 120; i++)
-        w.push(random_step(rng, i));
+    fill_window(rng, 120, &w);
     ASSERT_TRUE(SameBits(smooth(w), smooth_fresh(w)));
     EXPECT_EQ(w.gains_computed(), 119);
     for (int fix = 0; fix < 10; fix++) {
@@ -107,9 +112,7 @@ TEST(StepWindow, GainMemoSmoothsBitForBitAsWithoutIt) {
 TEST(StepWindow, GainMemoFollowsTheStepsAcrossDropBefore) {
     std::mt19937_64 rng(12);
     StepWindow w(256);
-    w.restart(random_step(rng, 0));
-    for (int i = 1; i < 120; i++)
-        w.push(random_step(rng, i));
+    fill_window(rng, 120, &w);
     smooth(w);
     const int64_t computed = w.gains_computed(), reused = w.gains_reused();
     w.drop_before(50);
