@@ -80,6 +80,7 @@ bool PassScorer::prepare(const cov_grid_t *map) {
     geom_ = survey_grid(*g, legs_);
     levels_ = g->levels;
     looks_[0].valid = looks_[1].valid = false;
+    cache_map_ = nullptr; // the column cache is sized for the old geometry and levels
     cov_lookmodel_t *lm = nullptr;
     if (cov_lookmodel_create(curve_, &levels_, &lm) != COV_OK)
         return false;
