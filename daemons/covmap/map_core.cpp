@@ -133,7 +133,7 @@ Input MapCore::on_trajectory(const nav_trajectory_t &m, MapSink *sink) {
     int64_t *rej = &counters_.trajectory_rejected;
     if (!time_ok(m.utime))
         return reject(rej, "NAV_TRAJECTORY utime out of range");
-    if (m.n_samples < 1 || static_cast<size_t>(m.n_samples) != m.samples.size())
+    if (m.n_samples < 0 || static_cast<size_t>(m.n_samples) != m.samples.size())
         return reject(rej, "NAV_TRAJECTORY n_samples does not match its samples",
                       "NAV_TRAJECTORY n_samples " + std::to_string(m.n_samples) +
                           " does not match its samples");
@@ -155,6 +155,7 @@ Input MapCore::on_trajectory(const nav_trajectory_t &m, MapSink *sink) {
         tr.push_back(to_pose(p));
     }
     ++counters_.trajectory_accepted;
+    counters_.trajectory_void += tr.empty();
     last_utime_ = std::max(last_utime_, m.utime);
     // A window folded before, re-published (covnav extends it to each later
     // fix of the same surfacing, ~1 Hz), is refolded at most once per

@@ -20,6 +20,7 @@ struct MapCounters {
     int64_t tiles_resent = 0;    ///< unchanged tiles re-sent because a request named them
     int64_t tiles_unchanged = 0; ///< written tiles not sent: their bytes equal the published ones
     int64_t redo_deferred = 0;   ///< re-published windows held for the next publication
+    int64_t trajectory_void = 0; ///< accepted windows without samples (a reset): looks dropped
 };
 
 /// The counters COVERAGE_STATUS carries.

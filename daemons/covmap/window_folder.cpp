@@ -102,6 +102,8 @@ std::string WindowFolder::fold_leg(const Leg &leg, const std::vector<cov_pose_sa
     fin.window_id = leg.window_id;
     fin.curve = leg.curve;
     const int64_t t0 = leg.samples.front().utime, t1 = leg.samples.back().utime;
+    if (leg.window_id == window && tr.empty())
+        return ""; // a void window (covnav reset): where the vehicle was is not known
     if (leg.window_id == window && t0 >= tr.front().utime && t1 <= tr.back().utime) {
         fin.samples.push_back(at_time(tr, t0));
         for (const auto &s : tr)

@@ -8,7 +8,9 @@
 // the fold of w is then redone from the base as it was before w (the undo
 // journal: the first content of every tile the fold changed), never added
 // twice. A re-publication can be held (defer_redo) so that a window is
-// refolded at most once per publication.
+// refolded at most once per publication. A window without samples is void
+// (covnav reset within it: its poses were wrong by an unknown amount): its
+// legs are dropped, never folded with the filtered poses.
 //
 // The folder reads and writes base tiles only through the grid API, so that a
 // tile cache (cold tiles kept compressed) can sit behind the grid.
@@ -32,10 +34,10 @@ class WindowFolder {
     WindowFolder &operator=(const WindowFolder &) = delete;
 
     /// Fold `legs` (time order) of windows <= window_id into the base, the
-    /// legs of window_id along the smoothed trajectory tr (time-ordered, not
-    /// empty). redo: window_id is the last folded window again; its fold is
-    /// undone first and its legs folded again with `legs`. Returns "" or the
-    /// last grid failure (the base keeps what was applied).
+    /// legs of window_id along the smoothed trajectory tr (time-ordered; empty:
+    /// the window is void, a covnav reset, and its legs are dropped). redo: window_id is the last
+    /// folded window again; its fold is undone first and its legs folded again with `legs`. Returns
+    /// "" or the last grid failure (the base keeps what was applied).
     std::string fold(std::vector<Leg> legs, const std::vector<cov_pose_sample_t> &tr,
                      int64_t window_id, bool redo);
     /// Restore the base as it was before the last fold and return that fold's

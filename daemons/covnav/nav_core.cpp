@@ -779,16 +779,15 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
     begin_window_if_due(prev_fix, g.utime);
     last_fix_utime_ = g.utime;
     const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    emit_window(r, 0.0, 0.0, scale, sink);
+    emit_window(r, scale, sink);
     window_published_ = true;
     window_factor_ = nis_.factor();
     return r;
 }
 
 // Lock-out: reset_fixes consecutive fixes agree with each other and none with
-// the filter. The window since the previous fix is published without this fix,
-// with the jump added to its covariance in every direction (its error grew to
-// the jump somewhere in the window), then the filter restarts on the fix.
+// the filter. The window since the previous fix is published void (no samples,
+// see emit_void_window), then the filter restarts on the fix.
 void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSink *sink) {
     const Vec2 jump(r->innov_e_m, r->innov_n_m);
     const int64_t prev_fix = win_.last_updated_index();
@@ -810,10 +809,7 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     const double dscale_raw = dscale, lim = 3.0 * p_.init_scale_std;
     dscale = std::clamp(dscale, 1.0 - lim, 1.0 + lim);
     begin_window_if_due(prev_fix, t_us_);
-    const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    // the heading was off by up to dpsi somewhere in the window, as the position by
-    // the jump: the sonar's swath orientation is widened as its position is
-    emit_window(*r, jump.squaredNorm(), dpsi * dpsi, scale, sink);
+    emit_void_window(*r, sink);
     window_published_ = true;
     force_new_window_ = true;
 
@@ -850,8 +846,7 @@ void NavCore::begin_window_if_due(int64_t prev_fix, int64_t utime) {
     }
 }
 
-void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_heading_var_rad2,
-                          double scale, NavSink *sink) {
+void NavCore::emit_window(const GpsResult &r, double scale, NavSink *sink) {
     const int64_t n = win_.size();
     win_.smooth(&xs_, &Ps_);
     const int64_t period = static_cast<int64_t>(std::llround(1e6 / p_.trajectory_rate_hz));
@@ -869,12 +864,11 @@ void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_
         o.x_m = xs_[i](kX);
         o.y_m = xs_[i](kY);
         o.heading_rad = wrap_pi(s.psi_meas - heading_error(xs_[i], s.psi_meas));
-        o.pos_cov[0] = scale * Ps_[i](kX, kX) + extra_var_m2;
+        o.pos_cov[0] = scale * Ps_[i](kX, kX);
         o.pos_cov[1] = scale * Ps_[i](kX, kY);
         o.pos_cov[2] = scale * Ps_[i](kY, kX);
-        o.pos_cov[3] = scale * Ps_[i](kY, kY) + extra_var_m2;
-        o.heading_var_rad2 =
-            s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var + extra_heading_var_rad2;
+        o.pos_cov[3] = scale * Ps_[i](kY, kY);
+        o.heading_var_rad2 = s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var;
         last_out = s.utime;
     }
     ++counters_.windows_published;
@@ -891,6 +885,32 @@ void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_
     t.fix_test_ratio = r.test_ratio;
     t.samples = out_.data();
     t.n_samples = m;
+    sink->on_trajectory(t);
+}
+
+// The window that ends in a reset held poses that were wrong by up to the
+// jump, growing along the window in a direction the filter cannot know. No
+// covariance makes a Gaussian look an upper bound of the miss for an error
+// that systematic: one as wide as the jump spreads the swath's coverage over
+// ground the vehicle never saw (on a 30 deg compass step it overclaimed 0.018
+// of mean E[W]; docs/navigation.md "Resets"). So the window is published void,
+// without samples: covmap folds none of its looks and the planner sees the
+// ground as unseen. Counted as the reset that caused it.
+void NavCore::emit_void_window(const GpsResult &r, NavSink *sink) {
+    ++counters_.windows_published;
+    if (sink == nullptr)
+        return;
+    Trajectory t;
+    t.utime = win_.newest().utime;
+    t.window_id = window_id_;
+    t.window_start_utime = win_.at(0).utime;
+    t.window_end_utime = t.utime;
+    t.smoothed = false;
+    t.fix_x_m = r.fix_x_m;
+    t.fix_y_m = r.fix_y_m;
+    t.fix_test_ratio = r.test_ratio;
+    t.samples = out_.data();
+    t.n_samples = 0;
     sink->on_trajectory(t);
 }
 

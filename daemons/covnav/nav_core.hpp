@@ -182,7 +182,8 @@ struct PoseSample {
     double heading_var_rad2 = 0.0;    ///< rad^2
 };
 
-/** A smoothed window (-> cov::nav_trajectory_t). `samples` is valid during the callback. */
+/** A smoothed window (-> cov::nav_trajectory_t). `samples` is valid during the callback;
+ *  none (n_samples 0, smoothed false): the window is void, it ended in a reset. */
 struct Trajectory {
     int64_t utime = 0;
     int64_t window_id = 0;
@@ -304,8 +305,8 @@ class NavCore {
     void predict(int64_t utime, bool dvl_valid, double dvl_var);
     void push_step(int64_t utime, const StateMat &F, const StateVec &x_pred,
                    const StateMat &P_pred);
-    void emit_window(const GpsResult &r, double extra_var_m2, double extra_heading_var_rad2,
-                     double scale, NavSink *sink);
+    void emit_window(const GpsResult &r, double scale, NavSink *sink);
+    void emit_void_window(const GpsResult &r, NavSink *sink);
     void maybe_emit_nav(NavSink *sink);
     double heading_var_now(int64_t utime) const;
     double heading_error(const StateVec &x, double psi_c) const;

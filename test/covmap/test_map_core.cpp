@@ -215,6 +215,59 @@ TEST(MapCore, ARepublishedWindowReplacesItsFoldAndIsNeverCountedTwice) {
     cov_grid_destroy(ref);
 }
 
+TEST(MapCore, AVoidWindowDropsItsLooksAndRemovesItsEarlierFold) {
+    // GIVEN a 3-leg survey whose second window covnav publishes void (a reset:
+    // no samples), and the same survey without its second leg at all
+    Survey sv = make_survey(15, 3);
+    auto core = make_core();
+    auto without = make_core();
+    for (const auto &e : sv.events) {
+        if (e.kind == Event::kTrajectory && e.traj.window_id == 1) {
+            auto v = e.traj;
+            v.smoothed = false;
+            v.n_samples = 0;
+            v.samples.clear();
+            // WHEN the void window arrives
+            ASSERT_TRUE(core->on_trajectory(v, nullptr));
+        } else {
+            ASSERT_TRUE(feed(*core, e));
+        }
+        const bool second = (e.kind == Event::kNav && e.nav.window_id == 1) ||
+                            (e.kind == Event::kTrajectory && e.traj.window_id == 1);
+        if (!second) {
+            ASSERT_TRUE(feed(*without, e));
+        }
+    }
+    // THEN its legs' looks are nowhere (neither folded with the filtered poses
+    // nor left provisional): the map is the survey without that leg, and the
+    // void window is counted
+    EXPECT_EQ(core->counters().trajectory_void, 1);
+    EXPECT_EQ(core->provisional_legs(), 0u);
+    EXPECT_TRUE(cov_grid_equal(without->live(), core->live()));
+    cov_grid_t *all = direct_smoothed_map(*core, sv, 3);
+    EXPECT_LT(count_seen(core->live()), count_seen(all)) << "the dropped leg must have seen cells";
+    cov_grid_destroy(all);
+
+    // GIVEN the whole survey folded normally
+    auto redo = make_core();
+    for (const auto &e : sv.events)
+        ASSERT_TRUE(feed(*redo, e));
+    // WHEN its last window is re-published void (the same surfacing's later
+    // fixes reset the filter)
+    auto v = sv.events.back().traj;
+    ASSERT_EQ(sv.events.back().kind, Event::kTrajectory);
+    v.utime += 1000;
+    v.smoothed = false;
+    v.n_samples = 0;
+    v.samples.clear();
+    ASSERT_TRUE(redo->on_trajectory(v, nullptr));
+    redo->publish_now(nullptr);
+    // THEN the fold of that window is undone and nothing replaces it
+    cov_grid_t *two = direct_smoothed_map(*redo, sv, 2);
+    EXPECT_TRUE(cov_grid_equal(two, redo->live()));
+    cov_grid_destroy(two);
+}
+
 TEST(MapCore, TurnsAndSonarOffProduceNoLooks) {
     auto core = make_core();
     cov::vehicle_t v{};

@@ -185,6 +185,16 @@ size_t first_reset(const RunResult &r) {
     return r.fixes.size();
 }
 
+// Windows published without samples (void) that end at utime (-1: at any time).
+int void_windows_ending_at(const RunResult &r, int64_t utime) {
+    int n = 0;
+    for (const auto &w : r.windows)
+        if (w.t.n_samples == 0 && !w.t.smoothed && w.samples.empty() &&
+            (utime < 0 || w.t.window_end_utime == utime))
+            n++;
+    return n;
+}
+
 TEST(NavRecovery, LockedOutFilterResetsToGpsAndIsConsistentAgainWithinThreeFixes) {
     // GIVEN a receiver 300 m off during the first surfacing (the filter
     // initialises there), right afterwards
@@ -206,12 +216,10 @@ TEST(NavRecovery, LockedOutFilterResetsToGpsAndIsConsistentAgainWithinThreeFixes
     EXPECT_EQ(r.counters.resets, 1);
     for (size_t i = k - 2; i < k; i++)
         EXPECT_EQ(r.fixes[i].second.outcome, nav::FixOutcome::kGated);
-    // ... the window that holds the jump is published with the jump in its covariance
-    bool jump_window = false;
-    for (const auto &w : r.windows)
-        if (w.t.window_end_utime == r.fixes[k].first.utime)
-            jump_window = w.samples.front().pos_cov[0] >= 0.99 * 300.0 * 300.0;
-    EXPECT_TRUE(jump_window);
+    // ... the window that holds the jump is published void (no samples), so
+    // the map folds none of its looks; the windows before it are not
+    EXPECT_EQ(void_windows_ending_at(r, r.fixes[k].first.utime), 1);
+    EXPECT_EQ(void_windows_ending_at(r, -1), 1);
     // ... and every fix from the third after the reset on passes the gate,
     // the next surfacing inside the 95 % band
     int gated_after = 0, surf_after = 0, surf_in = 0;
@@ -270,18 +278,10 @@ TEST(NavRecovery, ThirtyDegreeCompassStepIsRecalibratedAtTheResetAndConsistentAf
     // ... and the heading error estimate has followed the step
     const double err = total_heading_error(r.final_state, r.final_truth.heading_rad);
     EXPECT_NEAR(rad2deg(wrap_pi(err - r.final_truth.compass_bias_rad)), 30.0, 3.0);
-    // ... and the window that holds the step is published with the heading
-    // correction in its heading variance, as the jump is in its position's: the
-    // map folds its swaths at an orientation it does not know to 30 deg
-    int in_window = 0, narrow = 0;
-    for (const auto &w : r.windows)
-        if (w.t.window_end_utime == r.fixes[k].first.utime)
-            for (const auto &s : w.samples) {
-                narrow += std::sqrt(s.heading_var_rad2) < deg2rad(20.0);
-                ++in_window;
-            }
-    EXPECT_GT(in_window, 10);
-    EXPECT_EQ(narrow, 0) << "of " << in_window << " samples";
+    // ... and the window that holds the step is published void: its swaths
+    // lay up to 30 deg off where the filter put them
+    EXPECT_EQ(void_windows_ending_at(r, r.fixes[k].first.utime), 1);
+    EXPECT_EQ(void_windows_ending_at(r, -1), r.counters.resets);
 }
 
 TEST(NavWindow, DiveLongerThanTheWindowIsMergedNotCutAndSmoothsTheSame) {

@@ -708,6 +708,7 @@ std::string summary_json(const ReplayResult &r) {
       << ", \"nav_rejected\": " << r.map_counters.nav_rejected
       << ", \"trajectory_accepted\": " << r.map_counters.trajectory_accepted
       << ", \"trajectory_rejected\": " << r.map_counters.trajectory_rejected
+      << ", \"trajectory_void\": " << r.map_counters.trajectory_void
       << ", \"sonar_accepted\": " << r.map_counters.sonar_accepted
       << ", \"sonar_rejected\": " << r.map_counters.sonar_rejected
       << ", \"vehicle_accepted\": " << r.map_counters.vehicle_accepted
