@@ -211,7 +211,7 @@ NavCore::NavCore(const NavParams &p, const GeoOrigin &origin)
     xs_.resize(cap);
     Ps_.resize(cap);
     init_fixes_.reserve(static_cast<size_t>(p_.init_fixes) + 1);
-    gated_fixes_.reserve(static_cast<size_t>(p_.reset_fixes) + 1);
+    gated_fixes_.reserve(2 * static_cast<size_t>(p_.reset_fixes) + 1);
 }
 
 double NavCore::heading_var_now(int64_t utime) const {
@@ -734,13 +734,9 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
         counters_.last_gps_accepted = false;
         ++counters_.gps_rejected;
         gated_fixes_.push_back({g.utime, zx, zy, var});
-        if (static_cast<int>(gated_fixes_.size()) > p_.reset_fixes)
+        if (static_cast<int>(gated_fixes_.size()) > 2 * p_.reset_fixes)
             gated_fixes_.erase(gated_fixes_.begin());
-        bool lockout = static_cast<int>(gated_fixes_.size()) == p_.reset_fixes;
-        for (size_t i = 0; lockout && i < gated_fixes_.size(); ++i)
-            for (size_t j = i + 1; lockout && j < gated_fixes_.size(); ++j)
-                lockout = agree(gated_fixes_[i], gated_fixes_[j]);
-        if (lockout)
+        if (locked_out())
             reset_to_gps(zx, zy, var, &r, sink);
         return r;
     }
@@ -785,7 +781,25 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
     return r;
 }
 
-// Lock-out: reset_fixes consecutive fixes agree with each other and none with
+// Locked out: the newest gated fix and reset_fixes - 1 earlier ones of the run
+// of gated fixes all agree with each other. Picked newest first, each agreeing
+// with those picked before it, so that an outlier among them (a receiver's
+// multipath jump, ~3 % of fixes) is passed over instead of restarting the count.
+bool NavCore::locked_out() const {
+    std::vector<const PendingFix *> picked;
+    for (auto it = gated_fixes_.rbegin(); it != gated_fixes_.rend(); ++it) {
+        bool ok = true;
+        for (const PendingFix *q : picked)
+            ok = ok && agree(*it, *q);
+        if (ok)
+            picked.push_back(&*it);
+        if (static_cast<int>(picked.size()) == p_.reset_fixes)
+            return true;
+    }
+    return false;
+}
+
+// Lock-out: reset_fixes gated fixes agree with each other and none with
 // the filter. The window since the previous fix is published void (no samples,
 // see emit_void_window), then the filter restarts on the fix.
 void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSink *sink) {

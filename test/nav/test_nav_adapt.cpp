@@ -236,6 +236,40 @@ TEST(NavRecovery, LockedOutFilterResetsToGpsAndIsConsistentAgainWithinThreeFixes
     EXPECT_EQ(surf_in, surf_after);
 }
 
+TEST(NavRecovery, AnOutlierAmongTheAgreeingFixesDoesNotRestartTheCount) {
+    // GIVEN a receiver 300 m off during the first surfacing (the filter
+    // initialises there), and at the next surfacing, whose fixes are good, the
+    // second fix a 120 m multipath outlier
+    sim::SimParams sp;
+    sp.seed = 32;
+    sp.gps_outlier_prob = 0.0;
+    RunHooks hooks;
+    int in_second = 0;
+    hooks.gps_mutate = [&in_second](GpsSample *g, int surfacing) {
+        const double m_per_deg_lon = 111320.0 * std::cos(deg2rad(g->lat_deg));
+        if (surfacing == 0)
+            g->lon_deg += 300.0 / m_per_deg_lon;
+        if (surfacing == 1 && in_second++ == 1)
+            g->lat_deg += 120.0 / 111320.0;
+    };
+    auto tracks = sim::lawnmower_tracks(sp);
+    tracks.resize(3);
+    // WHEN the vehicle surfaces after the first track
+    const RunResult r = run_scenario(sp, nav::NavParams{}, tracks, hooks);
+    // THEN it resets at the fourth gated fix, on three that agree: the outlier
+    // is passed over (counting it afresh would reset at the fifth)
+    const size_t k = first_reset(r);
+    ASSERT_LT(k, r.fixes.size()) << "no reset";
+    ASSERT_GE(k, 3u);
+    for (size_t i = k - 3; i < k; i++)
+        EXPECT_EQ(r.fixes[i].second.outcome, nav::FixOutcome::kGated) << "fix " << i;
+    EXPECT_NE(r.fixes[k - 4].second.outcome, nav::FixOutcome::kGated);
+    EXPECT_EQ(r.counters.resets, 1);
+    // ... on the good receiver: the fix after the reset is accepted
+    ASSERT_LT(k + 1, r.fixes.size());
+    EXPECT_EQ(r.fixes[k + 1].second.outcome, nav::FixOutcome::kAccepted);
+}
+
 TEST(NavRecovery, ThirtyDegreeCompassStepIsRecalibratedAtTheResetAndConsistentAfter) {
     // GIVEN a compass whose error steps by 30 deg halfway through the second track
     sim::SimParams sp;
