@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # nav-faults.sh - the fault goals of docs/navigation.md: seeded covmission missions
 # with an injected fault ([sim] fault_*), then per fault the resets, the fixes the
-# filter needed to recover (the run of gated fixes that ends in its last reset,
-# that reset included), the surfacings after it inside the 95 % band, and honesty:
+# filter needed to recover (those of the run of gated fixes that ends in its last
+# reset, that reset included, that agree with the reset's fix: outliers passed over
+# are not counted; the longest run is shown with them), the surfacings after it
+# inside the 95 % band, and honesty:
 # estimated <= actual + 0.005, and the share of cells the estimate claims that the
 # actual map does not (summary.json honesty16).
 #
@@ -45,10 +47,16 @@ done
 python3 - "$out" "$runs" <<'PY'
 import json, sys
 out, runs = sys.argv[1], int(sys.argv[2])
-print("| fault | runs | resets | recovered within 3 fixes | surfacings after it in band | honest | max est-act | cells overclaimed |")
-print("|---|---|---|---|---|---|---|---|")
+print("| fault | runs | resets | recovered within 3 fixes | longest gated run | surfacings after it in band | honest | max est-act | cells overclaimed |")
+print("|---|---|---|---|---|---|---|---|---|")
+
+def agree(a, b):  # covnav's rule, with the shipped gps_gate_chi2 and max_speed_mps
+    reach = (13.8155 * (a["fix_var_m2"] + b["fix_var_m2"])) ** 0.5 + \
+        5.0 * abs(a["utime"] - b["utime"]) * 1e-6
+    return ((a["x_m"] - b["x_m"]) ** 2 + (a["y_m"] - b["y_m"]) ** 2) ** 0.5 <= reach
+
 for f in ("gps-jump", "compass-step"):
-    resets = within3 = s_all = s_in = honest = 0
+    resets = within3 = s_all = s_in = honest = longest = 0
     over, cells = -1.0, 0.0
     for seed in range(1, runs + 1):
         d = f"{out}/{f}/{seed}"
@@ -65,10 +73,14 @@ for f in ("gps-jump", "compass-step"):
         n = 1
         while last - n >= 0 and fixes[last - n]["outcome"] == "gated":
             n += 1
-        within3 += n <= 3
+        longest = max(longest, n)
+        # the fixes it took: those of the run that agree with the reset's fix
+        # (the outliers passed over are not fixes of the new position)
+        good = sum(agree(fixes[last - i], fixes[last]) for i in range(n))
+        within3 += good <= 3
         after = [x for x in fixes[last + 1:] if x["surfacing"] and x["outcome"] == "accepted"]
         s_all += len(after)
         s_in += sum(x["nis"] <= 7.37776 for x in after)
-    print(f"| {f} | {runs} | {resets} | {within3}/{runs} | {s_in}/{s_all} | {honest}/{runs} | "
+    print(f"| {f} | {runs} | {resets} | {within3}/{runs} | {longest} | {s_in}/{s_all} | {honest}/{runs} | "
           f"{over:+.4f} | {100 * cells:.3f} % |")
 PY
