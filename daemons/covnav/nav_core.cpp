@@ -211,7 +211,7 @@ NavCore::NavCore(const NavParams &p, const GeoOrigin &origin)
     xs_.resize(cap);
     Ps_.resize(cap);
     init_fixes_.reserve(static_cast<size_t>(p_.init_fixes) + 1);
-    gated_fixes_.reserve(static_cast<size_t>(p_.reset_fixes) + 1);
+    gated_fixes_.reserve(2 * static_cast<size_t>(p_.reset_fixes) + 1);
 }
 
 double NavCore::heading_var_now(int64_t utime) const {
@@ -734,13 +734,9 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
         counters_.last_gps_accepted = false;
         ++counters_.gps_rejected;
         gated_fixes_.push_back({g.utime, zx, zy, var});
-        if (static_cast<int>(gated_fixes_.size()) > p_.reset_fixes)
+        if (static_cast<int>(gated_fixes_.size()) > 2 * p_.reset_fixes)
             gated_fixes_.erase(gated_fixes_.begin());
-        bool lockout = static_cast<int>(gated_fixes_.size()) == p_.reset_fixes;
-        for (size_t i = 0; lockout && i < gated_fixes_.size(); ++i)
-            for (size_t j = i + 1; lockout && j < gated_fixes_.size(); ++j)
-                lockout = agree(gated_fixes_[i], gated_fixes_[j]);
-        if (lockout)
+        if (locked_out())
             reset_to_gps(zx, zy, var, &r, sink);
         return r;
     }
@@ -779,16 +775,33 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
     begin_window_if_due(prev_fix, g.utime);
     last_fix_utime_ = g.utime;
     const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    emit_window(r, 0.0, 0.0, scale, sink);
+    emit_window(r, scale, sink);
     window_published_ = true;
     window_factor_ = nis_.factor();
     return r;
 }
 
-// Lock-out: reset_fixes consecutive fixes agree with each other and none with
-// the filter. The window since the previous fix is published without this fix,
-// with the jump added to its covariance in every direction (its error grew to
-// the jump somewhere in the window), then the filter restarts on the fix.
+// Locked out: the newest gated fix and reset_fixes - 1 earlier ones of the run
+// of gated fixes all agree with each other. Picked newest first, each agreeing
+// with those picked before it, so that an outlier among them (a receiver's
+// multipath jump, ~3 % of fixes) is passed over instead of restarting the count.
+bool NavCore::locked_out() const {
+    std::vector<const PendingFix *> picked;
+    for (auto it = gated_fixes_.rbegin(); it != gated_fixes_.rend(); ++it) {
+        bool ok = true;
+        for (const PendingFix *q : picked)
+            ok = ok && agree(*it, *q);
+        if (ok)
+            picked.push_back(&*it);
+        if (static_cast<int>(picked.size()) == p_.reset_fixes)
+            return true;
+    }
+    return false;
+}
+
+// Lock-out: reset_fixes gated fixes agree with each other and none with
+// the filter. The window since the previous fix is published void (no samples,
+// see emit_void_window), then the filter restarts on the fix.
 void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSink *sink) {
     const Vec2 jump(r->innov_e_m, r->innov_n_m);
     const int64_t prev_fix = win_.last_updated_index();
@@ -810,10 +823,7 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     const double dscale_raw = dscale, lim = 3.0 * p_.init_scale_std;
     dscale = std::clamp(dscale, 1.0 - lim, 1.0 + lim);
     begin_window_if_due(prev_fix, t_us_);
-    const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    // the heading was off by up to dpsi somewhere in the window, as the position by
-    // the jump: the sonar's swath orientation is widened as its position is
-    emit_window(*r, jump.squaredNorm(), dpsi * dpsi, scale, sink);
+    emit_void_window(*r, sink);
     window_published_ = true;
     force_new_window_ = true;
 
@@ -851,8 +861,7 @@ void NavCore::begin_window_if_due(int64_t prev_fix, int64_t utime) {
     }
 }
 
-void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_heading_var_rad2,
-                          double scale, NavSink *sink) {
+void NavCore::emit_window(const GpsResult &r, double scale, NavSink *sink) {
     const int64_t n = win_.size();
     win_.smooth(&xs_, &Ps_);
     const int64_t period = static_cast<int64_t>(std::llround(1e6 / p_.trajectory_rate_hz));
@@ -870,12 +879,11 @@ void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_
         o.x_m = xs_[i](kX);
         o.y_m = xs_[i](kY);
         o.heading_rad = wrap_pi(s.psi_meas - heading_error(xs_[i], s.psi_meas));
-        o.pos_cov[0] = scale * Ps_[i](kX, kX) + extra_var_m2;
+        o.pos_cov[0] = scale * Ps_[i](kX, kX);
         o.pos_cov[1] = scale * Ps_[i](kX, kY);
         o.pos_cov[2] = scale * Ps_[i](kY, kX);
-        o.pos_cov[3] = scale * Ps_[i](kY, kY) + extra_var_m2;
-        o.heading_var_rad2 =
-            s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var + extra_heading_var_rad2;
+        o.pos_cov[3] = scale * Ps_[i](kY, kY);
+        o.heading_var_rad2 = s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var;
         last_out = s.utime;
     }
     ++counters_.windows_published;
@@ -892,6 +900,32 @@ void NavCore::emit_window(const GpsResult &r, double extra_var_m2, double extra_
     t.fix_test_ratio = r.test_ratio;
     t.samples = out_.data();
     t.n_samples = m;
+    sink->on_trajectory(t);
+}
+
+// The window that ends in a reset held poses that were wrong by up to the
+// jump, growing along the window in a direction the filter cannot know. No
+// covariance makes a Gaussian look an upper bound of the miss for an error
+// that systematic: one as wide as the jump spreads the swath's coverage over
+// ground the vehicle never saw (on a 30 deg compass step it overclaimed 0.018
+// of mean E[W]; docs/navigation.md "Resets"). So the window is published void,
+// without samples: covmap folds none of its looks and the planner sees the
+// ground as unseen. Counted as the reset that caused it.
+void NavCore::emit_void_window(const GpsResult &r, NavSink *sink) {
+    ++counters_.windows_published;
+    if (sink == nullptr)
+        return;
+    Trajectory t;
+    t.utime = win_.newest().utime;
+    t.window_id = window_id_;
+    t.window_start_utime = win_.at(0).utime;
+    t.window_end_utime = t.utime;
+    t.smoothed = false;
+    t.fix_x_m = r.fix_x_m;
+    t.fix_y_m = r.fix_y_m;
+    t.fix_test_ratio = r.test_ratio;
+    t.samples = out_.data();
+    t.n_samples = 0;
     sink->on_trajectory(t);
 }
 
