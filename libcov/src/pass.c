@@ -7,8 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hist_inline.h"
 #include "libcov/frames.h"
 #include "look_internal.h"
+#include "pass_look.h"
 
 #define PI 3.14159265358979323846
 
@@ -120,27 +122,192 @@ cov_status_t cov_pass_traverse(const cov_grid_config_t *geom, double reach_m,
  * (once per row with the row's whole range, then per cell with ix0 = ix1)
  * before any pose is interpolated; non-zero means "none of these cells needs
  * a visit" (the visitor would do nothing with them). Pure speed: the visits
- * made are the same subset, in the same order, with the same (mu, sigma). */
+ * made are the same subset, in the same order, with the same poses. */
 typedef int (*skip_fn)(void *ctx, int32_t ix0, int32_t ix1, int32_t iy);
+
+/* traverse()'s visitor: one call per cell of the band with a(c) in range, with
+ * its pose (pass_look.h) and segment. The visitor makes the reach cut
+ * |mu| <= reach + 6 sigma. Non-zero stops the traversal (COV_ENOMEM). */
+typedef int (*cell_fn)(void *ctx, int32_t ix, int32_t iy, const cell_pose_t *c, const seg_t *sg);
 
 /* Inlined into each caller, so that the pass kernel's visitor (a constant
  * function pointer there) is inlined into the cell loop: pure speed. */
 static inline __attribute__((always_inline)) cov_status_t
 traverse(const cov_grid_config_t *geom, double reach_m, const cov_pose_sample_t *s, size_t n,
-         const cov_pass_axis_t *axis, double a_from_m, double a_to_m, cov_pass_visit_fn fn,
-         skip_fn skip, void *ctx);
+         const cov_pass_axis_t *axis, double a_from_m, double a_to_m, cell_fn fn, skip_fn skip,
+         void *ctx);
+
+/* The public visitor behind cov_pass_traverse_range: the exact look. */
+typedef struct {
+    cov_pass_visit_fn fn;
+    void *ctx;
+    double reach_m;
+    normal_cache_t nc;
+} exact_ctx_t;
+
+static int exact_visit(void *vctx, int32_t ix, int32_t iy, const cell_pose_t *c, const seg_t *sg) {
+    (void)sg;
+    exact_ctx_t *x = vctx;
+    double mu, sigma;
+    exact_mu_sigma(&x->nc, c, &mu, &sigma);
+    if (fabs(mu) > x->reach_m + COV_LOOK_TAIL_SIGMAS * sigma)
+        return 0;
+    return x->fn(x->ctx, ix, iy, mu, sigma);
+}
 
 cov_status_t cov_pass_traverse_range(const cov_grid_config_t *geom, double reach_m,
                                      const cov_pose_sample_t *s, size_t n,
                                      const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
                                      cov_pass_visit_fn fn, void *ctx) {
-    return traverse(geom, reach_m, s, n, axis, a_from_m, a_to_m, fn, NULL, ctx);
+    if (!fn)
+        return COV_EINVAL;
+    exact_ctx_t x = {fn, ctx, reach_m, {NAN, 0.0, 0.0}};
+    return traverse(geom, reach_m, s, n, axis, a_from_m, a_to_m, exact_visit, NULL, &x);
+}
+
+/* x-interval of row yc inside the band: intersect the two slabs
+ * a0 <= ux (x-x0) + uy (yc-y0) <= a1 and e0 <= ex (x-x0) + ey (yc-y0) <= e1.
+ * 0 if the row misses the band. */
+static int row_span(const cov_pass_axis_t *axis, double yc, double a0, double a1, double e0,
+                    double e1, double *xl_out, double *xh_out) {
+    const double ux = axis->ux, uy = axis->uy, ex = uy, ey = -ux;
+    const double x0 = axis->x0_m, y0 = axis->y0_m;
+    double xl = -INFINITY, xh = INFINITY;
+    const double coef[2] = {ux, ex}, off[2] = {uy * (yc - y0), ey * (yc - y0)};
+    const double lo[2] = {a0, e0}, hi[2] = {a1, e1};
+    for (int k = 0; k < 2; k++) {
+        if (fabs(coef[k]) < 1e-12) {
+            if (off[k] < lo[k] || off[k] > hi[k])
+                return 0;
+            continue;
+        }
+        double p = (lo[k] - off[k]) / coef[k] + x0, q = (hi[k] - off[k]) / coef[k] + x0;
+        if (p > q) {
+            double t = p;
+            p = q;
+            q = t;
+        }
+        if (p > xl)
+            xl = p;
+        if (q < xh)
+            xh = q;
+    }
+    *xl_out = xl;
+    *xh_out = xh;
+    return xl <= xh;
+}
+
+/* The samples kept (advancing along the leg) and the band's extent. */
+typedef struct {
+    size_t *keep;
+    double *a;
+    size_t m;
+    double emin, emax, smax2, cos_min;
+} kept_t;
+
+static cov_status_t keep_samples(const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
+                                 kept_t *k) {
+    const double ex = axis->uy, ey = -axis->ux;
+    k->keep = malloc(n * sizeof *k->keep);
+    k->a = malloc(n * sizeof *k->a);
+    if (!k->keep || !k->a)
+        return COV_ENOMEM;
+    k->m = 0;
+    k->emin = INFINITY, k->emax = -INFINITY, k->smax2 = 0.0, k->cos_min = 1.0;
+    for (size_t i = 0; i < n; i++) {
+        double ai = cov_pass_along_m(axis, s[i].x_m, s[i].y_m);
+        if (k->m > 0 && !(ai > k->a[k->m - 1]))
+            continue;
+        k->keep[k->m] = i;
+        k->a[k->m] = ai;
+        k->m++;
+        double ei = ex * (s[i].x_m - axis->x0_m) + ey * (s[i].y_m - axis->y0_m);
+        if (ei < k->emin)
+            k->emin = ei;
+        if (ei > k->emax)
+            k->emax = ei;
+        double l = max_eig(s[i].cov_xx_m2, s[i].cov_xy_m2, s[i].cov_yy_m2);
+        if (l > k->smax2)
+            k->smax2 = l;
+        /* cos of the angle between the sample's heading and the axis */
+        double c = fabs(sin(s[i].heading_rad) * axis->ux + cos(s[i].heading_rad) * axis->uy);
+        if (c < k->cos_min)
+            k->cos_min = c;
+    }
+    return COV_OK;
+}
+
+/* Segment j of the kept samples: the index a[j] <= ac < a[j+1], by binary
+ * search for the row's first cell, then walked (the same j either way). */
+static inline size_t find_segment(const double *a, size_t m, double ac, size_t j, int valid) {
+    if (!valid) {
+        size_t lo_i = 0, hi_i = m - 1; /* a[lo_i] <= ac < a[hi_i] */
+        while (hi_i - lo_i > 1) {
+            size_t mid = lo_i + (hi_i - lo_i) / 2;
+            if (a[mid] <= ac)
+                lo_i = mid;
+            else
+                hi_i = mid;
+        }
+        return lo_i;
+    }
+    while (j + 2 < m && a[j + 1] <= ac)
+        j++;
+    while (j > 0 && a[j] > ac)
+        j--;
+    return j;
+}
+
+static inline void seg_set(seg_t *sg, size_t j, const double *a, const cov_pose_sample_t *p,
+                           const cov_pose_sample_t *q) {
+    sg->j = j;
+    sg->dpsi = wrap_pi(q->heading_rad - p->heading_rad);
+    sg->inv = 1.0 / (a[j + 1] - a[j]);
+    seg_fast_init(sg, p->heading_rad, p->cov_xx_m2, p->cov_xy_m2, p->cov_yy_m2, q->cov_xx_m2,
+                  q->cov_xy_m2, q->cov_yy_m2);
+}
+
+/* One row's cells ix0..ix1 (iy, centre yc): the cells with a(c) in [a0, a1). */
+static inline __attribute__((always_inline)) int
+traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const kept_t *k,
+             const cov_pass_axis_t *axis, double a0, double a1, int32_t ix0, int32_t ix1,
+             int32_t iy, double yc, seg_t *sg, cell_fn fn, skip_fn skip, void *ctx) {
+    const double ux = axis->ux, uy = axis->uy, x0 = axis->x0_m, y0 = axis->y0_m;
+    size_t j = 0;
+    int j_valid = 0;
+    for (int32_t ix = ix0; ix <= ix1; ix++) {
+        const double xc = geom->origin_x_m + ((double)ix + 0.5) * geom->cell_m;
+        const double ac = ux * (xc - x0) + uy * (yc - y0);
+        if (ac < a0 || !(ac < a1))
+            continue;
+        if (skip && skip(ctx, ix, ix, iy))
+            continue;
+        j = find_segment(k->a, k->m, ac, j, j_valid);
+        j_valid = 1;
+        const cov_pose_sample_t *p = &s[k->keep[j]], *q = &s[k->keep[j + 1]];
+        if (j != sg->j) /* the segment's constants, once each */
+            seg_set(sg, j, k->a, p, q);
+        const double t = (ac - k->a[j]) * sg->inv;
+        const double px = p->x_m + t * (q->x_m - p->x_m);
+        const double py = p->y_m + t * (q->y_m - p->y_m);
+        cell_pose_t c;
+        c.d_rad = t * sg->dpsi;
+        c.psi_rad = p->heading_rad + c.d_rad;
+        c.sxx_m2 = p->cov_xx_m2 + t * (q->cov_xx_m2 - p->cov_xx_m2);
+        c.sxy_m2 = p->cov_xy_m2 + t * (q->cov_xy_m2 - p->cov_xy_m2);
+        c.syy_m2 = p->cov_yy_m2 + t * (q->cov_yy_m2 - p->cov_yy_m2);
+        c.a_m = xc - px;
+        c.b_m = yc - py;
+        if (fn(ctx, ix, iy, &c, sg) != 0)
+            return 1;
+    }
+    return 0;
 }
 
 static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
                                     const cov_pose_sample_t *s, size_t n,
                                     const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
-                                    cov_pass_visit_fn fn, skip_fn skip, void *ctx) {
+                                    cell_fn fn, skip_fn skip, void *ctx) {
     if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0) ||
         isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) || !isfinite(axis->y0_m) ||
         !isfinite(axis->ux) || !isfinite(axis->uy) || fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9)
@@ -149,43 +316,9 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
         return COV_EINVAL;
     if (n < 2)
         return COV_OK;
-
-    const double ux = axis->ux, uy = axis->uy;
-    const double ex = uy, ey = -ux;
-    const double x0 = axis->x0_m, y0 = axis->y0_m;
-
-    /* Keep the samples that advance along the leg. */
-    size_t *keep = malloc(n * sizeof *keep);
-    double *a = malloc(n * sizeof *a);
-    if (!keep || !a) {
-        free(keep);
-        free(a);
-        return COV_ENOMEM;
-    }
-    size_t m = 0;
-    double emin = INFINITY, emax = -INFINITY, smax2 = 0.0, cos_min = 1.0;
-    for (size_t i = 0; i < n; i++) {
-        double ai = cov_pass_along_m(axis, s[i].x_m, s[i].y_m);
-        if (m > 0 && !(ai > a[m - 1]))
-            continue;
-        keep[m] = i;
-        a[m] = ai;
-        m++;
-        double ei = ex * (s[i].x_m - x0) + ey * (s[i].y_m - y0);
-        if (ei < emin)
-            emin = ei;
-        if (ei > emax)
-            emax = ei;
-        double l = max_eig(s[i].cov_xx_m2, s[i].cov_xy_m2, s[i].cov_yy_m2);
-        if (l > smax2)
-            smax2 = l;
-        /* cos of the angle between the sample's heading and the axis */
-        double c = fabs(sin(s[i].heading_rad) * ux + cos(s[i].heading_rad) * uy);
-        if (c < cos_min)
-            cos_min = c;
-    }
-    cov_status_t st = COV_OK;
-    if (m < 2)
+    kept_t k;
+    cov_status_t st = keep_samples(s, n, axis, &k);
+    if (st != COV_OK || k.m < 2)
         goto done;
 
     /* Band in leg coordinates: a in [a0, a1), e in [e0, e1]. A looked cell c
@@ -193,29 +326,25 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
      * axis and |e(c) - e(p)| = |mu| / cos(theta), theta the heading's angle to
      * the axis: the band is widened by that factor (capped at 4, i.e. 75 deg;
      * beyond it cells may be left out, which errs toward less coverage). */
-    if (cos_min < 0.25)
-        cos_min = 0.25;
-    const double ext = (reach_m + COV_LOOK_TAIL_SIGMAS * sqrt(smax2)) / cos_min + 1.0;
-    const double a0 = a[0] > a_from_m ? a[0] : a_from_m;
-    const double a1 = a[m - 1] < a_to_m ? a[m - 1] : a_to_m;
+    const double cos_min = k.cos_min < 0.25 ? 0.25 : k.cos_min;
+    const double ext = (reach_m + COV_LOOK_TAIL_SIGMAS * sqrt(k.smax2)) / cos_min + 1.0;
+    const double a0 = k.a[0] > a_from_m ? k.a[0] : a_from_m;
+    const double a1 = k.a[k.m - 1] < a_to_m ? k.a[k.m - 1] : a_to_m;
     if (!(a0 < a1))
         goto done;
-    const double e0 = emin - ext, e1 = emax + ext;
+    const double e0 = k.emin - ext, e1 = k.emax + ext;
     const double cell = geom->cell_m;
 
     /* Bounding box of the band's corners -> rows. */
-    double cy[4], cxs[4];
     const double ca[4] = {a0, a1, a1, a0}, ce[4] = {e0, e0, e1, e1};
     double ymin = INFINITY, ymax = -INFINITY;
     for (int i = 0; i < 4; i++) {
-        cxs[i] = x0 + ca[i] * ux + ce[i] * ex;
-        cy[i] = y0 + ca[i] * uy + ce[i] * ey;
-        if (cy[i] < ymin)
-            ymin = cy[i];
-        if (cy[i] > ymax)
-            ymax = cy[i];
+        const double cy = axis->y0_m + ca[i] * axis->uy + ce[i] * -axis->ux;
+        if (cy < ymin)
+            ymin = cy;
+        if (cy > ymax)
+            ymax = cy;
     }
-    (void)cxs;
     double fy0 = floor((ymin - geom->origin_y_m) / cell - 0.5);
     double fy1 = ceil((ymax - geom->origin_y_m) / cell - 0.5);
     if (fy0 < 0.0)
@@ -227,37 +356,14 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
     if (!(fy0 <= fy1))
         goto done;
 
-    /* Per-traversal caches; every cached value is the same function of its
-     * key as the uncached computation, so results do not depend on the order
-     * or the range of the traversal (cov_pass_apply_range stays bit-exact). */
-    size_t seg_j = (size_t)-1;
-    double seg_dpsi = 0.0, seg_inv = 0.0, last_psi = NAN, nx = 0.0, ny = 0.0;
+    /* The segment's constants are a function of the segment alone, so results
+     * do not depend on the order or the range of the traversal
+     * (cov_pass_apply_range stays bit-exact). */
+    seg_t sg = {.j = (size_t)-1};
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
         const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
-        /* x-interval of the row inside the band: intersect the two slabs
-         * a0 <= ux (x-x0) + uy (yc-y0) <= a1 and e0 <= ex (x-x0) + ey (yc-y0) <= e1 */
-        double xl = -INFINITY, xh = INFINITY;
-        const double coef[2] = {ux, ex}, off[2] = {uy * (yc - y0), ey * (yc - y0)};
-        const double lo[2] = {a0, e0}, hi[2] = {a1, e1};
-        int empty = 0;
-        for (int k = 0; k < 2; k++) {
-            if (fabs(coef[k]) < 1e-12) {
-                if (off[k] < lo[k] || off[k] > hi[k])
-                    empty = 1;
-                continue;
-            }
-            double p = (lo[k] - off[k]) / coef[k] + x0, q = (hi[k] - off[k]) / coef[k] + x0;
-            if (p > q) {
-                double t = p;
-                p = q;
-                q = t;
-            }
-            if (p > xl)
-                xl = p;
-            if (q < xh)
-                xh = q;
-        }
-        if (empty || !(xl <= xh))
+        double xl, xh;
+        if (!row_span(axis, yc, a0, a1, e0, e1, &xl, &xh))
             continue;
         double fx0 = floor((xl - geom->origin_x_m) / cell - 0.5);
         double fx1 = ceil((xh - geom->origin_x_m) / cell - 0.5);
@@ -269,78 +375,74 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
             continue; /* row's band part outside the grid */
         if (skip && skip(ctx, (int32_t)fx0, (int32_t)fx1, iy))
             continue; /* no cell of the row's part needs a visit */
-        size_t j = 0; /* segment index, found by binary search then walked */
-        int j_valid = 0;
-        for (int32_t ix = (int32_t)fx0; (double)ix <= fx1; ix++) {
-            const double xc = geom->origin_x_m + ((double)ix + 0.5) * cell;
-            const double ac = ux * (xc - x0) + uy * (yc - y0);
-            if (ac < a0 || !(ac < a1))
-                continue;
-            if (skip && skip(ctx, ix, ix, iy))
-                continue;
-            if (!j_valid) {
-                size_t lo_i = 0, hi_i = m - 1; /* a[lo_i] <= ac < a[hi_i] */
-                while (hi_i - lo_i > 1) {
-                    size_t mid = lo_i + (hi_i - lo_i) / 2;
-                    if (a[mid] <= ac)
-                        lo_i = mid;
-                    else
-                        hi_i = mid;
-                }
-                j = lo_i;
-                j_valid = 1;
-            } else {
-                while (j + 2 < m && a[j + 1] <= ac)
-                    j++;
-                while (j > 0 && a[j] > ac)
-                    j--;
-            }
-            const cov_pose_sample_t *p = &s[keep[j]], *q = &s[keep[j + 1]];
-            if (j != seg_j) { /* the segment's heading change and 1 / length, once each */
-                seg_j = j;
-                seg_dpsi = wrap_pi(q->heading_rad - p->heading_rad);
-                seg_inv = 1.0 / (a[j + 1] - a[j]);
-            }
-            const double t = (ac - a[j]) * seg_inv;
-            const double px = p->x_m + t * (q->x_m - p->x_m);
-            const double py = p->y_m + t * (q->y_m - p->y_m);
-            const double psi = p->heading_rad + t * seg_dpsi;
-            const double sxx = p->cov_xx_m2 + t * (q->cov_xx_m2 - p->cov_xx_m2);
-            const double sxy = p->cov_xy_m2 + t * (q->cov_xy_m2 - p->cov_xy_m2);
-            const double syy = p->cov_yy_m2 + t * (q->cov_yy_m2 - p->cov_yy_m2);
-            if (!(psi == last_psi)) { /* same heading -> same normal: reuse it */
-                last_psi = psi;
-                cov_frames_starboard(psi, &nx, &ny);
-            }
-            const double mu = nx * (xc - px) + ny * (yc - py);
-            double var = nx * nx * sxx + 2.0 * nx * ny * sxy + ny * ny * syy;
-            const double sigma = var > 0.0 ? sqrt(var) : 0.0;
-            if (fabs(mu) > reach_m + COV_LOOK_TAIL_SIGMAS * sigma)
-                continue;
-            if (fn(ctx, ix, iy, mu, sigma) != 0) {
-                st = COV_ENOMEM;
-                goto done;
-            }
+        if (traverse_row(geom, s, &k, axis, a0, a1, (int32_t)fx0, (int32_t)fx1, iy, yc, &sg, fn,
+                         skip, ctx)) {
+            st = COV_ENOMEM;
+            goto done;
         }
     }
 done:
-    free(keep);
-    free(a);
+    free(k.keep);
+    free(k.a);
     return st;
 }
-
+/* The pass kernel's state. Tiles: a run of looked cells in one tile takes one
+ * cov_grid_tile_mut at its first cell and one at its end, with the generation
+ * advanced as by one call per looked cell (tile_run_end): the same stamps. */
 typedef struct {
     cov_grid_t *g;
     const cov_lookmodel_t *lm;
+    double reach_m;
     size_t looked;
-    int row_r;           /* the look-table row of the last look, -1 none */
-    const lt_row_t *row; /*   and that row (consecutive cells share it) */
+    normal_cache_t nc;
+    sigma_bin_t sb;
+    int32_t tx, ty;   /* the tile of the open run (tx = -1: none) */
+    cov_q16_t *tile;  /*   its values */
+    size_t run;       /*   its looked cells */
+    int32_t atx, aty; /* the reservation pass: the last tile found allocated */
 } apply_ctx_t;
 
-static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
-    (void)mu;
-    (void)sigma;
+/* Close the open tile run: n looked cells in one tile have advanced the
+ * generation by n and stamped the tile with the last of them, as n calls of
+ * cov_grid_cell_mut did. The second cov_grid_tile_mut cannot fail: the tile
+ * is the grid's own and allocated since the first. */
+static void tile_run_end(apply_ctx_t *c) {
+    if (c->tx >= 0 && c->run > 1) {
+        cov_grid_set_generation(c->g, cov_grid_generation(c->g) + (uint64_t)(c->run - 2));
+        (void)cov_grid_tile_mut(c->g, c->tx, c->ty);
+    }
+    c->tx = -1;
+    c->run = 0;
+}
+
+/* The cell's values for a write, through the tile run. NULL: out of memory. */
+static inline cov_q16_t *cell_for_write(apply_ctx_t *c, int32_t ix, int32_t iy) {
+    const int32_t tx = ix / COV_TILE_SIDE, ty = iy / COV_TILE_SIDE;
+    if (tx != c->tx || ty != c->ty) {
+        tile_run_end(c);
+        c->tile = cov_grid_tile_mut(c->g, tx, ty); /* tile already reserved */
+        if (!c->tile)
+            return NULL;
+        c->tx = tx;
+        c->ty = ty;
+    }
+    c->run++;
+    const int K = c->lm->levels.k;
+    return c->tile + ((size_t)(iy % COV_TILE_SIDE) * COV_TILE_SIDE + (size_t)(ix % COV_TILE_SIDE)) *
+                         (size_t)K;
+}
+
+static int reserve_visit(void *vctx, int32_t ix, int32_t iy, const cell_pose_t *p,
+                         const seg_t *sg) {
     apply_ctx_t *c = vctx;
+    int visit = fast_reach(c->reach_m, sg, p);
+    if (visit < 0) { /* the exact traversal's own decision */
+        double mu, sigma;
+        exact_mu_sigma(&c->nc, p, &mu, &sigma);
+        visit = !(fabs(mu) > c->reach_m + COV_LOOK_TAIL_SIGMAS * sigma);
+    }
+    if (!visit)
+        return 0;
     return cov_grid_tile_reserve(c->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
 }
 
@@ -349,42 +451,48 @@ static int reserve_visit(void *vctx, int32_t ix, int32_t iy, double mu, double s
  * is unchanged. */
 static int reserve_skip(void *vctx, int32_t ix0, int32_t ix1, int32_t iy) {
     apply_ctx_t *c = vctx;
-    for (int32_t tx = ix0 / COV_TILE_SIDE; tx <= ix1 / COV_TILE_SIDE; tx++)
-        if (!cov_grid_tile_allocated(c->g, tx, iy / COV_TILE_SIDE))
+    const int32_t ty = iy / COV_TILE_SIDE;
+    for (int32_t tx = ix0 / COV_TILE_SIDE; tx <= ix1 / COV_TILE_SIDE; tx++) {
+        if (tx == c->atx && ty == c->aty)
+            continue; /* allocated tiles stay allocated during the pass */
+        if (!cov_grid_tile_allocated(c->g, tx, ty))
             return 0;
+        c->atx = tx;
+        c->aty = ty;
+    }
     return 1;
 }
 
-static int apply_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
+/* The exact look's entry (the kernel before pass_look.h): the table's bound of
+ * the (mu, sigma) bin (look.h), or the fast-CDF look in buf where the table
+ * has no row. NULL: the traversal skips the cell (the reach cut). */
+static const cov_q16_t *exact_entry(apply_ctx_t *c, const cell_pose_t *p, cov_q16_t *buf) {
+    double mu, sigma;
+    exact_mu_sigma(&c->nc, p, &mu, &sigma);
+    if (fabs(mu) > c->reach_m + COV_LOOK_TAIL_SIGMAS * sigma)
+        return NULL;
+    const cov_q16_t *e = cov_look_table_entry(c->lm, mu, sigma); /* sigma * 16 is exact */
+    if (e)
+        return e;
+    if (cov_look_miss_q16(c->lm, mu, sigma, buf) != COV_OK)
+        return NULL; /* cannot happen: finite */
+    return buf;
+}
+
+static int apply_visit(void *vctx, int32_t ix, int32_t iy, const cell_pose_t *p, const seg_t *sg) {
     apply_ctx_t *c = vctx;
-    /* The conservative table's bound of the (mu, sigma) bin (look.h), or the
-     * fast-CDF look where the table has no row. sigma * 16 is exact. */
     cov_q16_t buf[COV_K_MAX];
-    const cov_q16_t *look = NULL;
-    const double sr = sigma * (double)COV_LOOK_TABLE_SIGMA_BINS_PER_M;
-    if (c->lm->tabled && sr >= (double)LT_ROW0 && sr < (double)(LT_ROW0 + LT_ROWS)) {
-        const int r = (int)sr - LT_ROW0;
-        if (r != c->row_r) {
-            c->row = cov_look_table_row(c->lm, r);
-            c->row_r = c->row ? r : -1;
-        }
-        if (c->row)
-            look = lt_row_entry(c->lm, c->row, mu);
-    }
-    if (!look) {
-        if (cov_look_miss_q16(c->lm, mu, sigma, buf) != COV_OK)
-            return 0; /* cannot happen: finite */
-        look = buf;
-    }
+    const cov_q16_t *look = fast_entry(&c->sb, c->lm, c->reach_m, sg, p);
+    if (!look)
+        look = exact_entry(c, p, buf);
     /* Both are non-decreasing in k: level 0 at ONE means every level is, a
      * look that can tell nothing, which leaves the cell as it is. */
-    if (look[0] == COV_Q16_ONE)
+    if (!look || look[0] == COV_Q16_ONE)
         return 0;
-    const int K = c->lm->levels.k;
-    cov_q16_t *cellp = cov_grid_cell_mut(c->g, ix, iy); /* tile already reserved */
+    cov_q16_t *cellp = cell_for_write(c, ix, iy);
     if (!cellp)
         return 1;
-    cov_hist_fuse(K, cellp, look);
+    hist_fuse(c->lm->levels.k, cellp, look);
     c->looked++;
     return 0;
 }
@@ -400,13 +508,20 @@ cov_status_t cov_pass_apply_range(cov_grid_t *g, const cov_lookmodel_t *lm,
     if (cov_pass_validate(s, n, NULL) != COV_OK)
         return COV_EINVAL;
     const double reach = cov_curve_reach_m(cov_lookmodel_curve(lm));
-    apply_ctx_t c = {g, lm, 0, -1, NULL};
+    apply_ctx_t c = {.g = g,
+                     .lm = lm,
+                     .reach_m = reach,
+                     .nc = {NAN, 0.0, 0.0},
+                     .sb = {.k = -1},
+                     .tx = -1,
+                     .atx = -1};
     uint64_t gen0 = cov_grid_generation(g);
     cov_status_t st =
         traverse(geom, reach, s, n, axis, a_from_m, a_to_m, reserve_visit, reserve_skip, &c);
     if (st != COV_OK)
         return st;
     st = traverse(geom, reach, s, n, axis, a_from_m, a_to_m, apply_visit, NULL, &c);
+    tile_run_end(&c);
     if (stats) {
         stats->cells_looked = c.looked;
         stats->tiles_touched = 0;

@@ -16,3 +16,6 @@ foreach(name ${_libcov_tests})
 endforeach()
 # the cold-tile tests compress with cov::io's zlib codec
 target_link_libraries(test_libcov_tile_store PRIVATE cov::io)
+# the pass kernel's bounds and fuse, tested through a C probe of its internal headers
+target_sources(test_libcov_pass PRIVATE pass_kernel_probe.c)
+target_include_directories(test_libcov_pass PRIVATE ${PROJECT_SOURCE_DIR}/libcov/src)

@@ -4,6 +4,8 @@
 // rejection of bad pose samples with the map left byte-identical.
 #include "support.hpp"
 
+#include "pass_kernel_probe.h"
+
 using namespace covtest;
 
 namespace {
@@ -392,6 +394,196 @@ TEST(PassFusion, SecondPassAddsCoverage) {
     EXPECT_GT(d.max_abs, 1e-3) << "a second look must add coverage somewhere";
     const MapDiff back = compare_means(once.get(), twice.get());
     EXPECT_LE(back.max_excess, 0.0) << "a second look removed coverage";
+}
+
+// The exact kernel, through the public API: every cell that cov_pass_traverse
+// visits gets the table-read look of its exact (mu, sigma)
+// (cov_look_miss_q16_table), fused through cov_grid_cell_mut, once per cell
+// and in the traversal's order, after every visited cell's tile is reserved.
+struct ExactKernel {
+    cov_grid_t *g;
+    const cov_lookmodel_t *lm;
+    bool reserve;
+    size_t looked = 0;
+};
+
+int exact_kernel_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
+    auto *k = static_cast<ExactKernel *>(vctx);
+    if (k->reserve)
+        return cov_grid_tile_reserve(k->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
+    cov_q16_t look[COV_K_MAX];
+    if (cov_look_miss_q16_table(k->lm, mu, sigma, look) != COV_OK)
+        return 1;
+    if (look[0] == COV_Q16_ONE)
+        return 0;
+    cov_hist_fuse(cov_lookmodel_levels(k->lm)->k, cov_grid_cell_mut(k->g, ix, iy), look);
+    k->looked++;
+    return 0;
+}
+
+// Byte-identical grids: the same tiles, values, tile stamps and generation.
+::testing::AssertionResult same_grid(const cov_grid_t *a, const cov_grid_t *b) {
+    if (cov_grid_generation(a) != cov_grid_generation(b))
+        return ::testing::AssertionFailure()
+               << "generation " << cov_grid_generation(a) << " != " << cov_grid_generation(b);
+    if (cov_grid_tiles_allocated(a) != cov_grid_tiles_allocated(b))
+        return ::testing::AssertionFailure() << "tiles allocated differ";
+    const size_t bytes = COV_TILE_SIDE * COV_TILE_SIDE * cov_grid_config(a)->levels.k * 2;
+    size_t cur = 0;
+    int32_t tx, ty;
+    while (cov_grid_next_tile(a, &cur, &tx, &ty)) {
+        const cov_q16_t *ta = cov_grid_tile(a, tx, ty), *tb = cov_grid_tile(b, tx, ty);
+        if (!tb || std::memcmp(ta, tb, bytes) != 0)
+            return ::testing::AssertionFailure() << "tile (" << tx << ", " << ty << ") differs";
+        if (cov_grid_tile_generation(a, tx, ty) != cov_grid_tile_generation(b, tx, ty))
+            return ::testing::AssertionFailure() << "tile (" << tx << ", " << ty << ") stamp";
+    }
+    return ::testing::AssertionSuccess();
+}
+
+// A random leg for the kernel test: headings with per-sample noise (as an
+// EKF's), a turn or none, positions on the 1/16 m lattice of the table's mu
+// bins or anywhere, and sigmas from below the table's rows to above them.
+std::vector<cov_pose_sample_t> kernel_leg(std::mt19937_64 &rng, int i) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Leg L;
+    L.x0_m = 40.0 + 120.0 * u(rng);
+    L.y0_m = 40.0 + 120.0 * u(rng);
+    if (i % 2 == 0) { // on the lattice: mu often exactly on a bin edge
+        L.x0_m = std::round(L.x0_m * 16.0) / 16.0;
+        L.y0_m = std::round(L.y0_m * 16.0) / 16.0;
+    }
+    L.heading0_rad = (i / 24 == 1) ? 2.0 * M_PI * u(rng) : (M_PI / 2) * (i % 4);
+    const double turns[] = {0.0, 1e-9, 0.2 * M_PI / 180.0, 3.0 * M_PI / 180.0};
+    L.turn_rate_radps = turns[(i / 2) % 4];
+    L.duration_s = 60.0;
+    const double s0 = (i % 5 == 0) ? 0.01 : 0.05 + 2.0 * u(rng);
+    const double q = (i % 5 == 4) ? 30.0 : 0.05 * u(rng);
+    L.cov = CovProfile{s0, 0.3 * s0 * (u(rng) - 0.5), s0, q, 0.2 * q * (u(rng) - 0.5), q, false};
+    // 0.2 Hz at the fastest turn: 15 deg a segment, beyond the polynomial normal
+    auto s = sample_leg(L, (i % 7 == 3) ? 0.2 : 2.0);
+    // heading noise: none, an EKF's, or a few ulps (mu a hair off a bin edge)
+    const double noises[] = {0.0, 1e-3, 1e-14};
+    const double noise = noises[(i / 8) % 3];
+    for (auto &p : s)
+        p.heading_rad += noise * (u(rng) - 0.5);
+    return s;
+}
+
+// GIVEN 48 seeded random legs (lattice-aligned and free positions, straight,
+// turning and noisy headings, sigma from 0.1 m to beyond the table's 32 m),
+//       each applied on top of the previous one's map
+// WHEN the pass kernel (cov_pass_apply: the fast look with its bounds,
+//      pass_look.h; tile runs; the SSE2 fuse) and the exact kernel above
+//      apply them to two grids
+// THEN the grids are byte-identical after every leg: values, tile stamps and
+//      generation, and the kernel's cells_looked equals the exact count.
+TEST(PassKernel, FastLookIsTheExactLookBitForBit) {
+    Fixture f;
+    std::mt19937_64 rng(20261224);
+    Grid fast = make_grid(f.cfg), exact = make_grid(f.cfg);
+    size_t looked = 0;
+    for (int i = 0; i < 48; i++) {
+        const auto s = kernel_leg(rng, i);
+        cov_pass_stats_t st{};
+        ASSERT_EQ(cov_pass_apply(fast.get(), f.lm.get(), s.data(), s.size(), &st), COV_OK);
+        const double reach = cov_curve_reach_m(f.curve.get());
+        ExactKernel k{exact.get(), f.lm.get(), true};
+        ASSERT_EQ(cov_pass_traverse(&f.cfg, reach, s.data(), s.size(), exact_kernel_visit, &k),
+                  COV_OK);
+        k.reserve = false;
+        ASSERT_EQ(cov_pass_traverse(&f.cfg, reach, s.data(), s.size(), exact_kernel_visit, &k),
+                  COV_OK);
+        EXPECT_EQ(st.cells_looked, k.looked) << "leg " << i;
+        ASSERT_TRUE(same_grid(fast.get(), exact.get())) << "leg " << i;
+        looked += k.looked;
+    }
+    EXPECT_GT(looked, 500000u) << "the legs must look at many cells";
+}
+
+// GIVEN 10^6 seeded random cells (headings up to +-20 rad, on multiples of
+//       pi/2 or anywhere; heading changes from 0 to the polynomial's 0.5 rad;
+//       offsets up to 150 m; covariances from 1e-4 to 1600 m^2)
+// WHEN the fast look (pass_look.h) and the exact look compute (mu, var)
+// THEN the fast values are within their bounds of the exact ones at every
+//      cell, exactly equal with the bounds 0 when the heading does not change,
+//      the bounds are tight enough to decide nearly every cell (e_mu <= 1e-9
+//      (|A| + |B|), 1e-13 for heading changes up to 0.05 rad), and they are
+//      exercised: the values differ at many cells.
+TEST(PassKernel, FastLookBoundsHold) {
+    std::mt19937_64 rng(16);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    size_t differ = 0, fast = 0;
+    double worst_mu = 0.0, worst_var = 0.0, loosest = 0.0, loosest_small = 0.0;
+    for (int i = 0; i < 1000000; i++) {
+        cov_probe_cell_t c{};
+        c.psi_p_rad = (i % 3 == 0) ? (M_PI / 2) * (i % 13 - 6) : 40.0 * (u(rng) - 0.5);
+        c.dpsi_rad = (i % 5 == 0) ? 0.0 : (u(rng) - 0.5) * std::pow(10.0, -10.0 * u(rng));
+        c.t = u(rng);
+        c.a_m = 300.0 * (u(rng) - 0.5);
+        c.b_m = 300.0 * (u(rng) - 0.5);
+        const double sx = std::pow(10.0, 2.0 - 4.0 * u(rng)),
+                     sy = std::pow(10.0, 2.0 - 4.0 * u(rng));
+        const double rho = 1.8 * (u(rng) - 0.5);
+        c.sxx_m2 = sx * sx;
+        c.syy_m2 = sy * sy;
+        c.sxy_m2 = rho * sx * sy;
+        cov_probe_look_t r{};
+        if (!cov_probe_fast_look(&c, &r))
+            continue;
+        fast++;
+        const double dmu = std::fabs(r.mu_fast - r.mu_exact),
+                     dv = std::fabs(r.var_fast - r.var_exact);
+        ASSERT_LE(dmu, r.e_mu) << "mu bound broken at case " << i;
+        ASSERT_LE(dv, r.e_v) << "var bound broken at case " << i;
+        if (c.dpsi_rad == 0.0) {
+            ASSERT_EQ(r.e_mu, 0.0);
+            ASSERT_EQ(r.mu_fast, r.mu_exact) << "case " << i;
+            ASSERT_EQ(r.var_fast, r.var_exact) << "case " << i;
+        }
+        differ += (dmu > 0.0 || dv > 0.0);
+        const double ab = std::fabs(c.a_m) + std::fabs(c.b_m);
+        worst_mu = std::max(worst_mu, dmu / ab);
+        worst_var = std::max(worst_var, dv / (c.sxx_m2 + 2 * std::fabs(c.sxy_m2) + c.syy_m2));
+        loosest = std::max(loosest, r.e_mu / ab);
+        if (std::fabs(c.dpsi_rad) <= 0.05) // an EKF's heading change between samples
+            loosest_small = std::max(loosest_small, r.e_mu / ab);
+    }
+    std::printf("fast looks %zu, differing %zu; worst |dmu|/(|A|+|B|) %.3g, |dvar|/S %.3g; "
+                "largest e_mu/(|A|+|B|) %.3g (%.3g for |dpsi| <= 0.05)\n",
+                fast, differ, worst_mu, worst_var, loosest, loosest_small);
+    EXPECT_GT(fast, 990000u) << "every heading change here is within the polynomial's range";
+    EXPECT_GT(differ, 100000u) << "the bounds must be exercised";
+    EXPECT_LE(loosest, 1e-9) << "bounds this loose would send many cells to the exact look";
+    EXPECT_LE(loosest_small, 1e-13) << "small heading changes must have bounds near rounding";
+}
+
+// GIVEN every q16 value a against 1028 values b (the four extremes and 1024
+//       seeded random ones), packed 16 levels to a cell as the kernel fuses them
+// WHEN fused by the kernel's fuse (SSE2 on x86-64) and the plain C loop
+// THEN they agree bit for bit (2^26 pairs), for K = 16 and for K = 13 (a tail).
+TEST(PassKernel, FuseSse2IsPlainC) {
+    std::mt19937_64 rng(7);
+    std::vector<cov_q16_t> bs = {0, 1, 65534, 65535};
+    for (int i = 0; i < 1024; i++)
+        bs.push_back(static_cast<cov_q16_t>(rng() & 0xFFFFu));
+    size_t pairs = 0;
+    for (int K : {16, 13}) {
+        for (size_t bi = 0; bi < bs.size(); bi++) {
+            for (uint32_t a0 = 0; a0 < 65536u; a0 += 16) {
+                cov_q16_t cell[16], ref[16], look[16];
+                for (int k = 0; k < 16; k++) {
+                    cell[k] = ref[k] = static_cast<cov_q16_t>(a0 + k);
+                    look[k] = bs[(bi + k) % bs.size()];
+                }
+                cov_probe_fuse(K, cell, look, 0);
+                cov_probe_fuse(K, ref, look, 1);
+                ASSERT_EQ(std::memcmp(cell, ref, sizeof cell), 0) << "a0 " << a0 << " b " << bs[bi];
+                pairs += static_cast<size_t>(K);
+            }
+        }
+    }
+    EXPECT_GT(pairs, size_t{1} << 26);
 }
 
 } // namespace
