@@ -146,10 +146,9 @@ typedef struct {
 } exact_ctx_t;
 
 static int exact_visit(void *vctx, int32_t ix, int32_t iy, const cell_pose_t *c, const seg_t *sg) {
-    (void)sg;
     exact_ctx_t *x = vctx;
     double mu, sigma;
-    exact_mu_sigma(&x->nc, c, &mu, &sigma);
+    exact_mu_sigma(&x->nc, sg, c, &mu, &sigma);
     if (fabs(mu) > x->reach_m + COV_LOOK_TAIL_SIGMAS * sigma)
         return 0;
     return x->fn(x->ctx, ix, iy, mu, sigma);
@@ -415,6 +414,17 @@ static void tile_run_end(apply_ctx_t *c) {
     c->run = 0;
 }
 
+/* The traversal is row-major: this tile's part of the next row is written
+ * about one grid row from now. Fetch it into the cache (pure speed). */
+static inline void prefetch_next_row(const cov_q16_t *tile, int32_t iy, int K) {
+    const int32_t r = iy % COV_TILE_SIDE + 1;
+    if (r >= COV_TILE_SIDE)
+        return;
+    const char *p = (const char *)(tile + (size_t)r * COV_TILE_SIDE * (size_t)K);
+    for (size_t b = 0; b < (size_t)COV_TILE_SIDE * (size_t)K * sizeof *tile; b += 64)
+        __builtin_prefetch(p + b, 1, 3);
+}
+
 /* The cell's values for a write, through the tile run. NULL: out of memory. */
 static inline cov_q16_t *cell_for_write(apply_ctx_t *c, int32_t ix, int32_t iy) {
     const int32_t tx = ix / COV_TILE_SIDE, ty = iy / COV_TILE_SIDE;
@@ -425,6 +435,7 @@ static inline cov_q16_t *cell_for_write(apply_ctx_t *c, int32_t ix, int32_t iy) 
             return NULL;
         c->tx = tx;
         c->ty = ty;
+        prefetch_next_row(c->tile, iy, c->lm->levels.k);
     }
     c->run++;
     const int K = c->lm->levels.k;
@@ -438,7 +449,7 @@ static int reserve_visit(void *vctx, int32_t ix, int32_t iy, const cell_pose_t *
     int visit = fast_reach(c->reach_m, sg, p);
     if (visit < 0) { /* the exact traversal's own decision */
         double mu, sigma;
-        exact_mu_sigma(&c->nc, p, &mu, &sigma);
+        exact_mu_sigma(&c->nc, sg, p, &mu, &sigma);
         visit = !(fabs(mu) > c->reach_m + COV_LOOK_TAIL_SIGMAS * sigma);
     }
     if (!visit)
@@ -466,9 +477,10 @@ static int reserve_skip(void *vctx, int32_t ix0, int32_t ix1, int32_t iy) {
 /* The exact look's entry (the kernel before pass_look.h): the table's bound of
  * the (mu, sigma) bin (look.h), or the fast-CDF look in buf where the table
  * has no row. NULL: the traversal skips the cell (the reach cut). */
-static const cov_q16_t *exact_entry(apply_ctx_t *c, const cell_pose_t *p, cov_q16_t *buf) {
+static const cov_q16_t *exact_entry(apply_ctx_t *c, const seg_t *sg, const cell_pose_t *p,
+                                    cov_q16_t *buf) {
     double mu, sigma;
-    exact_mu_sigma(&c->nc, p, &mu, &sigma);
+    exact_mu_sigma(&c->nc, sg, p, &mu, &sigma);
     if (fabs(mu) > c->reach_m + COV_LOOK_TAIL_SIGMAS * sigma)
         return NULL;
     const cov_q16_t *e = cov_look_table_entry(c->lm, mu, sigma); /* sigma * 16 is exact */
@@ -484,7 +496,7 @@ static int apply_visit(void *vctx, int32_t ix, int32_t iy, const cell_pose_t *p,
     cov_q16_t buf[COV_K_MAX];
     const cov_q16_t *look = fast_entry(&c->sb, c->lm, c->reach_m, sg, p);
     if (!look)
-        look = exact_entry(c, p, buf);
+        look = exact_entry(c, sg, p, buf);
     /* Both are non-decreasing in k: level 0 at ONE means every level is, a
      * look that can tell nothing, which leaves the cell as it is. */
     if (!look || look[0] == COV_Q16_ONE)

@@ -108,33 +108,39 @@ typedef struct {
 } fast_mv_t;
 
 static inline fast_mv_t fast_mu_var(const seg_t *sg, const cell_pose_t *c) {
-    double nx, ny;
-    fast_normal(sg, c->d_rad, &nx, &ny);
+    double nx = sg->nx0, ny = sg->ny0; /* d = 0: cd = 1, sd = 0, n~ = n, the same doubles */
+    if (!sg->exact)
+        fast_normal(sg, c->d_rad, &nx, &ny);
     fast_mv_t r;
     r.mu = nx * c->a_m + ny * c->b_m;
     r.var = nx * nx * c->sxx_m2 + 2.0 * nx * ny * c->sxy_m2 + ny * ny * c->syy_m2;
-    if (sg->exact) { /* d = 0: cd = 1, sd = 0, n~ = n, the same doubles */
-        r.e_mu = r.e_v = 0.0;
-        return r;
+    r.e_mu = r.e_v = 0.0;
+    if (!sg->exact) {
+        r.e_mu = (fabs(c->a_m) + fabs(c->b_m)) * (sg->eps_n + 0x1p-46);
+        r.e_v = sg->s_abs * (2.5 * sg->eps_n + 0x1p-44);
     }
-    r.e_mu = (fabs(c->a_m) + fabs(c->b_m)) * (sg->eps_n + 0x1p-46);
-    r.e_v = sg->s_abs * (2.5 * sg->eps_n + 0x1p-44);
     return r;
 }
 
 /* The exact look's (mu, sigma): the traversal's arithmetic, unchanged. The
- * normal is reused while psi repeats (the same function of psi). */
+ * normal is reused while psi repeats (the same function of psi), and on a
+ * segment without a heading change it is the segment's (the same doubles:
+ * seg_fast_init). */
 typedef struct {
     double last_psi, nx, ny;
 } normal_cache_t;
 
-static inline void exact_mu_sigma(normal_cache_t *nc, const cell_pose_t *c, double *mu,
-                                  double *sigma) {
-    if (!(c->psi_rad == nc->last_psi)) {
-        nc->last_psi = c->psi_rad;
-        cov_frames_starboard(c->psi_rad, &nc->nx, &nc->ny);
+static inline void exact_mu_sigma(normal_cache_t *nc, const seg_t *sg, const cell_pose_t *c,
+                                  double *mu, double *sigma) {
+    double nx = sg->nx0, ny = sg->ny0;
+    if (!sg->exact) {
+        if (!(c->psi_rad == nc->last_psi)) {
+            nc->last_psi = c->psi_rad;
+            cov_frames_starboard(c->psi_rad, &nc->nx, &nc->ny);
+        }
+        nx = nc->nx;
+        ny = nc->ny;
     }
-    const double nx = nc->nx, ny = nc->ny;
     *mu = nx * c->a_m + ny * c->b_m;
     const double var = nx * nx * c->sxx_m2 + 2.0 * nx * ny * c->sxy_m2 + ny * ny * c->syy_m2;
     *sigma = var > 0.0 ? sqrt(var) : 0.0;

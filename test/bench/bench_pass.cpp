@@ -55,9 +55,21 @@ struct Fixture {
 
 std::map<std::string, double> g_rates; // name -> items/s, filled by the reporter
 
+// The look table's rows are built on first use, once per look model (~0.5 ms
+// a row, ~160 rows here): a pass on a scratch grid builds them before the
+// timing, so that the figure is the kernel's steady state, not the table's
+// construction (which Google Benchmark would repeat with every fixture).
+void warm_rows(const Fixture &f) {
+    cov_grid_t *g = nullptr;
+    cov_grid_create(&f.cfg, &g);
+    cov_pass_apply(g, f.lm.get(), f.pass.data(), f.pass.size(), nullptr);
+    cov_grid_destroy(g);
+}
+
 void BM_PassFixed(benchmark::State &state) {
     const int K = static_cast<int>(state.range(0));
     Fixture f(K);
+    warm_rows(f);
     cov_grid_t *g = nullptr;
     cov_grid_create(&f.cfg, &g);
     size_t looks = 0;

@@ -20,11 +20,17 @@ int cov_probe_fast_look(const cov_probe_cell_t *in, cov_probe_look_t *out) {
     c.a_m = in->a_m;
     c.b_m = in->b_m;
     const fast_mv_t f = fast_mu_var(&sg, &c);
+    /* the exact look, as the kernel had it before pass_look.h: the normal of
+     * psi itself (exact_mu_sigma must give the same doubles) */
+    double nx, ny;
+    cov_frames_starboard(c.psi_rad, &nx, &ny);
+    out->mu_exact = nx * c.a_m + ny * c.b_m;
+    out->var_exact = nx * nx * c.sxx_m2 + 2.0 * nx * ny * c.sxy_m2 + ny * ny * c.syy_m2;
     normal_cache_t nc = {NAN, 0.0, 0.0};
-    double sigma;
-    exact_mu_sigma(&nc, &c, &out->mu_exact, &sigma);
-    out->var_exact =
-        nc.nx * nc.nx * c.sxx_m2 + 2.0 * nc.nx * nc.ny * c.sxy_m2 + nc.ny * nc.ny * c.syy_m2;
+    double mu, sigma;
+    exact_mu_sigma(&nc, &sg, &c, &mu, &sigma);
+    const double sigma_exact = out->var_exact > 0.0 ? sqrt(out->var_exact) : 0.0;
+    out->exact_same = mu == out->mu_exact && sigma == sigma_exact;
     out->mu_fast = f.mu;
     out->e_mu = f.e_mu;
     out->var_fast = f.var;

@@ -23,6 +23,7 @@ typedef struct {
 typedef struct {
     double mu_fast, e_mu, mu_exact;
     double var_fast, e_v, var_exact;
+    int exact_same; /* 1: the kernel's exact look gave the same (mu, sigma) */
 } cov_probe_look_t;
 
 /* 1 if the segment may use the fast look (|dpsi| small enough). */

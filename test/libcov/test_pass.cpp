@@ -532,6 +532,7 @@ TEST(PassKernel, FastLookBoundsHold) {
         if (!cov_probe_fast_look(&c, &r))
             continue;
         fast++;
+        ASSERT_TRUE(r.exact_same) << "the kernel's exact look changed at case " << i;
         const double dmu = std::fabs(r.mu_fast - r.mu_exact),
                      dv = std::fabs(r.var_fast - r.var_exact);
         ASSERT_LE(dmu, r.e_mu) << "mu bound broken at case " << i;
