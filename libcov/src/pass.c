@@ -196,12 +196,20 @@ static int row_span(const cov_pass_axis_t *axis, double yc, double a0, double a1
     return xl <= xh;
 }
 
+/* A local band: the e-range [e0, e1] outside which no cell whose pose lies on
+ * the band's segments can pass the reach cut (band_build). */
+typedef struct {
+    double e0, e1;
+} band_t;
+#define BAND_CHUNK 8 /* segments per local band */
+
 /* The samples kept (advancing along the leg) and the band's extent. */
 typedef struct {
     size_t *keep;
     double *a;
     size_t m;
     double emin, emax, smax2, cos_min;
+    band_t *band; /* local bands, one per BAND_CHUNK segments (band_build) */
 } kept_t;
 
 static cov_status_t keep_samples(const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
@@ -266,6 +274,68 @@ static inline void seg_set(seg_t *sg, size_t j, const double *a, const cov_pose_
                   q->cov_xy_m2, q->cov_yy_m2);
 }
 
+/* min |cos(psi - alpha)| over the heading arc [psi0, psi0 + dpsi] that the
+ * traversal interpolates, alpha the axis' compass heading; 0 when the arc
+ * comes within 1e-9 rad of perpendicular to the axis. */
+static double arc_cos_min(double psi0, double dpsi, double alpha) {
+    double lo = psi0 - alpha, hi = lo + dpsi;
+    if (lo > hi) {
+        const double t = lo;
+        lo = hi;
+        hi = t;
+    }
+    const double kk = ceil((lo - 1e-9 - 0.5 * PI) / PI); /* first odd multiple of pi/2 >= lo */
+    if (0.5 * PI + kk * PI <= hi + 1e-9)
+        return 0.0;
+    return fmin(fabs(cos(lo)), fabs(cos(hi)));
+}
+
+/* Local bands. The global band (traverse) holds every cell that can pass the
+ * reach cut |mu| <= reach + 6 sigma, by the e-range of all samples, their
+ * largest sigma and the smallest cos of the sample headings to the axis. A
+ * cell's pose p lies on one segment (j, j+1): e(p) is between e_j and e_j+1,
+ * sigma_p^2 <= the larger largest eigenvalue of the two covariances (the
+ * largest eigenvalue is convex), and cos theta_p >= the arc's minimum above.
+ * So with those of the chunk's segments, |e(c) - e(p)| = |mu| / cos theta_p
+ * gives a band with the same 1 m of slack that holds every cell of these
+ * segments passing the cut: a cell outside is never visited, exactly as
+ * before (a pure speed-up). A chunk whose arcs come below cos 0.25 (the
+ * global band's cap, beyond which cells may be left out) keeps the global
+ * band; every band is clipped to it. */
+static cov_status_t band_build(kept_t *k, const cov_pose_sample_t *s, const cov_pass_axis_t *axis,
+                               double reach_m, double e0, double e1) {
+    const size_t nseg = k->m - 1, nb = (nseg + BAND_CHUNK - 1) / BAND_CHUNK;
+    k->band = malloc(nb * sizeof *k->band);
+    if (!k->band)
+        return COV_ENOMEM;
+    const double alpha = atan2(axis->ux, axis->uy);
+    for (size_t b = 0; b < nb; b++) {
+        const size_t j0 = b * BAND_CHUNK, j1 = j0 + BAND_CHUNK < nseg ? j0 + BAND_CHUNK : nseg;
+        double emin = INFINITY, emax = -INFINITY, smax2 = 0.0, cosm = 1.0;
+        for (size_t j = j0; j <= j1; j++) { /* the samples of segments j0 .. j1 - 1 */
+            const cov_pose_sample_t *p = &s[k->keep[j]];
+            const double e = axis->uy * (p->x_m - axis->x0_m) - axis->ux * (p->y_m - axis->y0_m);
+            emin = fmin(emin, e);
+            emax = fmax(emax, e);
+            smax2 = fmax(smax2, max_eig(p->cov_xx_m2, p->cov_xy_m2, p->cov_yy_m2));
+            if (j < j1) {
+                const cov_pose_sample_t *q = &s[k->keep[j + 1]];
+                const double dpsi = wrap_pi(q->heading_rad - p->heading_rad);
+                cosm = fmin(cosm, arc_cos_min(p->heading_rad, dpsi, alpha));
+            }
+        }
+        cosm *= 1.0 - 1e-9;
+        k->band[b].e0 = e0;
+        k->band[b].e1 = e1;
+        if (cosm >= 0.25) {
+            const double ext = (reach_m + COV_LOOK_TAIL_SIGMAS * sqrt(smax2)) / cosm + 1.0;
+            k->band[b].e0 = fmax(emin - ext, e0);
+            k->band[b].e1 = fmin(emax + ext, e1);
+        }
+    }
+    return COV_OK;
+}
+
 /* One row's cells ix0..ix1 (iy, centre yc): the cells with a(c) in [a0, a1). */
 static inline __attribute__((always_inline)) int
 traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const kept_t *k,
@@ -283,6 +353,10 @@ traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const ke
             continue;
         j = find_segment(k->a, k->m, ac, j, j_valid);
         j_valid = 1;
+        const band_t *b = &k->band[j / BAND_CHUNK];
+        const double ec = uy * (xc - x0) - ux * (yc - y0);
+        if (ec < b->e0 || ec > b->e1)
+            continue; /* outside the local band: fails the reach cut */
         const cov_pose_sample_t *p = &s[k->keep[j]], *q = &s[k->keep[j + 1]];
         if (j != sg->j) /* the segment's constants, once each */
             seg_set(sg, j, k->a, p, q);
@@ -315,7 +389,7 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
         return COV_EINVAL;
     if (n < 2)
         return COV_OK;
-    kept_t k;
+    kept_t k = {0};
     cov_status_t st = keep_samples(s, n, axis, &k);
     if (st != COV_OK || k.m < 2)
         goto done;
@@ -333,6 +407,9 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
         goto done;
     const double e0 = k.emin - ext, e1 = k.emax + ext;
     const double cell = geom->cell_m;
+    st = band_build(&k, s, axis, reach_m, e0, e1);
+    if (st != COV_OK)
+        goto done;
 
     /* Bounding box of the band's corners -> rows. */
     const double ca[4] = {a0, a1, a1, a0}, ce[4] = {e0, e0, e1, e1};
@@ -383,6 +460,7 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
 done:
     free(k.keep);
     free(k.a);
+    free(k.band);
     return st;
 }
 /* The pass kernel's state. Tiles: a run of looked cells in one tile takes one

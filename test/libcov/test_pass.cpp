@@ -396,29 +396,80 @@ TEST(PassFusion, SecondPassAddsCoverage) {
     EXPECT_LE(back.max_excess, 0.0) << "a second look removed coverage";
 }
 
-// The exact kernel, through the public API: every cell that cov_pass_traverse
-// visits gets the table-read look of its exact (mu, sigma)
-// (cov_look_miss_q16_table), fused through cov_grid_cell_mut, once per cell
-// and in the traversal's order, after every visited cell's tile is reserved.
+// The exact kernel, from pass.h's definition and nothing of pass.c's
+// traversal: every cell of the grid, row-major, looked at a(c) = u . (c - p0)
+// with the pose interpolated between the kept samples bracketing it, visited
+// when |mu| <= reach + 6 sigma, given the table-read look of its exact
+// (mu, sigma) (cov_look_miss_q16_table) through cov_grid_cell_mut, after every
+// visited cell's tile is reserved. The doubles are computed in pass.c's order,
+// so that the comparison can be bit for bit. (For legs whose headings stay
+// within 75 deg of their axis, where the kernel's bands leave nothing out.)
 struct ExactKernel {
     cov_grid_t *g;
     const cov_lookmodel_t *lm;
-    bool reserve;
     size_t looked = 0;
 };
 
-int exact_kernel_visit(void *vctx, int32_t ix, int32_t iy, double mu, double sigma) {
-    auto *k = static_cast<ExactKernel *>(vctx);
-    if (k->reserve)
-        return cov_grid_tile_reserve(k->g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE) != COV_OK;
-    cov_q16_t look[COV_K_MAX];
-    if (cov_look_miss_q16_table(k->lm, mu, sigma, look) != COV_OK)
-        return 1;
-    if (look[0] == COV_Q16_ONE)
-        return 0;
-    cov_hist_fuse(cov_lookmodel_levels(k->lm)->k, cov_grid_cell_mut(k->g, ix, iy), look);
-    k->looked++;
-    return 0;
+double wrap_pi_ref(double a) {
+    a = std::fmod(a + M_PI, 2.0 * M_PI);
+    if (a < 0.0)
+        a += 2.0 * M_PI;
+    return a - M_PI;
+}
+
+// Visit every looked cell: fn(ix, iy, mu, sigma) in row-major order.
+template <class Fn>
+void exact_looks(const cov_grid_config_t &cfg, double reach,
+                 const std::vector<cov_pose_sample_t> &s, Fn fn) {
+    cov_pass_axis_t ax{};
+    ASSERT_EQ(cov_pass_axis_from_samples(s.data(), s.size(), &ax), COV_OK);
+    std::vector<size_t> keep;
+    std::vector<double> a;
+    for (size_t i = 0; i < s.size(); i++) {
+        const double ai = cov_pass_along_m(&ax, s[i].x_m, s[i].y_m);
+        if (!a.empty() && !(ai > a.back()))
+            continue;
+        keep.push_back(i);
+        a.push_back(ai);
+    }
+    for (int32_t iy = 0; iy < cfg.height_cells; iy++)
+        for (int32_t ix = 0; ix < cfg.width_cells; ix++) {
+            const double xc = cfg.origin_x_m + (ix + 0.5) * cfg.cell_m;
+            const double yc = cfg.origin_y_m + (iy + 0.5) * cfg.cell_m;
+            const double ac = ax.ux * (xc - ax.x0_m) + ax.uy * (yc - ax.y0_m);
+            if (ac < a.front() || !(ac < a.back()))
+                continue;
+            const size_t j = std::upper_bound(a.begin(), a.end(), ac) - a.begin() - 1;
+            const cov_pose_sample_t &p = s[keep[j]], &q = s[keep[j + 1]];
+            const double t = (ac - a[j]) * (1.0 / (a[j + 1] - a[j]));
+            const double px = p.x_m + t * (q.x_m - p.x_m), py = p.y_m + t * (q.y_m - p.y_m);
+            const double psi = p.heading_rad + t * wrap_pi_ref(q.heading_rad - p.heading_rad);
+            const double sxx = p.cov_xx_m2 + t * (q.cov_xx_m2 - p.cov_xx_m2);
+            const double sxy = p.cov_xy_m2 + t * (q.cov_xy_m2 - p.cov_xy_m2);
+            const double syy = p.cov_yy_m2 + t * (q.cov_yy_m2 - p.cov_yy_m2);
+            const double nx = std::cos(psi), ny = -std::sin(psi);
+            const double mu = nx * (xc - px) + ny * (yc - py);
+            const double var = nx * nx * sxx + 2.0 * nx * ny * sxy + ny * ny * syy;
+            const double sigma = var > 0.0 ? std::sqrt(var) : 0.0;
+            if (std::fabs(mu) > reach + COV_LOOK_TAIL_SIGMAS * sigma)
+                continue;
+            fn(ix, iy, mu, sigma);
+        }
+}
+
+void exact_kernel_apply(ExactKernel &k, double reach, const std::vector<cov_pose_sample_t> &s) {
+    const cov_grid_config_t &cfg = *cov_grid_config(k.g);
+    exact_looks(cfg, reach, s, [&](int32_t ix, int32_t iy, double, double) {
+        cov_grid_tile_reserve(k.g, ix / COV_TILE_SIDE, iy / COV_TILE_SIDE);
+    });
+    exact_looks(cfg, reach, s, [&](int32_t ix, int32_t iy, double mu, double sigma) {
+        cov_q16_t look[COV_K_MAX];
+        ASSERT_EQ(cov_look_miss_q16_table(k.lm, mu, sigma, look), COV_OK);
+        if (look[0] == COV_Q16_ONE)
+            return;
+        cov_hist_fuse(cfg.levels.k, cov_grid_cell_mut(k.g, ix, iy), look);
+        k.looked++;
+    });
 }
 
 // Byte-identical grids: the same tiles, values, tile stamps and generation.
@@ -454,14 +505,14 @@ std::vector<cov_pose_sample_t> kernel_leg(std::mt19937_64 &rng, int i) {
         L.y0_m = std::round(L.y0_m * 16.0) / 16.0;
     }
     L.heading0_rad = (i / 24 == 1) ? 2.0 * M_PI * u(rng) : (M_PI / 2) * (i % 4);
-    const double turns[] = {0.0, 1e-9, 0.2 * M_PI / 180.0, 3.0 * M_PI / 180.0};
+    const double turns[] = {0.0, 1e-9, 0.2 * M_PI / 180.0, 1.0 * M_PI / 180.0}; // <= 60 deg
     L.turn_rate_radps = turns[(i / 2) % 4];
     L.duration_s = 60.0;
     const double s0 = (i % 5 == 0) ? 0.01 : 0.05 + 2.0 * u(rng);
     const double q = (i % 5 == 4) ? 30.0 : 0.05 * u(rng);
     L.cov = CovProfile{s0, 0.3 * s0 * (u(rng) - 0.5), s0, q, 0.2 * q * (u(rng) - 0.5), q, false};
-    // 0.2 Hz at the fastest turn: 15 deg a segment, beyond the polynomial normal
-    auto s = sample_leg(L, (i % 7 == 3) ? 0.2 : 2.0);
+    // a sample every 30 s: up to 30 deg a segment, beyond the polynomial normal
+    auto s = sample_leg(L, (i % 7 == 3) ? 1.0 / 30.0 : 2.0);
     // heading noise: none, an EKF's, or a few ulps (mu a hair off a bin edge)
     const double noises[] = {0.0, 1e-3, 1e-14};
     const double noise = noises[(i / 8) % 3];
@@ -471,11 +522,12 @@ std::vector<cov_pose_sample_t> kernel_leg(std::mt19937_64 &rng, int i) {
 }
 
 // GIVEN 48 seeded random legs (lattice-aligned and free positions, straight,
-// turning and noisy headings, sigma from 0.1 m to beyond the table's 32 m),
-//       each applied on top of the previous one's map
-// WHEN the pass kernel (cov_pass_apply: the fast look with its bounds,
-//      pass_look.h; tile runs; the SSE2 fuse) and the exact kernel above
-//      apply them to two grids
+//       turning and noisy headings, segments of up to 30 deg, sigma from
+//       0.1 m to beyond the table's 32 m), each applied on top of the
+//       previous one's map
+// WHEN the pass kernel (cov_pass_apply: local bands, the fast look with its
+//      bounds, pass_look.h; tile runs; the SSE2 fuse) and the exact kernel
+//      above (every cell of the grid) apply them to two grids
 // THEN the grids are byte-identical after every leg: values, tile stamps and
 //      generation, and the kernel's cells_looked equals the exact count.
 TEST(PassKernel, FastLookIsTheExactLookBitForBit) {
@@ -487,13 +539,8 @@ TEST(PassKernel, FastLookIsTheExactLookBitForBit) {
         const auto s = kernel_leg(rng, i);
         cov_pass_stats_t st{};
         ASSERT_EQ(cov_pass_apply(fast.get(), f.lm.get(), s.data(), s.size(), &st), COV_OK);
-        const double reach = cov_curve_reach_m(f.curve.get());
-        ExactKernel k{exact.get(), f.lm.get(), true};
-        ASSERT_EQ(cov_pass_traverse(&f.cfg, reach, s.data(), s.size(), exact_kernel_visit, &k),
-                  COV_OK);
-        k.reserve = false;
-        ASSERT_EQ(cov_pass_traverse(&f.cfg, reach, s.data(), s.size(), exact_kernel_visit, &k),
-                  COV_OK);
+        ExactKernel k{exact.get(), f.lm.get()};
+        exact_kernel_apply(k, cov_curve_reach_m(f.curve.get()), s);
         EXPECT_EQ(st.cells_looked, k.looked) << "leg " << i;
         ASSERT_TRUE(same_grid(fast.get(), exact.get())) << "leg " << i;
         looked += k.looked;
