@@ -336,6 +336,51 @@ static cov_status_t band_build(kept_t *k, const cov_pose_sample_t *s, const cov_
     return COV_OK;
 }
 
+/* The row's cells fx0..fx1 narrowed to the union of its local bands: the
+ * bands of the segments its cells' along-track range [a(fx0), a(fx1)] meets
+ * (a(c) is monotone along a row). A cell left out is outside the band of its
+ * own segment's chunk, so fails the reach cut (band_build; the 1 m of slack
+ * covers the rounding of the slab ends): a pure speed-up. 0: no cell left. */
+static int narrow_row(const kept_t *k, const cov_grid_config_t *geom, const cov_pass_axis_t *axis,
+                      double yc, double a0, double a1, int32_t *fx0, int32_t *fx1) {
+    const double cell = geom->cell_m;
+    double alo = cov_pass_along_m(axis, geom->origin_x_m + ((double)*fx0 + 0.5) * cell, yc);
+    double ahi = cov_pass_along_m(axis, geom->origin_x_m + ((double)*fx1 + 0.5) * cell, yc);
+    if (alo > ahi) {
+        const double t = alo;
+        alo = ahi;
+        ahi = t;
+    }
+    alo = fmax(alo, a0);
+    ahi = fmin(ahi, a1);
+    if (!(alo <= ahi))
+        return 0;
+    const size_t b0 = find_segment(k->a, k->m, alo, 0, 0) / BAND_CHUNK;
+    const size_t b1 = find_segment(k->a, k->m, ahi, 0, 0) / BAND_CHUNK;
+    if (b1 - b0 > 64)
+        return 1; /* many bands: the per-cell check alone */
+    double xl = INFINITY, xh = -INFINITY;
+    for (size_t b = b0; b <= b1; b++) {
+        const size_t j0 = b * BAND_CHUNK;
+        const size_t j1 = j0 + BAND_CHUNK < k->m - 1 ? j0 + BAND_CHUNK : k->m - 1;
+        double l, h;
+        if (row_span(axis, yc, fmax(k->a[j0], a0), fmin(k->a[j1], a1), k->band[b].e0, k->band[b].e1,
+                     &l, &h)) {
+            xl = fmin(xl, l);
+            xh = fmax(xh, h);
+        }
+    }
+    if (!(xl <= xh))
+        return 0;
+    const double n0 = floor((xl - geom->origin_x_m) / cell - 0.5);
+    const double n1 = ceil((xh - geom->origin_x_m) / cell - 0.5);
+    if (n0 > (double)*fx0)
+        *fx0 = n0 > (double)*fx1 ? *fx1 + 1 : (int32_t)n0;
+    if (n1 < (double)*fx1)
+        *fx1 = n1 < (double)*fx0 ? *fx0 - 1 : (int32_t)n1;
+    return *fx0 <= *fx1;
+}
+
 /* One row's cells ix0..ix1 (iy, centre yc): the cells with a(c) in [a0, a1). */
 static inline __attribute__((always_inline)) int
 traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const kept_t *k,
@@ -449,10 +494,12 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
             fx1 = (double)geom->width_cells - 1;
         if (!(fx0 <= fx1))
             continue; /* row's band part outside the grid */
-        if (skip && skip(ctx, (int32_t)fx0, (int32_t)fx1, iy))
+        int32_t ix0 = (int32_t)fx0, ix1 = (int32_t)fx1;
+        if (!narrow_row(&k, geom, axis, yc, a0, a1, &ix0, &ix1))
+            continue; /* the row meets no local band */
+        if (skip && skip(ctx, ix0, ix1, iy))
             continue; /* no cell of the row's part needs a visit */
-        if (traverse_row(geom, s, &k, axis, a0, a1, (int32_t)fx0, (int32_t)fx1, iy, yc, &sg, fn,
-                         skip, ctx)) {
+        if (traverse_row(geom, s, &k, axis, a0, a1, ix0, ix1, iy, yc, &sg, fn, skip, ctx)) {
             st = COV_ENOMEM;
             goto done;
         }
