@@ -422,15 +422,60 @@ traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const ke
     return 0;
 }
 
+static int traverse_args_ok(const cov_grid_config_t *geom, double reach_m,
+                            const cov_pass_axis_t *axis, double a_from_m, double a_to_m) {
+    return axis && isfinite(reach_m) && reach_m >= 0.0 && geom->cell_m > 0.0 && !isnan(a_from_m) &&
+           !isnan(a_to_m) && isfinite(axis->x0_m) && isfinite(axis->y0_m) && isfinite(axis->ux) &&
+           isfinite(axis->uy) && !(fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9);
+}
+
+/* The rows of the band's bounding box, clipped to the grid; 0 if none (then
+ * fy0 may be too large for an int32_t, so it is never cast). */
+static int band_rows(const cov_grid_config_t *geom, const cov_pass_axis_t *axis, double a0,
+                     double a1, double e0, double e1, double *fy0, double *fy1) {
+    const double ca[4] = {a0, a1, a1, a0}, ce[4] = {e0, e0, e1, e1};
+    double ymin = INFINITY, ymax = -INFINITY;
+    for (int i = 0; i < 4; i++) {
+        const double cy = axis->y0_m + ca[i] * axis->uy + ce[i] * -axis->ux;
+        if (cy < ymin)
+            ymin = cy;
+        if (cy > ymax)
+            ymax = cy;
+    }
+    *fy0 = floor((ymin - geom->origin_y_m) / geom->cell_m - 0.5);
+    *fy1 = ceil((ymax - geom->origin_y_m) / geom->cell_m - 0.5);
+    if (*fy0 < 0.0)
+        *fy0 = 0.0;
+    if (*fy1 > (double)geom->height_cells - 1)
+        *fy1 = (double)geom->height_cells - 1;
+    return *fy0 <= *fy1;
+}
+
+/* The cells of row yc inside the band, clipped to the grid; 0 if none. */
+static int band_cols(const cov_grid_config_t *geom, const cov_pass_axis_t *axis, double yc,
+                     double a0, double a1, double e0, double e1, int32_t *ix0, int32_t *ix1) {
+    double xl, xh;
+    if (!row_span(axis, yc, a0, a1, e0, e1, &xl, &xh))
+        return 0;
+    double fx0 = floor((xl - geom->origin_x_m) / geom->cell_m - 0.5);
+    double fx1 = ceil((xh - geom->origin_x_m) / geom->cell_m - 0.5);
+    if (fx0 < 0.0)
+        fx0 = 0.0;
+    if (fx1 > (double)geom->width_cells - 1)
+        fx1 = (double)geom->width_cells - 1;
+    if (!(fx0 <= fx1))
+        return 0;
+    *ix0 = (int32_t)fx0;
+    *ix1 = (int32_t)fx1;
+    return 1;
+}
+
 static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_m,
                                     const cov_pose_sample_t *s, size_t n,
                                     const cov_pass_axis_t *axis, double a_from_m, double a_to_m,
                                     cell_fn fn, skip_fn skip, void *ctx) {
-    if (!geom || !fn || !axis || !isfinite(reach_m) || reach_m < 0.0 || !(geom->cell_m > 0.0) ||
-        isnan(a_from_m) || isnan(a_to_m) || !isfinite(axis->x0_m) || !isfinite(axis->y0_m) ||
-        !isfinite(axis->ux) || !isfinite(axis->uy) || fabs(hypot(axis->ux, axis->uy) - 1.0) > 1e-9)
-        return COV_EINVAL;
-    if (cov_pass_validate(s, n, NULL) != COV_OK)
+    if (!geom || !fn || !traverse_args_ok(geom, reach_m, axis, a_from_m, a_to_m) ||
+        cov_pass_validate(s, n, NULL) != COV_OK)
         return COV_EINVAL;
     if (n < 2)
         return COV_OK;
@@ -451,30 +496,12 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
     if (!(a0 < a1))
         goto done;
     const double e0 = k.emin - ext, e1 = k.emax + ext;
-    const double cell = geom->cell_m;
     st = band_build(&k, s, axis, reach_m, e0, e1);
     if (st != COV_OK)
         goto done;
 
-    /* Bounding box of the band's corners -> rows. */
-    const double ca[4] = {a0, a1, a1, a0}, ce[4] = {e0, e0, e1, e1};
-    double ymin = INFINITY, ymax = -INFINITY;
-    for (int i = 0; i < 4; i++) {
-        const double cy = axis->y0_m + ca[i] * axis->uy + ce[i] * -axis->ux;
-        if (cy < ymin)
-            ymin = cy;
-        if (cy > ymax)
-            ymax = cy;
-    }
-    double fy0 = floor((ymin - geom->origin_y_m) / cell - 0.5);
-    double fy1 = ceil((ymax - geom->origin_y_m) / cell - 0.5);
-    if (fy0 < 0.0)
-        fy0 = 0.0;
-    if (fy1 > (double)geom->height_cells - 1)
-        fy1 = (double)geom->height_cells - 1;
-    /* A band wholly outside the grid: nothing to visit (and fy0 may be too
-     * large for an int32_t, so never cast it). */
-    if (!(fy0 <= fy1))
+    double fy0, fy1;
+    if (!band_rows(geom, axis, a0, a1, e0, e1, &fy0, &fy1))
         goto done;
 
     /* The segment's constants are a function of the segment alone, so results
@@ -482,19 +509,10 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
      * (cov_pass_apply_range stays bit-exact). */
     seg_t sg = {.j = (size_t)-1};
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
-        const double yc = geom->origin_y_m + ((double)iy + 0.5) * cell;
-        double xl, xh;
-        if (!row_span(axis, yc, a0, a1, e0, e1, &xl, &xh))
-            continue;
-        double fx0 = floor((xl - geom->origin_x_m) / cell - 0.5);
-        double fx1 = ceil((xh - geom->origin_x_m) / cell - 0.5);
-        if (fx0 < 0.0)
-            fx0 = 0.0;
-        if (fx1 > (double)geom->width_cells - 1)
-            fx1 = (double)geom->width_cells - 1;
-        if (!(fx0 <= fx1))
-            continue; /* row's band part outside the grid */
-        int32_t ix0 = (int32_t)fx0, ix1 = (int32_t)fx1;
+        const double yc = geom->origin_y_m + ((double)iy + 0.5) * geom->cell_m;
+        int32_t ix0, ix1;
+        if (!band_cols(geom, axis, yc, a0, a1, e0, e1, &ix0, &ix1))
+            continue; /* the row misses the band or the grid */
         if (!narrow_row(&k, geom, axis, yc, a0, a1, &ix0, &ix1))
             continue; /* the row meets no local band */
         if (skip && skip(ctx, ix0, ix1, iy))
