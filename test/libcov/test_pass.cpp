@@ -548,7 +548,8 @@ TEST(PassKernel, FastLookIsTheExactLookBitForBit) {
     EXPECT_GT(looked, 500000u) << "the legs must look at many cells";
 }
 
-// GIVEN 10^6 seeded random cells (headings up to +-20 rad, on multiples of
+// GIVEN 10^6 seeded random cells (a quarter under the sanitizers) (headings up to +-20 rad, on
+// multiples of
 //       pi/2 or anywhere; heading changes from 0 to the polynomial's 0.5 rad;
 //       offsets up to 150 m; covariances from 1e-4 to 1600 m^2)
 // WHEN the fast look (pass_look.h) and the exact look compute (mu, var)
@@ -562,7 +563,8 @@ TEST(PassKernel, FastLookBoundsHold) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     size_t differ = 0, fast = 0;
     double worst_mu = 0.0, worst_var = 0.0, loosest = 0.0, loosest_small = 0.0;
-    for (int i = 0; i < 1000000; i++) {
+    const int n = static_cast<int>(1000000 * kHeavyScale);
+    for (int i = 0; i < n; i++) {
         cov_probe_cell_t c{};
         c.psi_p_rad = (i % 3 == 0) ? (M_PI / 2) * (i % 13 - 6) : 40.0 * (u(rng) - 0.5);
         c.dpsi_rad = (i % 5 == 0) ? 0.0 : (u(rng) - 0.5) * std::pow(10.0, -10.0 * u(rng));
@@ -600,8 +602,8 @@ TEST(PassKernel, FastLookBoundsHold) {
     std::printf("fast looks %zu, differing %zu; worst |dmu|/(|A|+|B|) %.3g, |dvar|/S %.3g; "
                 "largest e_mu/(|A|+|B|) %.3g (%.3g for |dpsi| <= 0.05)\n",
                 fast, differ, worst_mu, worst_var, loosest, loosest_small);
-    EXPECT_GT(fast, 990000u) << "every heading change here is within the polynomial's range";
-    EXPECT_GT(differ, 100000u) << "the bounds must be exercised";
+    EXPECT_GT(fast, 0.99 * n) << "every heading change here is within the polynomial's range";
+    EXPECT_GT(differ, 0.1 * n) << "the bounds must be exercised";
     EXPECT_LE(loosest, 1e-9) << "bounds this loose would send many cells to the exact look";
     EXPECT_LE(loosest_small, 1e-13) << "small heading changes must have bounds near rounding";
 }
