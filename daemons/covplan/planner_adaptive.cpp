@@ -58,8 +58,35 @@ AdaptivePlanner::AdaptivePlanner(const PlanContext &ctx)
     : Planner(ctx), reach_m_(cov_curve_reach_m(ctx.curve)) {}
 
 bool AdaptivePlanner::score(const cov_grid_t *map, double d_m, bool north, PassScore *out) {
-    const double x_from = have_frontier_ ? frontier_ - ctx_.behind_m : -INFINITY;
-    return score_behind(map, d_m, north, x_from, out);
+    if (!ctx_.scorer.prepare(map))
+        return false;
+    const Strip a = sweep_strip(d_m);
+    return ctx_.scorer.score(map, d_m, north, a.x_from_m, a.x_to_m, out);
+}
+
+Strip AdaptivePlanner::sweep_strip(double d_m) const {
+    // eastward: x in (frontier - behind, d - behind]; westward the mirror image
+    const double d = LegGeometry::snap_m(ctx_.scorer.grid(), d_m);
+    Strip a;
+    if (dir_ > 0) {
+        a.x_from_m = have_frontier_ ? frontier_ - ctx_.behind_m : -INFINITY;
+        a.x_to_m = d - ctx_.behind_m;
+    } else {
+        a.x_from_m = d + ctx_.behind_m;
+        a.x_to_m = have_frontier_ ? frontier_ + ctx_.behind_m : INFINITY;
+    }
+    return a;
+}
+
+void AdaptivePlanner::choose_direction(double vehicle_x_m) {
+    // sweep from the edge nearer the vehicle at the first decision: the transit
+    // to the first leg is then the shortest (from the far edge it costs the
+    // workspace's width, measured 180 m on the default box along its long axis)
+    if (dir_set_)
+        return;
+    dir_set_ = true;
+    const double mid = 0.5 * (ctx_.legs.xmin_m() + ctx_.legs.xmax_m());
+    dir_ = std::isfinite(vehicle_x_m) && vehicle_x_m > mid ? -1 : 1;
 }
 
 namespace {
@@ -102,8 +129,7 @@ AdaptivePlanner::Cand AdaptivePlanner::eval(Round *r, double d_m) {
         a.x_from_m = r->gap_lo;
         a.x_to_m = r->gap_hi;
     } else {
-        a.x_from_m = have_frontier_ ? frontier_ - ctx_.behind_m : -INFINITY;
-        a.x_to_m = LegGeometry::snap_m(ctx_.scorer.grid(), d_m) - ctx_.behind_m;
+        a = sweep_strip(d_m);
     }
     c.span = span_for(r, d_m, &a);
     c.north = LegGeometry::heads_north(c.span, r->vehicle.y_m); // from the nearer end
@@ -138,13 +164,13 @@ bool AdaptivePlanner::find_gap(const cov_grid_t *map, Round *r, double *centre_m
     column_means(map, ctx_.scorer, &sum, &cnt);
     const cov_grid_config_t &g = ctx_.scorer.grid();
     const double cell = g.cell_m;
-    const double x_front = frontier_ - ctx_.behind_m;
+    const double x_front = frontier_ - dir_ * ctx_.behind_m;
     const double low = ctx_.cfg.objective.w_avg - ctx_.cfg.gap_margin;
     int best_len = 0, best_start = -1, run = 0;
     for (int32_t ix = 0; ix < g.width_cells; ix++) {
         const size_t i = static_cast<size_t>(ix);
         const double x = g.origin_x_m + (ix + 0.5) * cell;
-        const bool gap = x <= x_front && cnt[i] > 0 && sum[i] / cnt[i] < low;
+        const bool gap = dir_ * (x - x_front) <= 0 && cnt[i] > 0 && sum[i] / cnt[i] < low;
         run = gap ? run + 1 : 0;
         if (run > best_len) {
             best_len = run;
@@ -219,8 +245,12 @@ const AdaptivePlanner::Cand *AdaptivePlanner::first_choice(Round *r, std::vector
         hi = centre + reach_m_;
     } else if (!sweep_done_) {
         r->phase = Phase::kSweep;
-        lo = have_frontier_ ? frontier_ + step : ctx_.legs.xmin_m() - 0.5 * reach_m_;
-        hi = (have_frontier_ ? frontier_ : ctx_.legs.xmin_m()) + 2.0 * reach_m_;
+        // ahead of the frontier (from the start edge: half a reach outside it)
+        const double edge = dir_ > 0 ? ctx_.legs.xmin_m() : ctx_.legs.xmax_m();
+        const double near = have_frontier_ ? frontier_ + dir_ * step : edge - dir_ * 0.5 * reach_m_;
+        const double far = (have_frontier_ ? frontier_ : edge) + dir_ * 2.0 * reach_m_;
+        lo = std::min(near, far);
+        hi = std::max(near, far);
     } else {
         return nullptr;
     }
@@ -262,7 +292,8 @@ AdaptivePlanner::Cand AdaptivePlanner::refine(Round *r, const Cand &best) {
     switch (r->phase) {
     case Phase::kSweep:
         f = pick(fine, true);
-        if (f && value(*f, rule) > value(chosen, rule) && (!have_frontier_ || f->d > frontier_))
+        if (f && value(*f, rule) > value(chosen, rule) &&
+            (!have_frontier_ || dir_ * (f->d - frontier_) > 0))
             chosen = *f;
         break;
     case Phase::kCleanup:
@@ -291,8 +322,9 @@ void AdaptivePlanner::advance_frontier(const Round &r, double d_m) {
         return;
     frontier_ = d_m;
     have_frontier_ = true;
-    if (frontier_ - ctx_.behind_m >= ctx_.legs.xmax_m())
-        sweep_done_ = true; // the strips reached the east edge
+    const double reached = frontier_ - dir_ * ctx_.behind_m;
+    if (dir_ > 0 ? reached >= ctx_.legs.xmax_m() : reached <= ctx_.legs.xmin_m())
+        sweep_done_ = true; // the strips reached the far edge
 }
 
 std::string AdaptivePlanner::reason(const Round &r, const Cand &c) {
@@ -322,6 +354,7 @@ PlanChoice AdaptivePlanner::decide(const PlanInput &in) {
     Round r;
     r.map = in.map;
     r.vehicle = TransitPose{in.vehicle_x_m, in.vehicle_y_m, in.vehicle_heading_rad};
+    choose_direction(in.vehicle_x_m);
     std::vector<Cand> cands;
     const Cand *best = first_choice(&r, &cands);
     if (!best) {

@@ -25,9 +25,13 @@
 // those rows only. The sweep flies full legs. With select = per_metre the
 // candidates are ranked by B(d) / (leg length + transit from the vehicle,
 // transit_cost.hpp) instead of B(d), under the same (33).
-// Sweep phases advance the frontier; the sweep ends when its strips reach the
-// east edge or no candidate ahead adds information. The strategy stops when
-// the host's stop rule holds, at max_tracks, or when no d adds information.
+// Sweep phases advance the frontier from the workspace edge nearer the vehicle
+// at the first decision: x increasing from the west edge, as in the paper, or
+// its mirror image from the east edge (A(d) is then x in (d + behind_m,
+// d_prev + behind_m], gaps are looked for east of the frontier). The sweep
+// ends when its strips reach the far edge or no candidate ahead adds
+// information. The strategy stops when the host's stop rule holds, at
+// max_tracks, or when no d adds information.
 #ifndef COV_COVPLAN_PLANNER_ADAPTIVE_HPP
 #define COV_COVPLAN_PLANNER_ADAPTIVE_HPP
 
@@ -77,6 +81,8 @@ class AdaptivePlanner : public Planner {
         int candidates = 0;
     };
     Cand eval(Round *r, double d_m);
+    Strip sweep_strip(double d_m) const;
+    void choose_direction(double vehicle_x_m);
     LegSpan span_for(Round *r, double d_m, Strip *a) const;
     const Cand *pick(const std::vector<Cand> &cs, bool feasible_only) const;
     const Cand *gap_choice(const std::vector<Cand> &cs) const;
@@ -91,6 +97,8 @@ class AdaptivePlanner : public Planner {
     double frontier_ = 0; ///< offset of the last sweep track
     bool have_frontier_ = false;
     bool sweep_done_ = false;
+    int dir_ = 1;          ///< +1: the sweep advances to larger x, -1 to smaller
+    bool dir_set_ = false; ///< chosen at the first decision
 };
 
 } // namespace cov

@@ -28,3 +28,7 @@ gtest_discover_tests(test_plan_partial TEST_PREFIX "plan." DISCOVERY_MODE PRE_TE
 add_executable(test_plan_geometry test_plan_geometry.cpp)
 target_link_libraries(test_plan_geometry PRIVATE cov_plan GTest::gtest_main)
 gtest_discover_tests(test_plan_geometry TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
+
+add_executable(test_plan_sweep test_plan_sweep.cpp)
+target_link_libraries(test_plan_sweep PRIVATE cov_plan GTest::gtest_main)
+gtest_discover_tests(test_plan_sweep TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
