@@ -251,10 +251,11 @@ TEST(PlanGeometry, AnLWithAHoleIsSurveyedInsideItWithTurnedLegsAndNoGap) {
     EXPECT_GT(d.criteria.mean, p.objective.w_avg);
 }
 
-TEST(PlanGeometry, TheLongAxisOfTheDefaultBoxIsEastWestSoTheDefaultConfigPinsNorthSouth) {
+TEST(PlanGeometry, TheLongAxisOfTheDefaultBoxIsEastWestAndHeadingZeroIsTheLocalFrame) {
     // GIVEN the default 300 m x 200 m box WHEN its long axis is asked THEN it is
-    // east-west (90 deg): the shipped config sets survey_heading_deg = 0 to keep
-    // the paper's north-south tracks, and with 0 the legs are the local frame's
+    // east-west (90 deg): the shipped config, which gives no survey_heading_deg,
+    // flies east-west legs; and with survey_heading_deg = 0 (the paper's
+    // north-south tracks, test/data/covreplay.toml) the legs are the local frame's
     const Ws ws({0, 0, 300, 0, 300, 200, 0, 200}, {});
     double axis = 0;
     ASSERT_EQ(cov_workspace_long_axis(ws.w, &axis, nullptr), COV_OK);
