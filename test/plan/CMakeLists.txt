@@ -32,3 +32,7 @@ gtest_discover_tests(test_plan_geometry TEST_PREFIX "plan." DISCOVERY_MODE PRE_T
 add_executable(test_cell_entropies test_cell_entropies.cpp)
 target_link_libraries(test_cell_entropies PRIVATE cov_plan GTest::gtest_main)
 gtest_discover_tests(test_cell_entropies TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
+
+add_executable(test_plan_sweep test_plan_sweep.cpp)
+target_link_libraries(test_plan_sweep PRIVATE cov_plan GTest::gtest_main)
+gtest_discover_tests(test_plan_sweep TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
