@@ -886,21 +886,7 @@ void NavCore::emit_window(const GpsResult &r, double scale, NavSink *sink) {
         o.heading_var_rad2 = s.psi_var + heading_error_var(Ps_[i], s.psi_meas) + mis_var;
         last_out = s.utime;
     }
-    ++counters_.windows_published;
-    if (sink == nullptr)
-        return;
-    Trajectory t;
-    t.utime = win_.newest().utime;
-    t.window_id = window_id_;
-    t.window_start_utime = win_.at(0).utime;
-    t.window_end_utime = t.utime;
-    t.smoothed = true;
-    t.fix_x_m = r.fix_x_m;
-    t.fix_y_m = r.fix_y_m;
-    t.fix_test_ratio = r.test_ratio;
-    t.samples = out_.data();
-    t.n_samples = m;
-    sink->on_trajectory(t);
+    publish_window(r, m, sink);
 }
 
 // The window that ends in a reset held poses that were wrong by up to the
@@ -912,6 +898,11 @@ void NavCore::emit_window(const GpsResult &r, double scale, NavSink *sink) {
 // without samples: covmap folds none of its looks and the planner sees the
 // ground as unseen. Counted as the reset that caused it.
 void NavCore::emit_void_window(const GpsResult &r, NavSink *sink) {
+    publish_window(r, 0, sink);
+}
+
+// The window out_[0, n) closed by fix r (n = 0: void).
+void NavCore::publish_window(const GpsResult &r, int n, NavSink *sink) {
     ++counters_.windows_published;
     if (sink == nullptr)
         return;
@@ -920,12 +911,12 @@ void NavCore::emit_void_window(const GpsResult &r, NavSink *sink) {
     t.window_id = window_id_;
     t.window_start_utime = win_.at(0).utime;
     t.window_end_utime = t.utime;
-    t.smoothed = false;
+    t.smoothed = n > 0;
     t.fix_x_m = r.fix_x_m;
     t.fix_y_m = r.fix_y_m;
     t.fix_test_ratio = r.test_ratio;
     t.samples = out_.data();
-    t.n_samples = 0;
+    t.n_samples = n;
     sink->on_trajectory(t);
 }
 

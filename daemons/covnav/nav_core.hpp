@@ -307,6 +307,7 @@ class NavCore {
                    const StateMat &P_pred);
     void emit_window(const GpsResult &r, double scale, NavSink *sink);
     void emit_void_window(const GpsResult &r, NavSink *sink);
+    void publish_window(const GpsResult &r, int n, NavSink *sink);
     bool locked_out() const;
     void maybe_emit_nav(NavSink *sink);
     double heading_var_now(int64_t utime) const;
