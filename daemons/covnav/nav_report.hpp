@@ -51,6 +51,8 @@ class NavReport {
     void add_fix(const GpsSample &g, const GpsResult &r);
     /** A window's NEES; a later publication of the same window replaces it. */
     void set_window(const WindowNees &w) { windows_[w.window_id] = w; }
+    /** A window re-published void (a reset): the map no longer holds it. */
+    void drop_window(int64_t window_id) { windows_.erase(window_id); }
     NavReportTotals totals() const;
     const std::vector<FixRecord> &fixes() const { return fixes_; }
     const std::map<int64_t, WindowNees> &windows() const { return windows_; }

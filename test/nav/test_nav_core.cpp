@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 
+#include "covnav/nav_report.hpp"
 #include "nav_scenario.hpp"
 
 namespace cov::test {
@@ -542,6 +543,29 @@ TEST(NavCore, RefusesBadParametersWithConfigErrorNamingThem) {
     } catch (const ConfigError &e) {
         EXPECT_NE(std::string(e.what()).find("gps_gate_chi2"), std::string::npos) << e.what();
     }
+}
+
+TEST(NavReport, AWindowRepublishedVoidLeavesTheNeesTotals) {
+    // GIVEN two windows' NEES, the second far outside the band (a dive whose
+    // closing fix was an outlier the gate let in)
+    nav::NavReport rep;
+    nav::WindowNees a, b;
+    a.window_id = 3;
+    a.mid = a.mean = 1.0;
+    a.samples = 10;
+    b.window_id = 4;
+    b.mid = b.mean = 877.0;
+    b.samples = 10;
+    rep.set_window(a);
+    rep.set_window(b);
+    ASSERT_EQ(rep.totals().windows, 2);
+    // WHEN the reset that follows re-publishes window 4 void
+    rep.drop_window(4);
+    // THEN the totals describe the windows the map holds: window 3 alone
+    const nav::NavReportTotals t = rep.totals();
+    EXPECT_EQ(t.windows, 1);
+    EXPECT_EQ(t.windows_in_band, 1);
+    EXPECT_DOUBLE_EQ(t.mean_window_nees, 1.0);
 }
 
 } // namespace

@@ -330,6 +330,10 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     }
 
     void window_nees(const nav::Trajectory &t) {
+        if (t.n_samples == 0) { // void: an earlier publication of it is no longer in the map
+            report.drop_window(t.window_id);
+            return;
+        }
         nav::WindowNees w;
         w.window_id = t.window_id;
         w.start_utime = t.window_start_utime;
