@@ -65,6 +65,7 @@ NavConfig load_nav_config(const toml::table &root) {
     t.number("nav_rate_hz", &p.nav_rate_hz, 0.01, 1000);
     t.number("trajectory_rate_hz", &p.trajectory_rate_hz, 0.01, 1000);
     t.number("window_merge_s", &p.window_merge_s, 0, 3600);
+    t.number("window_republish_s", &p.window_republish_s, 0, 3600);
     t.number("aided_timeout_s", &p.aided_timeout_s, 0, 1e6);
     t.integer("window_capacity", &p.window_capacity, 16, 1 << 22);
     t.number("min_dive_s", &p.min_dive_s, 0, 86400);

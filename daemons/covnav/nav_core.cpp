@@ -161,6 +161,8 @@ void validate_output_and_monitor(const NavParams &p) {
             static_cast<double>(p.nav_rate_hz));
     require(p.trajectory_rate_hz > 0.0 && p.trajectory_rate_hz <= 1000.0, "trajectory_rate_hz",
             "trajectory_rate_hz", static_cast<double>(p.trajectory_rate_hz));
+    require(p.window_republish_s >= 0.0 && p.window_republish_s <= 3600.0, "window_republish_s",
+            "window_republish_s", static_cast<double>(p.window_republish_s));
     require(p.window_merge_s >= 0.0 && p.window_merge_s <= 3600.0, "window_merge_s",
             "window_merge_s", static_cast<double>(p.window_merge_s));
     require(p.aided_timeout_s >= 0.0, "aided_timeout_s", "aided_timeout_s",
@@ -262,6 +264,7 @@ void NavCore::push_step(int64_t utime, const StateMat &F, const StateVec &x_pred
     s.P_filt = P_;
     s.psi_meas = heading_rad_;
     s.psi_var = heading_var_now(utime);
+    s.q_factor = nis_.factor();
     win_.push(s);
     counters_.window_merges = win_.merges();
 }
@@ -561,6 +564,7 @@ Input NavCore::add_dvl(const DvlSample &d, NavSink *sink) {
     } else {
         ++counters_.dvl_dropouts;
     }
+    maybe_flush_window(sink);
     maybe_emit_nav(sink);
     return Input::ok();
 }
@@ -631,6 +635,7 @@ Input NavCore::add_gps(const GpsSample &g, NavSink *sink) {
     r.inflation = nis_.factor();
     if (sink != nullptr)
         sink->on_fix(g, r);
+    maybe_flush_window(sink);
     maybe_emit_nav(sink);
     return Input::ok(); // taken: accepted, pending, gated or reset, as on_fix says
 }
@@ -700,6 +705,7 @@ void NavCore::initialise(int64_t utime, double zx, double zy, double var) {
     s.psi_meas = heading_rad_;
     s.psi_var = heading_var_now(utime);
     s.updated = true;
+    s.q_factor = nis_.factor();
     win_.restart(s);
     last_fix_utime_ = utime;
     window_factor_ = nis_.factor();
@@ -770,14 +776,16 @@ GpsResult NavCore::update(const GpsSample &g, double zx, double zy, double var, 
     counters_.last_gps_accepted = true;
     ++counters_.gps_accepted;
 
-    // a fix soon after the previous one extends that window; the window that
-    // revealed a mismatch is folded with the factor it implies
-    begin_window_if_due(prev_fix, g.utime);
+    // a fix soon after the previous one extends that window, re-published at
+    // most every window_republish_s (a glider's 20-minute surfacing at 1 Hz
+    // would otherwise smooth and refold its dive 1200 times)
+    const bool opened = begin_window_if_due(prev_fix, g.utime);
     last_fix_utime_ = g.utime;
-    const double scale = std::max(1.0, nis_.factor() / window_factor_);
-    emit_window(r, scale, sink);
-    window_published_ = true;
     window_factor_ = nis_.factor();
+    pending_fix_ = r;
+    emit_pending_ = true;
+    if (opened || !window_published_ || dt_s(last_emit_utime_, g.utime) >= p_.window_republish_s)
+        emit_window(r, sink);
     return r;
 }
 
@@ -825,6 +833,7 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     begin_window_if_due(prev_fix, t_us_);
     emit_void_window(*r, sink);
     window_published_ = true;
+    emit_pending_ = false;
     force_new_window_ = true;
 
     const StateVec keep = x_;
@@ -845,25 +854,45 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
     Step &first_now = win_.edit(0);
     first_now.x_pred = first_now.x_filt = x_;
     first_now.P_pred = first_now.P_filt = P_;
+    first_now.q_factor = nis_.factor();
     gated_fixes_.clear();
     ++counters_.resets;
     r->outcome = FixOutcome::kReset;
 }
 
 // A fix soon after the previous one extends that window; otherwise (or after a
-// reset) a new window starts at the previous fix's step.
-void NavCore::begin_window_if_due(int64_t prev_fix, int64_t utime) {
+// reset) a new window starts at the previous fix's step. True: a new one.
+bool NavCore::begin_window_if_due(int64_t prev_fix, int64_t utime) {
     if (force_new_window_ ||
         (window_published_ && dt_s(last_fix_utime_, utime) >= p_.window_merge_s)) {
         ++window_id_;
         win_.drop_before(prev_fix);
         force_new_window_ = false;
+        return true;
     }
+    return false;
 }
 
-void NavCore::emit_window(const GpsResult &r, double scale, NavSink *sink) {
-    const int64_t n = win_.size();
-    win_.smooth(&xs_, &Ps_);
+// An accepted fix left unpublished is published once window_republish_s has
+// passed since the latest publication: the window as it stood at that fix
+// (the prediction-only steps after it change nothing before it).
+void NavCore::maybe_flush_window(NavSink *sink) {
+    if (emit_pending_ && dt_s(last_emit_utime_, t_us_) >= p_.window_republish_s)
+        emit_window(pending_fix_, sink);
+}
+
+// The window up to its latest fix, smoothed. Its process noise was scaled by
+// the inflation factor of each step's time; where the factor has grown since
+// (this surfacing's NIS revealed a mismatch), the whole window is scaled by
+// the ratio to the smallest factor it was built with, at every re-publication
+// of it, so that the window that revealed the mismatch is folded with it.
+void NavCore::emit_window(const GpsResult &r, NavSink *sink) {
+    const int64_t n = win_.last_updated_index() + 1;
+    win_.smooth(n, &xs_, &Ps_);
+    double built_with = nis_.factor();
+    for (int64_t k = 0; k < n; ++k)
+        built_with = std::min(built_with, win_.at(k).q_factor);
+    const double scale = std::max(1.0, nis_.factor() / built_with);
     const int64_t period = static_cast<int64_t>(std::llround(1e6 / p_.trajectory_rate_hz));
     const double mis_var = p_.misalignment_std_rad * p_.misalignment_std_rad;
     int m = 0;
@@ -887,6 +916,9 @@ void NavCore::emit_window(const GpsResult &r, double scale, NavSink *sink) {
         last_out = s.utime;
     }
     publish_window(r, m, sink);
+    window_published_ = true;
+    emit_pending_ = false;
+    last_emit_utime_ = win_.at(n - 1).utime;
 }
 
 // The window that ends in a reset held poses that were wrong by up to the
@@ -907,7 +939,7 @@ void NavCore::publish_window(const GpsResult &r, int n, NavSink *sink) {
     if (sink == nullptr)
         return;
     Trajectory t;
-    t.utime = win_.newest().utime;
+    t.utime = win_.at(n > 0 ? win_.last_updated_index() : win_.size() - 1).utime;
     t.window_id = window_id_;
     t.window_start_utime = win_.at(0).utime;
     t.window_end_utime = t.utime;

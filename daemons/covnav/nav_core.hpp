@@ -89,14 +89,15 @@ struct NavParams {
     /// 1-sigma of the difference between the current at depth and the drift at
     /// the surface (wind, shear), added at every dive and every surfacing, m/s
     double current_change_std_mps = 0.25;
-    bool dvl_at_surface = false;     ///< trust DVL pings while at the surface
-    double max_speed_mps = 5.0;      ///< faster DVL measurement is refused, m/s
-    double max_dvl_gap_s = 60.0;     ///< a longer gap between DVL pings is refused, s
-    double nav_rate_hz = 5.0;        ///< NAV output rate (in message time), Hz
-    double trajectory_rate_hz = 5.0; ///< sample rate of NAV_TRAJECTORY, Hz
-    double window_merge_s = 30.0;    ///< a fix within this of the previous extends its window, s
-    double aided_timeout_s = 30.0;   ///< status AIDED for this long after a fix, s
-    int64_t window_capacity = 8192;  ///< filter steps kept for smoothing (longer dives: merged)
+    bool dvl_at_surface = false;      ///< trust DVL pings while at the surface
+    double max_speed_mps = 5.0;       ///< faster DVL measurement is refused, m/s
+    double max_dvl_gap_s = 60.0;      ///< a longer gap between DVL pings is refused, s
+    double nav_rate_hz = 5.0;         ///< NAV output rate (in message time), Hz
+    double trajectory_rate_hz = 5.0;  ///< sample rate of NAV_TRAJECTORY, Hz
+    double window_merge_s = 30.0;     ///< a fix within this of the previous extends its window, s
+    double window_republish_s = 10.0; ///< an open window is re-published at most this often, s
+    double aided_timeout_s = 30.0;    ///< status AIDED for this long after a fix, s
+    int64_t window_capacity = 8192;   ///< filter steps kept for smoothing (longer dives: merged)
     double min_dive_s = 60.0;     ///< a window this long or longer is a dive for the NIS monitor, s
     int nis_window = 10;          ///< surfacings the NIS monitor remembers
     double nis_confidence = 0.8;  ///< level of its upper confidence bound
@@ -305,7 +306,8 @@ class NavCore {
     void predict(int64_t utime, bool dvl_valid, double dvl_var);
     void push_step(int64_t utime, const StateMat &F, const StateVec &x_pred,
                    const StateMat &P_pred);
-    void emit_window(const GpsResult &r, double scale, NavSink *sink);
+    void emit_window(const GpsResult &r, NavSink *sink);
+    void maybe_flush_window(NavSink *sink);
     void emit_void_window(const GpsResult &r, NavSink *sink);
     void publish_window(const GpsResult &r, int n, NavSink *sink);
     bool locked_out() const;
@@ -321,7 +323,7 @@ class NavCore {
     void initialise(int64_t utime, double zx, double zy, double var);
     GpsResult update(const GpsSample &g, double zx, double zy, double var, NavSink *sink);
     void reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSink *sink);
-    void begin_window_if_due(int64_t prev_fix, int64_t utime);
+    bool begin_window_if_due(int64_t prev_fix, int64_t utime);
 
     NavParams p_;
     LocalFrame frame_;
@@ -366,7 +368,10 @@ class NavCore {
     bool window_published_ = false;
     bool force_new_window_ = false; // after a reset: the next fix opens a new window
     int64_t last_fix_utime_ = 0;
-    double window_factor_ = 1.0; // largest inflation factor used in the open window
+    double window_factor_ = 1.0;  // largest inflation factor used since the latest fix
+    int64_t last_emit_utime_ = 0; // closing fix of the latest publication
+    bool emit_pending_ = false;   // an accepted fix not yet published (window_republish_s)
+    GpsResult pending_fix_;
     std::vector<PoseSample> out_;
     std::vector<StateVec> xs_;
     std::vector<StateMat> Ps_;

@@ -9,14 +9,13 @@ namespace cov::nav {
 double chi2_even_cdf(double x, int m) {
     if (!(x > 0.0))
         return 0.0;
-    // 1 - exp(-x/2) sum_{k<m} (x/2)^k / k!
-    const double h = 0.5 * x;
-    double term = 1.0, sum = 1.0;
-    for (int k = 1; k < m; k++) {
-        term *= h / k;
-        sum += term;
-    }
-    return std::clamp(1.0 - std::exp(-h) * sum, 0.0, 1.0);
+    // 1 - sum_{k<m} exp(-x/2) (x/2)^k / k!, each term in logs: for hundreds of
+    // degrees of freedom exp(-x/2) underflows and the partial sum overflows
+    const double h = 0.5 * x, log_h = std::log(h);
+    double sum = 0.0;
+    for (int k = 0; k < m; k++)
+        sum += std::exp(-h + k * log_h - std::lgamma(k + 1.0));
+    return std::clamp(1.0 - sum, 0.0, 1.0);
 }
 
 double chi2_even_quantile(double p, int m) {

@@ -1,5 +1,6 @@
 #include "covnav/step_window.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace cov::nav {
@@ -97,6 +98,7 @@ void StepWindow::merge_pairs() {
         if (!a.updated && i + 1 < n_) {
             Step b = buf_[static_cast<size_t>(i + 1)];
             b.F = b.F * a.F;
+            b.q_factor = std::min(a.q_factor, b.q_factor); // the pair's noise: the smaller
             serial_[static_cast<size_t>(out)] = next_serial();
             buf_[static_cast<size_t>(out++)] = b;
             i += 2;
@@ -110,8 +112,9 @@ void StepWindow::merge_pairs() {
     n_ = out;
 }
 
-void StepWindow::smooth(std::vector<StateVec> *xs, std::vector<StateMat> *Ps) const {
-    const int64_t n = n_;
+void StepWindow::smooth(int64_t n, std::vector<StateVec> *xs, std::vector<StateMat> *Ps) const {
+    if (n < 1 || n > n_)
+        throw std::invalid_argument("nav: smoothing outside the window");
     (*xs)[static_cast<size_t>(n - 1)] = buf_[static_cast<size_t>(n - 1)].x_filt;
     (*Ps)[static_cast<size_t>(n - 1)] = buf_[static_cast<size_t>(n - 1)].P_filt;
     for (int64_t k = n - 2; k >= 0; --k) {

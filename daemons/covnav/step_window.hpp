@@ -46,6 +46,7 @@ struct Step {
     double psi_meas = 0.0;             ///< compass heading used, rad
     double psi_var = 0.0;              ///< its variance, rad^2
     bool updated = false;              ///< a measurement changed x_filt (never merged away)
+    double q_factor = 1.0; ///< inflation factor the process noise into this step was scaled by
 };
 
 class StepWindow {
@@ -70,9 +71,11 @@ class StepWindow {
     Step &edit_newest() { return edit(n_ - 1); }
     int64_t merges() const { return merges_; }
 
-    /** RTS pass over the window: xs[i], Ps[i] for every step i (sized size()).
-     *  Needs size() >= 1. */
-    void smooth(std::vector<StateVec> *xs, std::vector<StateMat> *Ps) const;
+    /** RTS pass over the window's first n steps, 1 <= n <= size(): xs[i], Ps[i]
+     *  for i < n (sized size()). Steps after n that carry no measurement do not
+     *  change these, so n = last_updated_index() + 1 gives the window as it was
+     *  at its latest fix. */
+    void smooth(int64_t n, std::vector<StateVec> *xs, std::vector<StateMat> *Ps) const;
     /** Smoother gains taken from the memo (below) / computed, since construction. */
     int64_t gains_reused() const { return gains_reused_; }
     int64_t gains_computed() const { return gains_computed_; }

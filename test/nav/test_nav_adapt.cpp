@@ -2,6 +2,7 @@
 // factor, timeouts from the observed sensor periods, GPS only at the surface,
 // recovery from a lock-out, and dives longer than the smoothing window.
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "covnav/nis_monitor.hpp"
@@ -19,6 +20,10 @@ TEST(NisMonitor, ChiSquareQuantilesMatchTheTables) {
     EXPECT_NEAR(nav::chi2_even_quantile(0.025, 50), 74.2219, 1e-3);
     EXPECT_NEAR(nav::chi2_even_quantile(0.975, 50), 129.5612, 1e-3);
     EXPECT_NEAR(nav::chi2_even_cdf(nav::chi2_even_quantile(0.2, 15), 15), 0.2, 1e-9);
+    // and at the configurable limits (nis_window + nis_prior_count ~ 2000 dof),
+    // against Wilson-Hilferty, accurate to ~0.01 there
+    EXPECT_NEAR(nav::chi2_even_quantile(0.5, 1001), 2001.33, 0.05);
+    EXPECT_NEAR(nav::chi2_even_quantile(0.2, 1001), 1948.6, 0.2);
 }
 
 double chi2_2(std::mt19937_64 &g) {
@@ -390,6 +395,143 @@ TEST(NavAdapt, OverconfidentConfigurationIsInflatedFromTheSurfacings) {
     const double first = (nis[0] + nis[1] + nis[2]) / 3.0;
     const double last = (nis[nis.size() - 1] + nis[nis.size() - 2] + nis[nis.size() - 3]) / 3.0;
     EXPECT_LT(last, first);
+}
+
+// The overconfident configuration above, its windows grouped by window_id in
+// the order they were published.
+std::map<int64_t, std::vector<const WindowRecord *>> overconfident_windows(const RunResult &r) {
+    std::map<int64_t, std::vector<const WindowRecord *>> by_id;
+    for (const auto &w : r.windows)
+        if (w.t.n_samples > 0)
+            by_id[w.t.window_id].push_back(&w);
+    return by_id;
+}
+
+RunResult run_overconfident(double republish_s) {
+    sim::SimParams sp;
+    sp.seed = 35;
+    sp.gps_outlier_prob = 0.0;
+    sp.dvl_scale = 1.06;
+    sp.compass_bias_var_std_rad = deg2rad(3.0);
+    nav::NavParams np;
+    np.init_scale_std = 0.001;
+    np.init_bias_std_rad = deg2rad(0.2);
+    np.init_deviation_std_rad = 0.0;
+    np.bias_rw_rad_per_sqrt_s = 1e-7;
+    np.window_republish_s = republish_s;
+    auto tracks = sim::lawnmower_tracks(sp);
+    tracks.resize(6);
+    return run_scenario(sp, np, tracks);
+}
+
+// Position variance (trace) of the sample at utime, or -1.
+double pos_var_at(const WindowRecord &w, int64_t utime) {
+    for (const auto &p : w.samples)
+        if (p.utime == utime)
+            return p.pos_cov[0] + p.pos_cov[3];
+    return -1.0;
+}
+
+// Every window covnav publishes, in order.
+struct WindowSink : nav::NavSink {
+    std::vector<WindowRecord> windows;
+    void on_trajectory(const nav::Trajectory &t) override {
+        WindowRecord w;
+        w.t = t;
+        w.samples.assign(t.samples, t.samples + t.n_samples);
+        w.t.samples = nullptr;
+        windows.push_back(w);
+    }
+};
+
+TEST(NavAdapt, EveryRepublicationOfAWindowKeepsTheInflationItsSurfacingRevealed) {
+    // GIVEN a filter that dead-reckons north at 1.5 m/s for 400 s after a fix,
+    // re-publishing its window at every fix
+    nav::NavParams np;
+    np.window_republish_s = 0.0;
+    nav::NavCore core(np, GeoOrigin{});
+    const LocalFrame frame(GeoOrigin{});
+    WindowSink sink;
+    int64_t t = 1700000000000000;
+    auto fix_at = [&](double x, double y) {
+        GpsSample g;
+        g.utime = t;
+        frame.to_geodetic(x, y, &g.lat_deg, &g.lon_deg);
+        g.h_std_m = 2.0;
+        g.fix_quality = 1;
+        core.add_gps(g, &sink);
+    };
+    auto dive = [&](double s) {
+        for (int k = 0; k < static_cast<int>(s); k++) {
+            t += 1000000;
+            core.add_heading({t, 0.0, -1.0});
+            DvlSample d;
+            d.utime = t;
+            d.valid = true;
+            d.forward_mps = 1.5;
+            core.add_dvl(d, &sink);
+        }
+    };
+    for (int i = 0; i < 3; i++) {
+        dive(1.0);
+        fix_at(0.0, 0.0);
+    }
+    dive(400.0);
+    // WHEN the surfacing's first fix lies 3 sigma off (NIS 9, inside the gate),
+    // which raises the inflation factor, and a second fix follows 1 s later
+    const nav::NavEstimate e = core.estimate();
+    const double s_east = e.P(nav::kX, nav::kX) + 4.0;
+    const double factor_before = core.inflation();
+    fix_at(e.x(nav::kX) + 3.0 * std::sqrt(s_east), e.x(nav::kY));
+    const double factor_after = core.inflation();
+    const WindowRecord first = sink.windows.back();
+    dive(1.0);
+    fix_at(e.x(nav::kX) + 3.0 * std::sqrt(s_east), e.x(nav::kY) + 1.5);
+    const WindowRecord &second = sink.windows.back();
+    ASSERT_EQ(first.t.window_id, second.t.window_id);
+    ASSERT_GT(second.t.utime, first.t.utime);
+    const int64_t mid = first.samples[first.samples.size() / 2].utime;
+    const double a = pos_var_at(first, mid), b = pos_var_at(second, mid);
+    std::printf("factor %.2f -> %.2f; mid-dive variance %.1f m2 at the first fix, %.1f at the "
+                "second\n",
+                factor_before, factor_after, a, b);
+    ASSERT_GT(factor_after, 1.5 * factor_before);
+    // THEN the second publication keeps the factor on the dive: one more fix
+    // at the end shrinks the mid-dive variance a little, not by the factor
+    // (dropping it folded the dive with a variance factor_after times smaller:
+    // 0.34 a here)
+    EXPECT_GT(b, 0.7 * a);
+    EXPECT_LE(b, a);
+}
+
+TEST(NavAdapt, AWindowIsRepublishedAtMostEveryRepublishIntervalAndItsLastFixIsPublished) {
+    // GIVEN the same missions, re-publishing every fix and every 10 s
+    const RunResult every = run_overconfident(0.0), throttled = run_overconfident(10.0);
+    const auto a = overconfident_windows(every), b = overconfident_windows(throttled);
+    ASSERT_EQ(a.size(), b.size());
+    size_t pubs_a = 0, pubs_b = 0;
+    for (const auto &[id, pubs] : a) {
+        const auto &q = b.at(id);
+        pubs_a += pubs.size();
+        pubs_b += q.size();
+        // THEN the first publication after the dive, and the last one (the
+        // window at its latest fix, published when the interval had passed),
+        // are those of the every-fix run
+        // (the mission may end within the final window's interval)
+        const bool final_window = id == a.rbegin()->first;
+        std::vector<std::pair<const WindowRecord *, const WindowRecord *>> same = {
+            {pubs.front(), q.front()}};
+        if (!final_window)
+            same.emplace_back(pubs.back(), q.back());
+        for (const auto &[x, y] : same) {
+            EXPECT_EQ(x->t.utime, y->t.utime) << "window " << id;
+            ASSERT_EQ(x->samples.size(), y->samples.size());
+            for (size_t k = 0; k < x->samples.size(); k++)
+                EXPECT_EQ(x->samples[k].pos_cov[0], y->samples[k].pos_cov[0]);
+        }
+    }
+    std::printf("publications: every fix %zu, every 10 s %zu\n", pubs_a, pubs_b);
+    EXPECT_LT(pubs_b * 3, pubs_a);
 }
 
 } // namespace

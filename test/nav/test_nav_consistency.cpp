@@ -24,7 +24,10 @@ struct McResult {
 McResult monte_carlo() {
     McResult m;
     nav::NavParams np;
-    np.init_deviation_std_rad = 0.0;         // this simulated compass has no deviation
+    np.init_deviation_std_rad = 0.0; // this simulated compass has no deviation
+    // the NIS monitor's factor held at 1.000: this checks the model, not the monitor
+    np.nis_prior_count = 1000.0;
+    np.nis_confidence = 0.5;
     std::vector<std::vector<double>> nf, ns; // [time index][run]
     for (int run = 0; run < kRuns; ++run) {
         sim::SimParams sp;

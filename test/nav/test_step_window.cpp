@@ -45,7 +45,7 @@ struct Smoothed {
 Smoothed smooth(const StepWindow &w) {
     Smoothed r{std::vector<StateVec>(static_cast<size_t>(w.size())),
                std::vector<StateMat>(static_cast<size_t>(w.size()))};
-    w.smooth(&r.xs, &r.Ps);
+    w.smooth(w.size(), &r.xs, &r.Ps);
     return r;
 }
 
