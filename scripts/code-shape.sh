@@ -37,6 +37,6 @@ find libcov daemons tools \( -name '*.c' -o -name '*.cpp' \) | while read -r f; 
 done
 list=$(cd "$tmp" && find libcov daemons tools \( -name '*.c' -o -name '*.cpp' \) -print0 |
   xargs -0 pmccabe 2>/dev/null | awk '{print $5, $6, $7}' | sed 's/__/::/g' | sort -n -r)
-echo "$list" | head -n "$top"
+head -n "$top" <<< "$list" # a here-string: echo into head dies of SIGPIPE under pipefail
 echo
 echo "functions over 60 lines: $(echo "$list" | awk '$1 > 60' | wc -l) of $(echo "$list" | wc -l)"
