@@ -361,9 +361,10 @@ TEST(NavWindow, DiveLongerThanTheWindowIsMergedNotCutAndSmoothsTheSame) {
     EXPECT_LT(wa.samples.size(), wb.samples.size());
 }
 
-TEST(NavAdapt, OverconfidentConfigurationIsInflatedFromTheSurfacings) {
-    // GIVEN a filter told its DVL scale is known to 0.1 % and its heading error
-    // does not wander, on a vehicle whose scale is 6 % off and whose compass drifts
+// A filter told its DVL scale is known to 0.1 % and its heading error does not
+// wander, on a vehicle whose scale is 6 % off and whose compass drifts: `legs`
+// lawnmower legs, an open window re-published at most every republish_s.
+RunResult run_overconfident(int legs, double republish_s) {
     sim::SimParams sp;
     sp.seed = 35;
     sp.gps_outlier_prob = 0.0;
@@ -374,10 +375,15 @@ TEST(NavAdapt, OverconfidentConfigurationIsInflatedFromTheSurfacings) {
     np.init_bias_std_rad = deg2rad(0.2);
     np.init_deviation_std_rad = 0.0;
     np.bias_rw_rad_per_sqrt_s = 1e-7;
+    np.window_republish_s = republish_s;
     auto tracks = sim::lawnmower_tracks(sp);
-    tracks.resize(8);
-    // WHEN the lawnmower runs
-    const RunResult r = run_scenario(sp, np, tracks);
+    tracks.resize(static_cast<size_t>(legs));
+    return run_scenario(sp, np, tracks);
+}
+
+TEST(NavAdapt, OverconfidentConfigurationIsInflatedFromTheSurfacings) {
+    // GIVEN the overconfident configuration WHEN the lawnmower runs 8 legs
+    const RunResult r = run_overconfident(8, nav::NavParams{}.window_republish_s);
     // THEN the factor rises above 1 and the NIS of the later surfacings falls
     std::vector<double> nis;
     double factor = 1.0;
@@ -405,23 +411,6 @@ std::map<int64_t, std::vector<const WindowRecord *>> overconfident_windows(const
         if (w.t.n_samples > 0)
             by_id[w.t.window_id].push_back(&w);
     return by_id;
-}
-
-RunResult run_overconfident(double republish_s) {
-    sim::SimParams sp;
-    sp.seed = 35;
-    sp.gps_outlier_prob = 0.0;
-    sp.dvl_scale = 1.06;
-    sp.compass_bias_var_std_rad = deg2rad(3.0);
-    nav::NavParams np;
-    np.init_scale_std = 0.001;
-    np.init_bias_std_rad = deg2rad(0.2);
-    np.init_deviation_std_rad = 0.0;
-    np.bias_rw_rad_per_sqrt_s = 1e-7;
-    np.window_republish_s = republish_s;
-    auto tracks = sim::lawnmower_tracks(sp);
-    tracks.resize(6);
-    return run_scenario(sp, np, tracks);
 }
 
 // Position variance (trace) of the sample at utime, or -1.
@@ -506,7 +495,7 @@ TEST(NavAdapt, EveryRepublicationOfAWindowKeepsTheInflationItsSurfacingRevealed)
 
 TEST(NavAdapt, AWindowIsRepublishedAtMostEveryRepublishIntervalAndItsLastFixIsPublished) {
     // GIVEN the same missions, re-publishing every fix and every 10 s
-    const RunResult every = run_overconfident(0.0), throttled = run_overconfident(10.0);
+    const RunResult every = run_overconfident(6, 0.0), throttled = run_overconfident(6, 10.0);
     const auto a = overconfident_windows(every), b = overconfident_windows(throttled);
     ASSERT_EQ(a.size(), b.size());
     size_t pubs_a = 0, pubs_b = 0;
