@@ -115,10 +115,14 @@ TEST(Checkpoint, CovmapRefusesACorruptCheckpointUnlessToldFresh) {
     std::string msg((std::istreambuf_iterator<char>(f)), {});
     EXPECT_NE(msg.find("refused"), std::string::npos) << msg;
     EXPECT_NE(msg.find("--fresh"), std::string::npos) << msg;
-    // AND with --fresh it starts (and stops cleanly on SIGTERM)
-    EXPECT_EQ(
-        run("timeout --preserve-status -s TERM 1 " + base + " --fresh > " + d + "/out2.txt 2>&1"),
-        0);
+    // AND with --fresh it starts (and stops cleanly on SIGTERM). --foreground:
+    // one SIGTERM, to covmap only; without it timeout signals its process group
+    // too, and under load that second SIGTERM can land in the sanitizer's exit-
+    // time leak check (suspected in one CI hang of this test, 600 s). -k: a daemon that
+    // does not stop fails the test in 30 s instead of hanging it.
+    EXPECT_EQ(run("timeout --foreground --preserve-status -k 30 -s TERM 1 " + base + " --fresh > " +
+                  d + "/out2.txt 2>&1"),
+              0);
     std::ifstream f2(d + "/out2.txt");
     std::string msg2((std::istreambuf_iterator<char>(f2)), {});
     EXPECT_NE(msg2.find("starting empty"), std::string::npos) << msg2;
