@@ -9,6 +9,9 @@ namespace cov::nav {
 
 namespace {
 
+/// A reset whose jump would need a larger DVL scale error is a position fault.
+constexpr double kMaxDvlScaleError = 0.5;
+
 using Mat2 = Eigen::Matrix2d;
 using Vec2 = Eigen::Vector2d;
 using Gain = Eigen::Matrix<double, kStateDim, 2>;
@@ -824,9 +827,18 @@ void NavCore::reset_to_gps(double zx, double zy, double var, GpsResult *r, NavSi
         dpsi = wrap_pi(heading_of(d_gps) - heading_of(d_est));
         dscale = d_gps.norm() / d_est.norm();
     }
-    // A DVL is not off by more than a few prior sigmas: a travel that the
-    // vehicle did not make (a leg flown on the helm model's speed with a
-    // wrong current) must not shrink the scale towards 0, which would freeze
+    // No DVL is off by half (uncalibrated ones: 3-25 %, docs/simulator.md): a
+    // jump that needs more is a position fault, not a calibration error, and
+    // calibrates nothing. A receiver's 300 m jump along a 340 m leg read as a
+    // scale of 0.13; pinned at the clamp below with a variance of 0.76, the
+    // filter was 30 % off at every later surfacing and reset ~600 times.
+    if (std::fabs(dscale - 1.0) > kMaxDvlScaleError) {
+        dpsi = 0.0;
+        dscale = 1.0;
+    }
+    // Within that, a DVL is not off by more than a few prior sigmas: a travel
+    // that the vehicle did not make (a leg flown on the helm model's speed with
+    // a wrong current) must not shrink the scale towards 0, which would freeze
     // every later estimate; the rest of the jump stays in the variance.
     const double dscale_raw = dscale, lim = 3.0 * p_.init_scale_std;
     dscale = std::clamp(dscale, 1.0 - lim, 1.0 + lim);

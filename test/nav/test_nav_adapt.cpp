@@ -241,6 +241,36 @@ TEST(NavRecovery, LockedOutFilterResetsToGpsAndIsConsistentAgainWithinThreeFixes
     EXPECT_EQ(surf_in, surf_after);
 }
 
+TEST(NavRecovery, AReceiverJumpAlongTheLegIsAPositionFaultNotAScaleError) {
+    // GIVEN a receiver 150 m north during the second surfacing, at the end of a
+    // north-south leg of 200 m (read as calibration: a DVL scale of 0.25 or 1.75)
+    sim::SimParams sp;
+    sp.seed = 32;
+    sp.gps_outlier_prob = 0.0;
+    RunHooks hooks;
+    hooks.gps_mutate = [](GpsSample *g, int surfacing) {
+        if (surfacing == 1)
+            g->lat_deg += 150.0 / 111132.0;
+    };
+    auto tracks = sim::lawnmower_tracks(sp);
+    tracks.resize(4);
+    // WHEN the filter resets to it and back
+    const RunResult r = run_scenario(sp, nav::NavParams{}, tracks, hooks);
+    // THEN no reset changes the DVL scale estimate (the old rule pinned it at
+    // its 3-sigma clamp, 0.7 or 1.3, with a variance of ~0.6)
+    double before = 1.0;
+    int resets = 0;
+    for (const auto &g : r.gps) {
+        if (g.r.outcome == nav::FixOutcome::kReset) {
+            ++resets;
+            EXPECT_NEAR(g.state_after(nav::kScale), before, 0.01) << "reset " << resets;
+        }
+        before = g.state_after(nav::kScale);
+    }
+    EXPECT_GE(resets, 1);
+    EXPECT_LE(resets, 2);
+}
+
 TEST(NavRecovery, AnOutlierAmongTheAgreeingFixesDoesNotRestartTheCount) {
     // GIVEN a receiver 300 m off during the first surfacing (the filter
     // initialises there), and at the next surfacing, whose fixes are good, the
