@@ -104,6 +104,25 @@ void MapCore::apply_live(Leg &leg, bool all) {
         publisher_.note_error(std::string("pass update failed: ") + cov_status_str(st));
 }
 
+// A NAV's growth of the open leg is applied when live is next read (a
+// publication, a fold, live(), criteria()), not at each NAV: every cell of a
+// leg is looked at once, from the same two records with the same doubles,
+// whichever calls split the leg (apply_leg), and the legs are applied in time
+// order, so live reads the same bytes and the same tiles count as written
+// since each publication; only the tiles' stamp values differ. One kernel
+// call per publication instead of per NAV (25 at 5 Hz and 5 s) saves the
+// per-row cost of ~25 calls that each look at a few cells per row.
+void MapCore::sync_live() {
+    if (!live_pending_)
+        return;
+    live_pending_ = false;
+    for (Leg &leg : tracker_.legs())
+        if (leg.live_pending) {
+            leg.live_pending = false;
+            apply_live(leg, false);
+        }
+}
+
 Input MapCore::on_nav(const nav_t &m, MapSink *sink) {
     int64_t *rej = &counters_.nav_rejected;
     if (!time_ok(m.utime))
@@ -120,8 +139,10 @@ Input MapCore::on_nav(const nav_t &m, MapSink *sink) {
     ++counters_.nav_accepted;
     last_utime_ = std::max(last_utime_, m.utime);
     const cov_pose_sample_t s = to_pose(m);
-    if (Leg *grown = tracker_.on_nav(s, m.window_id, folder_.last_window()))
-        apply_live(*grown, false);
+    if (Leg *grown = tracker_.on_nav(s, m.window_id, folder_.last_window())) {
+        grown->live_pending = true;
+        live_pending_ = true;
+    }
     if (publisher_.due(m.utime)) {
         apply_pending_redo(or_drop(sink));
         publish(m.utime, or_drop(sink));
@@ -186,6 +207,7 @@ void MapCore::apply_pending_redo(MapSink &sink) {
 // the later windows' provisional legs.
 void MapCore::fold_window(const std::vector<cov_pose_sample_t> &tr, int64_t window_id, bool redo,
                           MapSink &sink) {
+    sync_live();
     const std::string err = folder_.fold(tracker_.take_through(window_id), tr, window_id, redo);
     if (!err.empty())
         publisher_.note_error(err);
@@ -250,6 +272,7 @@ void MapCore::cool(int64_t utime) {
 }
 
 void MapCore::publish(int64_t utime, MapSink &sink) {
+    sync_live();
     cool(utime);
     MapState st;
     st.base = folder_.base();
@@ -265,13 +288,15 @@ void MapCore::publish_now(MapSink *sink) {
     publish(last_utime_, or_drop(sink));
 }
 
-size_t MapCore::memory_bytes() const {
+size_t MapCore::memory_bytes() {
+    sync_live();
     // a tile buffer the grids share is held once
     const cov_grid_t *g[3] = {live_.get(), folder_.base(), publisher_.published()};
     return cov_grid_memory_bytes_of(g, 3) + folder_.undo_bytes();
 }
 
-cov_criteria_t MapCore::criteria() const {
+cov_criteria_t MapCore::criteria() {
+    sync_live();
     cov_criteria_t c{};
     if (cov_criteria_eval(live_.get(), region_.get(), &cfg_.objective, &c) != COV_OK)
         return cov_criteria_t{}; // only for a grid and region of other geometries
@@ -279,6 +304,7 @@ cov_criteria_t MapCore::criteria() const {
 }
 
 bool MapCore::self_check(std::string *why) {
+    sync_live();
     cov_grid_t *raw = nullptr;
     if (cov_grid_clone(folder_.base(), &raw) != COV_OK) {
         if (why)

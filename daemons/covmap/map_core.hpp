@@ -134,7 +134,11 @@ class MapCore {
     /// Publish now at the latest message time (e.g. at shutdown, on resync).
     void publish_now(MapSink *sink);
 
-    const cov_grid_t *live() const { return live_.get(); }
+    /// The live map, with every NAV accepted so far applied (sync_live()).
+    const cov_grid_t *live() {
+        sync_live();
+        return live_.get();
+    }
     /// Map session of this core (coverage_tile_t.epoch): the utime of its first
     /// publication (at least 1); 0 before it.
     int64_t epoch() const { return publisher_.epoch(); }
@@ -145,7 +149,7 @@ class MapCore {
     const cov_grid_t *base() const { return folder_.base(); }
     /// heap bytes of the grids and the undo journal, a tile the grids share
     /// counted once (COVERAGE_STATUS memory_bytes)
-    size_t memory_bytes() const;
+    size_t memory_bytes();
     int64_t last_window_id() const { return folder_.last_window(); }
     int64_t last_utime() const { return last_utime_; }
     const MapCounters &counters() const { return counters_; }
@@ -154,7 +158,7 @@ class MapCore {
     const cov_objective_t &objective() const { return cfg_.objective; }
     const MapConfig &config() const { return cfg_; }
     /// Criteria of the live map now.
-    cov_criteria_t criteria() const;
+    cov_criteria_t criteria();
     size_t provisional_legs() const { return tracker_.legs().size(); }
     /// Tests and fuzzing: recompute from scratch what the core keeps
     /// incrementally and compare (O(map), never called by the daemons):
@@ -172,6 +176,7 @@ class MapCore {
     Input reject(int64_t *counter, const char *reason, const std::string &detail = "");
     bool time_ok(int64_t utime) const;
     void apply_live(Leg &leg, bool all);
+    void sync_live();
     void fold_window(const std::vector<cov_pose_sample_t> &tr, int64_t window_id, bool redo,
                      MapSink &sink);
     void apply_pending_redo(MapSink &sink);
@@ -190,6 +195,7 @@ class MapCore {
     WindowFolder folder_;
     MapPublisher publisher_;
     uint64_t live_sync_gen_ = 0;  ///< live_'s generation when it last equalled base + legs
+    bool live_pending_ = false;   ///< a leg grew since sync_live() last applied the growth
     int64_t last_utime_ = 0;      ///< latest accepted message time
     int64_t last_cool_utime_ = 0; ///< message time of the latest cov_grid_cool
     /// an open leg's headings stay within straight_tol_deg <= 75 deg of its

@@ -26,7 +26,7 @@ double wrap(double a) {
 // The map that applying the smoothed poses directly gives: one pass per leg
 // from the trajectory samples, axis along the first sample's heading (the
 // core's leg rule), legs in time order, on an empty grid.
-cov_grid_t *direct_smoothed_map(const cov::MapCore &core, const Survey &sv, int legs) {
+cov_grid_t *direct_smoothed_map(cov::MapCore &core, const Survey &sv, int legs) {
     cov_grid_t *g = nullptr;
     EXPECT_EQ(cov_grid_create(cov_grid_config(core.live()), &g), COV_OK);
     cov_curve_t *c = nullptr;
@@ -552,12 +552,11 @@ TEST(MapCore, ARepairRequestIsAnsweredWithJustTheNamedTiles) {
     (void)first;
 }
 
-TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) {
-    // GIVEN a 4-leg survey whose smoothed windows arrive late: window k's
-    // NAV_TRAJECTORY after half of leg k+1 has been mapped provisionally (the
-    // fold must keep the later window's looks), then the last window
-    // re-published twice, once moved 4 m east (a redo from the undo journal)
-    Survey sv = make_survey(21, 4, 5.0, 0.12);
+namespace {
+
+// The survey's messages with window k's NAV_TRAJECTORY moved to after the
+// 200th NAV of leg k+1 (the last ones at the end): folds with legs open.
+std::vector<Event> late_windows(const Survey &sv) {
     std::vector<Event> order, late;
     int leg_navs = 0;
     for (const auto &e : sv.events) {
@@ -572,8 +571,19 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) 
             late.erase(late.begin());
         }
     }
-    for (const auto &e : late)
-        order.push_back(e);
+    order.insert(order.end(), late.begin(), late.end());
+    return order;
+}
+
+} // namespace
+
+TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) {
+    // GIVEN a 4-leg survey whose smoothed windows arrive late: window k's
+    // NAV_TRAJECTORY after half of leg k+1 has been mapped provisionally (the
+    // fold must keep the later window's looks), then the last window
+    // re-published twice, once moved 4 m east (a redo from the undo journal)
+    Survey sv = make_survey(21, 4, 5.0, 0.12);
+    std::vector<Event> order = late_windows(sv);
     ASSERT_EQ(order.size(), sv.events.size());
     Event again = order.back();
     again.traj.utime += 1000;
@@ -681,4 +691,40 @@ TEST(MapCore, ColdTilesLeaveTheMapAndEveryPublicationUnchanged) {
     EXPECT_GT(most_cold, 10u);
     EXPECT_GT(statuses, 10u);
     EXPECT_LT(cold->memory_bytes(), hot->memory_bytes());
+}
+
+TEST(MapCore, LooksAppliedAtEachReadGiveTheSameMapsAndPublicationsAsAtEachNav) {
+    // GIVEN a 4-leg survey whose windows arrive late (folds with legs open),
+    // one core read after every message (live() applies each NAV's growth at
+    // once) and one read only by its publications and folds
+    Survey sv = make_survey(21, 4, 5.0, 0.12);
+    const std::vector<Event> order = late_windows(sv);
+    cov::MapConfig cfg = small_config();
+    cfg.publish_period_s = 2.0;
+    auto eager = make_core(cfg), lazy = make_core(cfg);
+    cov::MapCollector eager_sink, lazy_sink;
+    size_t statuses = 0, tiles = 0;
+    // WHEN both are fed the survey message by message
+    for (size_t i = 0; i < order.size(); i++) {
+        ASSERT_TRUE(feed(*eager, order[i], &eager_sink)) << i;
+        ASSERT_TRUE(feed(*lazy, order[i], &lazy_sink)) << i;
+        ASSERT_NE(eager->live(), nullptr);
+        auto a = eager_sink.take(), b = lazy_sink.take();
+        // THEN every tile published and every status are the same message
+        ASSERT_EQ(a.tiles.size(), b.tiles.size()) << "message " << i;
+        for (size_t t = 0; t < a.tiles.size(); t++)
+            ASSERT_EQ(encoded(a.tiles[t]), encoded(b.tiles[t])) << "message " << i << " tile " << t;
+        tiles += a.tiles.size();
+        ASSERT_EQ(a.has_status, b.has_status) << i;
+        if (a.has_status) {
+            statuses++;
+            ASSERT_EQ(encoded(a.status), encoded(b.status)) << "status at message " << i;
+        }
+    }
+    // AND the maps are equal and the lazy core's bookkeeping checks out
+    EXPECT_EQ(cov_grid_equal(eager->live(), lazy->live()), 1);
+    std::string why;
+    EXPECT_TRUE(lazy->self_check(&why)) << why;
+    EXPECT_GT(statuses, 50u);
+    EXPECT_GT(tiles, 200u);
 }

@@ -69,7 +69,7 @@ cov::coverage_tile_t over_lcm(const cov::coverage_tile_t &t) {
 // Feed every publication (tiles through `convert`) and check the mirror equals the map.
 template <class F>
 ::testing::AssertionResult mirror_follows(const std::vector<cov::MapCollector::Output> &outs,
-                                          const cov::MapCore &core, F convert) {
+                                          cov::MapCore &core, F convert) {
     cov::TileMirror mirror;
     for (const auto &o : outs) {
         for (const auto &t : o.tiles)
