@@ -144,8 +144,7 @@ bool restore_checkpoint(const std::string &path, bool fresh, cov::MapCore *core)
     return true;
 }
 
-bool save_map_out(const std::string &path, cov::MapCore &core,
-                  const cov::MapDaemonConfig &cfg) {
+bool save_map_out(const std::string &path, cov::MapCore &core, const cov::MapDaemonConfig &cfg) {
     cov_mapfile_meta_t meta{core.last_utime(), core.last_window_id(), cfg.core.origin_lat_deg,
                             cfg.core.origin_lon_deg};
     char e[512] = {0};

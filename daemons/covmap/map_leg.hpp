@@ -22,7 +22,8 @@ struct Leg {
     double axis_heading_rad = 0;
     double a_done_m = 0; ///< applied up to (exclusive)
     bool open = true;
-    bool live_pending = false; ///< grown since its growth was last applied to live (MapCore::sync_live)
+    bool live_pending =
+        false; ///< grown since its growth was last applied to live (MapCore::sync_live)
     // Incremental application (apply_leg, all == false) of an open leg:
     // the "records", samples whose along-track coordinate exceeds every
     // earlier sample's (the samples cov_pass_traverse keeps), found once
