@@ -389,6 +389,11 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     if (!r.in_a && !r.eer)
         return; // no cell of the row adds anything
     const double *mean_row = &mean_[mean_at(0, iy)];
+    if (!r.predict && !r.eer) { // 3 rows in 4: the strip's means as they are, in one loop
+        add_strip(mean_row, std::max(s->c0, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
+                  &s->area_n);
+        return;
+    }
     const int shift = s->jd + lk.shift[r.band];
     const int f0 = r.on_leg ? std::max(s->c0, shift - lk.R) : s->c1 + 1;
     const int f1 = r.on_leg ? std::min(s->c1, shift + lk.R) : s->c1;
