@@ -210,6 +210,7 @@ typedef struct {
     size_t m;
     double emin, emax, smax2, cos_min;
     band_t *band; /* local bands, one per BAND_CHUNK segments (band_build) */
+    seg_t *seg;   /* per segment its constants, set on first use (seg.j == (size_t)-1 before) */
 } kept_t;
 
 static cov_status_t keep_samples(const cov_pose_sample_t *s, size_t n, const cov_pass_axis_t *axis,
@@ -385,7 +386,7 @@ static int narrow_row(const kept_t *k, const cov_grid_config_t *geom, const cov_
 static inline __attribute__((always_inline)) int
 traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const kept_t *k,
              const cov_pass_axis_t *axis, double a0, double a1, int32_t ix0, int32_t ix1,
-             int32_t iy, double yc, seg_t *sg, cell_fn fn, skip_fn skip, void *ctx) {
+             int32_t iy, double yc, cell_fn fn, skip_fn skip, void *ctx) {
     const double ux = axis->ux, uy = axis->uy, x0 = axis->x0_m, y0 = axis->y0_m;
     size_t j = 0;
     int j_valid = 0;
@@ -403,7 +404,8 @@ traverse_row(const cov_grid_config_t *geom, const cov_pose_sample_t *s, const ke
         if (ec < b->e0 || ec > b->e1)
             continue; /* outside the local band: fails the reach cut */
         const cov_pose_sample_t *p = &s[k->keep[j]], *q = &s[k->keep[j + 1]];
-        if (j != sg->j) /* the segment's constants, once each */
+        seg_t *sg = &k->seg[j];
+        if (sg->j != j) /* the segment's constants, once each: a row may cross many segments */
             seg_set(sg, j, k->a, p, q);
         const double t = (ac - k->a[j]) * sg->inv;
         const double px = p->x_m + t * (q->x_m - p->x_m);
@@ -499,6 +501,13 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
     st = band_build(&k, s, axis, reach_m, e0, e1);
     if (st != COV_OK)
         goto done;
+    k.seg = malloc((k.m - 1) * sizeof *k.seg);
+    if (!k.seg) {
+        st = COV_ENOMEM;
+        goto done;
+    }
+    for (size_t j = 0; j + 1 < k.m; j++)
+        k.seg[j].j = (size_t)-1;
 
     double fy0, fy1;
     if (!band_rows(geom, axis, a0, a1, e0, e1, &fy0, &fy1))
@@ -507,7 +516,6 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
     /* The segment's constants are a function of the segment alone, so results
      * do not depend on the order or the range of the traversal
      * (cov_pass_apply_range stays bit-exact). */
-    seg_t sg = {.j = (size_t)-1};
     for (int32_t iy = (int32_t)fy0; (double)iy <= fy1; iy++) {
         const double yc = geom->origin_y_m + ((double)iy + 0.5) * geom->cell_m;
         int32_t ix0, ix1;
@@ -517,7 +525,7 @@ static inline cov_status_t traverse(const cov_grid_config_t *geom, double reach_
             continue; /* the row meets no local band */
         if (skip && skip(ctx, ix0, ix1, iy))
             continue; /* no cell of the row's part needs a visit */
-        if (traverse_row(geom, s, &k, axis, a0, a1, ix0, ix1, iy, yc, &sg, fn, skip, ctx)) {
+        if (traverse_row(geom, s, &k, axis, a0, a1, ix0, ix1, iy, yc, fn, skip, ctx)) {
             st = COV_ENOMEM;
             goto done;
         }
@@ -526,6 +534,7 @@ done:
     free(k.keep);
     free(k.a);
     free(k.band);
+    free(k.seg);
     return st;
 }
 /* The pass kernel's state. Tiles: a run of looked cells in one tile takes one
