@@ -57,10 +57,14 @@ bool PassScorer::map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) cons
     return true;
 }
 
+bool PassScorer::workspace_map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const {
+    return region_ && map_cell(ix, iy, mx, my) && cov_region_contains_cell(region_.get(), *mx, *my);
+}
+
 bool PassScorer::survey_cell(const cov_grid_t *map, int32_t ix, int32_t iy,
                              const cov_q16_t **cell) const {
     int32_t mx = 0, my = 0;
-    if (!region_ || !map_cell(ix, iy, &mx, &my) || !cov_region_contains_cell(region_.get(), mx, my))
+    if (!workspace_map_cell(ix, iy, &mx, &my))
         return false;
     *cell = cov_grid_cell(map, mx, my);
     return true;
@@ -183,6 +187,10 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     cell_entropies(levels_, nullptr, unseen_ent_.data());
     // sized once per geometry; a column's values are written when it is filled
     mean_.resize(rows * width);
+    const int pstep = cfg_.eval_row_step;
+    const size_t pred_rows =
+        rows > 0 ? static_cast<size_t>(cache_r1_ / pstep - cache_r0_ / pstep + 1) : 0;
+    pred_cell_.resize(pred_rows * width);
     ent_.resize(eer_rows * width * static_cast<size_t>(levels_.k + 1));
 }
 
@@ -196,9 +204,12 @@ void PassScorer::fill_column(int32_t ix) {
         double *e = eer ? &ent_[ent_at(ix, iy)] : nullptr;
         if (e)
             std::fill(e, e + K + 1, 0.0);
-        const cov_q16_t *c = nullptr;
-        if (!survey_cell(cache_map_, ix, iy, &c))
+        int32_t mx = 0, my = 0;
+        if (!workspace_map_cell(ix, iy, &mx, &my))
             continue;
+        if (iy % cfg_.eval_row_step == 0)
+            pred_cell_[pred_at(ix, iy)] = MapCell{mx, my};
+        const cov_q16_t *c = cov_grid_cell(cache_map_, mx, my);
         if (c && never_seen(c, K))
             c = nullptr; // the same doubles as no tile: every level is COV_Q16_ONE
         mean = c ? cov_hist_mean(&levels_, c) : 0.5;
@@ -447,8 +458,8 @@ void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f
             continue;
         if (in_a && r.predict) {
             const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
-            const cov_q16_t *c = nullptr;
-            survey_cell(s->map, ix, iy, &c); // a workspace cell: its mean is cached
+            const MapCell &m = pred_cell_[pred_at(ix, iy)]; // a workspace cell: cached
+            const cov_q16_t *c = cov_grid_cell(s->map, m.mx, m.my);
             const cov_q16_t *q = &lk.q[at * K];
             cov_q16_t fused[COV_K_MAX];
             for (int k = 0; k < K; k++)

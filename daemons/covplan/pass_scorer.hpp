@@ -20,8 +20,9 @@
 //
 // Per decision it caches what depends on the map cell only, filled one grid
 // column at a time when a candidate first reads it: the cell mean E[W] (rows
-// of the workspace) and, on the EER rows, the K+1 entropies H(E[max(v, W)]) of
-// cov_eer_from_look for a look in each bin. A candidate then costs O(K) per
+// of the workspace), on the EER rows the K+1 entropies H(E[max(v, W)]) of
+// cov_eer_from_look for a look in each bin, and on the prediction rows the map
+// cell under the survey cell (so a prediction does not turn the frame again). A candidate then costs O(K) per
 // cell instead of O(K^2) + 2(K+1) log2, and the ~40 candidates of a decision
 // share the work. The same doubles in the same order as cov_eer_from_look /
 // cov_hist_mean: the same decisions as without the cache. The cache is laid
@@ -140,6 +141,15 @@ class PassScorer {
     void swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1,
                      const double *mean_row) const;
     bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
+    /// map_cell, and the cell is a workspace cell
+    bool workspace_map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
+    /// The map cell under survey cell (ix, prediction row iy) (iy % eval_row_step == 0).
+    size_t pred_at(int32_t ix, int32_t iy) const {
+        const int step = cfg_.eval_row_step;
+        return static_cast<size_t>(iy / step - cache_r0_ / step) *
+                   static_cast<size_t>(geom_.width_cells) +
+               static_cast<size_t>(ix);
+    }
 
     PlanConfig cfg_;
     const cov_curve_t *curve_;
@@ -173,6 +183,11 @@ class PassScorer {
     std::vector<double> mean_;          ///< [row - cache_r0_][column], NaN outside the workspace
     std::vector<double> ent_;           ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
     std::vector<double> unseen_ent_;    ///< the K+1 entropies of a never-seen cell
+    /// [prediction row][column]: the map cell a prediction reads (workspace cells only)
+    struct MapCell {
+        int32_t mx, my;
+    };
+    std::vector<MapCell> pred_cell_;
 };
 
 } // namespace cov
