@@ -22,12 +22,11 @@
 // column at a time when a candidate first reads it: the cell mean E[W] (rows
 // of the workspace), on the EER rows the K+1 entropies H(E[max(v, W)]) of
 // cov_eer_from_look for a look in each bin, and on the prediction rows the map
-// cell under the survey cell (so a prediction does not turn the frame again). A candidate then costs O(K) per
-// cell instead of O(K^2) + 2(K+1) log2, and the ~40 candidates of a decision
-// share the work. The same doubles in the same order as cov_eer_from_look /
-// cov_hist_mean: the same decisions as without the cache. The cache is laid
-// out row by row (a candidate reads it along grid rows, the cells of a row next
-// to each other), though it is filled column by column.
+// cell under the survey cell (so a prediction does not turn the frame again). A candidate then
+// costs O(K) per cell instead of O(K^2) + 2(K+1) log2, and the ~40 candidates of a decision share
+// the work. The same doubles in the same order as cov_eer_from_look / cov_hist_mean: the same
+// decisions as without the cache. The cache is laid out row by row (a candidate reads it along grid
+// rows, the cells of a row next to each other), though it is filled column by column.
 //
 // Not thread-safe; no I/O; never throws after construction.
 #ifndef COV_COVPLAN_PASS_SCORER_HPP
