@@ -168,6 +168,12 @@ void PassScorer::build_looks(bool north) {
 
 void PassScorer::begin_decision(const cov_grid_t *map) {
     const double cell = geom_.cell_m;
+    // A column's values are a function of its map cells (and of the geometry
+    // and levels, whose change resets cache_map_ in prepare()): it stays
+    // filled while none of the tiles it read has a newer stamp. The reader
+    // token says the stamps are this map's own (grid.h); without it, all go.
+    const bool keep = map == cache_map_ && cov_grid_has_reader(map, this) &&
+                      column_ready_.size() == static_cast<size_t>(geom_.width_cells);
     cache_map_ = map;
     cache_r0_ =
         std::max(0, static_cast<int>(std::floor((legs_.ymin_m() - geom_.origin_y_m) / cell)) - 1);
@@ -182,7 +188,16 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
         rows > 0
             ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
             : 0;
-    column_ready_.assign(width, 0);
+    if (keep) {
+        for (size_t ix = 0; ix < width; ix++)
+            if (column_ready_[ix] && column_changed(ix))
+                column_ready_[ix] = 0;
+    } else {
+        column_ready_.assign(width, 0);
+        column_gen_.assign(width, 0);
+        column_tiles_.assign(width, {});
+        cov_grid_add_reader(map, this);
+    }
     unseen_ent_.resize(static_cast<size_t>(levels_.k + 1));
     cell_entropies(levels_, nullptr, unseen_ent_.data());
     // sized once per geometry; a column's values are written when it is filled
@@ -194,9 +209,23 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     ent_.resize(eer_rows * width * static_cast<size_t>(levels_.k + 1));
 }
 
+bool PassScorer::column_changed(size_t ix) const {
+    const uint32_t tx_n = static_cast<uint32_t>(cov_grid_tiles_x(cache_map_));
+    for (uint32_t t : column_tiles_[ix])
+        if (cov_grid_tile_generation(cache_map_, static_cast<int32_t>(t % tx_n),
+                                     static_cast<int32_t>(t / tx_n)) > column_gen_[ix])
+            return true;
+    return false;
+}
+
 void PassScorer::fill_column(int32_t ix) {
     const int K = levels_.k;
     const double ys = legs_.south_end_m(), ye = legs_.north_end_m();
+    const uint32_t tx_n = static_cast<uint32_t>(cov_grid_tiles_x(cache_map_));
+    std::vector<uint32_t> &tiles = column_tiles_[static_cast<size_t>(ix)];
+    tiles.clear();
+    columns_filled_++;
+    column_gen_[static_cast<size_t>(ix)] = cov_grid_generation(cache_map_);
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
         double &mean = mean_[mean_at(ix, iy)];
         mean = std::nan("");
@@ -209,6 +238,10 @@ void PassScorer::fill_column(int32_t ix) {
             continue;
         if (iy % cfg_.eval_row_step == 0)
             pred_cell_[pred_at(ix, iy)] = MapCell{mx, my};
+        const uint32_t t = static_cast<uint32_t>(my / COV_TILE_SIDE) * tx_n +
+                           static_cast<uint32_t>(mx / COV_TILE_SIDE);
+        if (tiles.empty() || tiles.back() != t)
+            tiles.push_back(t);
         const cov_q16_t *c = cov_grid_cell(cache_map_, mx, my);
         if (c && never_seen(c, K))
             c = nullptr; // the same doubles as no tile: every level is COV_Q16_ONE
@@ -221,6 +254,8 @@ void PassScorer::fill_column(int32_t ix) {
         else
             std::copy(unseen_ent_.begin(), unseen_ent_.end(), e);
     }
+    std::sort(tiles.begin(), tiles.end());
+    tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
     column_ready_[static_cast<size_t>(ix)] = 1;
 }
 
@@ -252,7 +287,7 @@ void PassScorer::fill_columns(const cov_grid_t *map, int c0, int c1) {
         begin_decision(map);
     for (int32_t ix = c0; ix <= c1; ix++)
         if (!column_ready_[static_cast<size_t>(ix)])
-            fill_column(ix); // each filled once per decision
+            fill_column(ix); // each filled once, until its map tiles change
 }
 
 bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Strip &a,

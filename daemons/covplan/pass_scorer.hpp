@@ -18,15 +18,19 @@
 // A pass covers only the rows of its leg (a partial leg: its span), and its
 // along-track bands count from the leg's own start (drift_model.hpp).
 //
-// Per decision it caches what depends on the map cell only, filled one grid
-// column at a time when a candidate first reads it: the cell mean E[W] (rows
-// of the workspace), on the EER rows the K+1 entropies H(E[max(v, W)]) of
+// It caches what depends on the map cell only, filled one grid column at a
+// time when a candidate first reads it: the cell mean E[W] (rows of the
+// workspace), on the EER rows the K+1 entropies H(E[max(v, W)]) of
 // cov_eer_from_look for a look in each bin, and on the prediction rows the map
-// cell under the survey cell (so a prediction does not turn the frame again). A candidate then
-// costs O(K) per cell instead of O(K^2) + 2(K+1) log2, and the ~40 candidates of a decision share
-// the work. The same doubles in the same order as cov_eer_from_look / cov_hist_mean: the same
-// decisions as without the cache. The cache is laid out row by row (a candidate reads it along grid
-// rows, the cells of a row next to each other), though it is filled column by column.
+// cell under the survey cell (so a prediction does not turn the frame again).
+// A candidate then costs O(K) per cell instead of O(K^2) + 2(K+1) log2, and the
+// ~40 candidates of a decision share the work. A column stays filled from one
+// decision to the next while none of the map tiles it read has a newer stamp
+// (a leg changes the columns near it; a reader token, grid.h, makes sure the
+// stamps are the same map's). The same doubles in the same order as
+// cov_eer_from_look / cov_hist_mean: the same decisions as without the cache.
+// The cache is laid out row by row (a candidate reads it along grid rows, the
+// cells of a row next to each other), though it is filled column by column.
 //
 // Not thread-safe; no I/O; never throws after construction.
 #ifndef COV_COVPLAN_PASS_SCORER_HPP
@@ -67,7 +71,8 @@ class PassScorer {
     /// Adopt the map's geometry and levels (rebuilding the look model and the
     /// workspace region when they change). false: the map cannot be planned on.
     bool prepare(const cov_grid_t *map);
-    /// Forget the column cache: call whenever the map may have changed.
+    /// Forget the columns of the cache whose map tiles changed since they were
+    /// filled (all of them for another map): call whenever the map may have changed.
     void begin_decision(const cov_grid_t *map);
     /// Score a pass at offset d_m heading north or south, with the strip
     /// x in (x_from_m, x_to_m] (x_from_m may be -INFINITY). false if d is
@@ -93,6 +98,8 @@ class PassScorer {
     void observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m, bool north,
                  const LegSpan &span);
     const DriftModel &drift() const { return drift_; }
+    /// Columns filled so far (statistics: how much the cache saved)
+    size_t columns_filled() const { return columns_filled_; }
     const cov_grid_config_t &grid() const { return geom_; }
     const cov_levels_t &levels() const { return levels_; }
     /// The workspace's cells on the map's grid (nullptr before prepare()).
@@ -121,6 +128,8 @@ class PassScorer {
     };
     void fill_columns(const cov_grid_t *map, int c0, int c1);
     void fill_column(int32_t ix);
+    /// a tile the filled column ix read has changed since
+    bool column_changed(size_t ix) const;
     /// The cached mean of survey cell (ix, iy) (a row of the cache), NaN outside the workspace.
     size_t mean_at(int32_t ix, int32_t iy) const {
         return static_cast<size_t>(iy - cache_r0_) * static_cast<size_t>(geom_.width_cells) +
@@ -178,10 +187,13 @@ class PassScorer {
     // the per-decision column cache (begin_decision() at each decide/evaluate)
     const cov_grid_t *cache_map_ = nullptr;
     int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
-    std::vector<uint8_t> column_ready_; ///< per grid column: filled this decision
-    std::vector<double> mean_;          ///< [row - cache_r0_][column], NaN outside the workspace
-    std::vector<double> ent_;           ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
-    std::vector<double> unseen_ent_;    ///< the K+1 entropies of a never-seen cell
+    std::vector<uint8_t> column_ready_; ///< per grid column: filled, its map tiles unchanged since
+    std::vector<uint64_t> column_gen_;  ///< per grid column: the map's generation when filled
+    size_t columns_filled_ = 0;
+    std::vector<std::vector<uint32_t>> column_tiles_; ///< per grid column: the map tiles it read
+    std::vector<double> mean_;       ///< [row - cache_r0_][column], NaN outside the workspace
+    std::vector<double> ent_;        ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
+    std::vector<double> unseen_ent_; ///< the K+1 entropies of a never-seen cell
     /// [prediction row][column]: the map cell a prediction reads (workspace cells only)
     struct MapCell {
         int32_t mx, my;

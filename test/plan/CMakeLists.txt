@@ -36,3 +36,7 @@ gtest_discover_tests(test_cell_entropies TEST_PREFIX "plan." DISCOVERY_MODE PRE_
 add_executable(test_plan_sweep test_plan_sweep.cpp)
 target_link_libraries(test_plan_sweep PRIVATE cov_plan GTest::gtest_main)
 gtest_discover_tests(test_plan_sweep TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
+
+add_executable(test_scorer_cache test_scorer_cache.cpp)
+target_link_libraries(test_scorer_cache PRIVATE cov_plan GTest::gtest_main)
+gtest_discover_tests(test_scorer_cache TEST_PREFIX "plan." DISCOVERY_MODE PRE_TEST)
