@@ -8,6 +8,8 @@
 #include <cmath>
 #include <vector>
 
+#include "leg_geometry.hpp"
+#include "libcov/handles.hpp"
 #include "plan_core.hpp"
 
 namespace plan_test {
@@ -61,6 +63,17 @@ inline void fly(Maps *m, double x, bool north, double y0, double y1, double sigm
     }
     ASSERT_EQ(cov_pass_apply(m->g, m->lm, s.data(), s.size(), nullptr), COV_OK);
 }
+
+// The workspace polygon of config() and its legs, for a PassScorer.
+struct Box {
+    cov::WorkspacePtr ws;
+    cov::LegGeometry legs;
+    explicit Box(const cov::PlanConfig &p) : legs(0, 0, 120, 80, p.run_in_m) {
+        cov_workspace_t *w = nullptr;
+        EXPECT_EQ(cov_workspace_create(p.workspace_xy_m.data(), 4, &w), COV_OK);
+        ws.reset(w);
+    }
+};
 
 } // namespace plan_test
 

@@ -151,11 +151,9 @@ TEST(PlanPartial, APartialLegsStripIsOnlyItsRows) {
     make_maps(&m, p);
     fly(&m, 20, true, -10, 90, 1.5);
     fly(&m, 50, false, -10, 90, 1.5);
-    cov_workspace_t *ws_raw = nullptr;
-    ASSERT_EQ(cov_workspace_create(p.workspace_xy_m.data(), 4, &ws_raw), COV_OK);
-    cov::WorkspacePtr ws(ws_raw);
-    const cov::LegGeometry legs(0, 0, 120, 80, p.run_in_m);
-    cov::PassScorer sc(p, m.c, ws.get(), legs);
+    const plan_test::Box box(p);
+    const cov::LegGeometry &legs = box.legs;
+    cov::PassScorer sc(p, m.c, box.ws.get(), legs);
     ASSERT_TRUE(sc.prepare(m.g));
     sc.begin_decision(m.g);
     const double d = 35.25;

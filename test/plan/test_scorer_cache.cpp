@@ -49,11 +49,9 @@ TEST(ScorerCache, ColumnsKeptAcrossDecisionsScoreAsAFreshScorer) {
     Maps m;
     make_maps(&m, p);
     fly(&m, 20, true, -10, 90, 1.5);
-    cov_workspace_t *ws_raw = nullptr;
-    ASSERT_EQ(cov_workspace_create(p.workspace_xy_m.data(), 4, &ws_raw), COV_OK);
-    cov::WorkspacePtr ws(ws_raw);
-    const cov::LegGeometry legs(0, 0, 120, 80, p.run_in_m);
-    cov::PassScorer sc(p, m.c, ws.get(), legs);
+    const plan_test::Box box(p);
+    const cov::LegGeometry &legs = box.legs;
+    cov::PassScorer sc(p, m.c, box.ws.get(), legs);
     ASSERT_TRUE(sc.prepare(m.g));
     sc.begin_decision(m.g);
     (void)score_all(&sc, m.g);
@@ -64,7 +62,7 @@ TEST(ScorerCache, ColumnsKeptAcrossDecisionsScoreAsAFreshScorer) {
     const Scores kept = score_all(&sc, m.g);
     const size_t second = sc.columns_filled() - first;
     // THEN every score is a fresh scorer's on the new map, bit for bit
-    cov::PassScorer fresh(p, m.c, ws.get(), legs);
+    cov::PassScorer fresh(p, m.c, box.ws.get(), legs);
     ASSERT_TRUE(fresh.prepare(m.g));
     fresh.begin_decision(m.g);
     expect_same(kept, score_all(&fresh, m.g));
@@ -84,7 +82,7 @@ TEST(ScorerCache, ColumnsKeptAcrossDecisionsScoreAsAFreshScorer) {
     sc.begin_decision(m.g);
     const Scores other = score_all(&sc, m.g);
     EXPECT_EQ(sc.columns_filled() - before, first);
-    cov::PassScorer fresh2(p, m.c, ws.get(), legs);
+    cov::PassScorer fresh2(p, m.c, box.ws.get(), legs);
     ASSERT_TRUE(fresh2.prepare(m.g));
     fresh2.begin_decision(m.g);
     expect_same(other, score_all(&fresh2, m.g));
