@@ -173,7 +173,7 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     // filled while none of the tiles it read has a newer stamp. The reader
     // token says the stamps are this map's own (grid.h); without it, all go.
     const bool keep = map == cache_map_ && cov_grid_has_reader(map, this) &&
-                      column_ready_.size() == static_cast<size_t>(geom_.width_cells);
+                      columns_.size() == static_cast<size_t>(geom_.width_cells);
     cache_map_ = map;
     cache_r0_ =
         std::max(0, static_cast<int>(std::floor((legs_.ymin_m() - geom_.origin_y_m) / cell)) - 1);
@@ -189,13 +189,10 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
             ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
             : 0;
     if (keep) {
-        for (size_t ix = 0; ix < width; ix++)
-            if (column_ready_[ix] && column_changed(ix))
-                column_ready_[ix] = 0;
+        for (Column &c : columns_)
+            c.ready = c.ready && !column_changed(c);
     } else {
-        column_ready_.assign(width, 0);
-        column_gen_.assign(width, 0);
-        column_tiles_.assign(width, {});
+        columns_.assign(width, Column{});
         cov_grid_add_reader(map, this);
     }
     unseen_ent_.resize(static_cast<size_t>(levels_.k + 1));
@@ -209,11 +206,11 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     ent_.resize(eer_rows * width * static_cast<size_t>(levels_.k + 1));
 }
 
-bool PassScorer::column_changed(size_t ix) const {
+bool PassScorer::column_changed(const Column &c) const {
     const uint32_t tx_n = static_cast<uint32_t>(cov_grid_tiles_x(cache_map_));
-    for (uint32_t t : column_tiles_[ix])
+    for (uint32_t t : c.tiles)
         if (cov_grid_tile_generation(cache_map_, static_cast<int32_t>(t % tx_n),
-                                     static_cast<int32_t>(t / tx_n)) > column_gen_[ix])
+                                     static_cast<int32_t>(t / tx_n)) > c.gen)
             return true;
     return false;
 }
@@ -222,10 +219,11 @@ void PassScorer::fill_column(int32_t ix) {
     const int K = levels_.k;
     const double ys = legs_.south_end_m(), ye = legs_.north_end_m();
     const uint32_t tx_n = static_cast<uint32_t>(cov_grid_tiles_x(cache_map_));
-    std::vector<uint32_t> &tiles = column_tiles_[static_cast<size_t>(ix)];
+    Column &col = columns_[static_cast<size_t>(ix)];
+    std::vector<uint32_t> &tiles = col.tiles;
     tiles.clear();
     columns_filled_++;
-    column_gen_[static_cast<size_t>(ix)] = cov_grid_generation(cache_map_);
+    col.gen = cov_grid_generation(cache_map_);
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
         double &mean = mean_[mean_at(ix, iy)];
         mean = std::nan("");
@@ -256,7 +254,7 @@ void PassScorer::fill_column(int32_t ix) {
     }
     std::sort(tiles.begin(), tiles.end());
     tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
-    column_ready_[static_cast<size_t>(ix)] = 1;
+    col.ready = true;
 }
 
 namespace {
@@ -283,10 +281,10 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, double x_f
 }
 
 void PassScorer::fill_columns(const cov_grid_t *map, int c0, int c1) {
-    if (cache_map_ != map || column_ready_.size() != static_cast<size_t>(geom_.width_cells))
+    if (cache_map_ != map || columns_.size() != static_cast<size_t>(geom_.width_cells))
         begin_decision(map);
     for (int32_t ix = c0; ix <= c1; ix++)
-        if (!column_ready_[static_cast<size_t>(ix)])
+        if (!columns_[static_cast<size_t>(ix)].ready)
             fill_column(ix); // each filled once, until its map tiles change
 }
 

@@ -126,10 +126,16 @@ class PassScorer {
         bool on_leg = false, predict = false, eer = false, in_a = false;
         int band = 0;
     };
+    /// One grid column of the cache.
+    struct Column {
+        bool ready = false;          ///< filled, and its map tiles unchanged since
+        uint64_t gen = 0;            ///< the map's generation when it was filled
+        std::vector<uint32_t> tiles; ///< the map tiles it read (ty * tiles_x + tx)
+    };
     void fill_columns(const cov_grid_t *map, int c0, int c1);
     void fill_column(int32_t ix);
     /// a tile the filled column ix read has changed since
-    bool column_changed(size_t ix) const;
+    bool column_changed(const Column &c) const;
     /// The cached mean of survey cell (ix, iy) (a row of the cache), NaN outside the workspace.
     size_t mean_at(int32_t ix, int32_t iy) const {
         return static_cast<size_t>(iy - cache_r0_) * static_cast<size_t>(geom_.width_cells) +
@@ -184,13 +190,11 @@ class PassScorer {
     void swath_eer(const Looks &lk, int band, int shift, int32_t iy, int32_t f0, int32_t f1) const;
     mutable std::vector<double> eer_; ///< swath_eer's terms of the row being scanned
 
-    // the per-decision column cache (begin_decision() at each decide/evaluate)
+    // the column cache (begin_decision() at each decide/evaluate drops the stale columns)
     const cov_grid_t *cache_map_ = nullptr;
     int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
-    std::vector<uint8_t> column_ready_; ///< per grid column: filled, its map tiles unchanged since
-    std::vector<uint64_t> column_gen_;  ///< per grid column: the map's generation when filled
+    std::vector<Column> columns_; ///< per grid column
     size_t columns_filled_ = 0;
-    std::vector<std::vector<uint32_t>> column_tiles_; ///< per grid column: the map tiles it read
     std::vector<double> mean_;       ///< [row - cache_r0_][column], NaN outside the workspace
     std::vector<double> ent_;        ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
     std::vector<double> unseen_ent_; ///< the K+1 entropies of a never-seen cell
