@@ -188,7 +188,16 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
         rows > 0
             ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
             : 0;
-    if (keep) {
+    const int pstep = cfg_.eval_row_step;
+    ColumnBlocks::Dims dims;
+    dims.mean_rows = rows;
+    dims.pred_rows = rows > 0 ? static_cast<size_t>(cache_r1_ / pstep - cache_r0_ / pstep + 1) : 0;
+    dims.eer_rows = eer_rows;
+    dims.ent_per_cell = static_cast<size_t>(levels_.k + 1);
+    // blocks are allocated as columns are filled; a column's values are written then
+    const bool same_blocks = cache_.configure(
+        geom_.width_cells, dims, static_cast<size_t>(cfg_.scorer_cache_mb * 1024.0 * 1024.0));
+    if (keep && same_blocks) {
         for (Column &c : columns_)
             c.ready = c.ready && !column_changed(c);
     } else {
@@ -197,13 +206,6 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     }
     unseen_ent_.resize(static_cast<size_t>(levels_.k + 1));
     cell_entropies(levels_, nullptr, unseen_ent_.data());
-    // sized once per geometry; a column's values are written when it is filled
-    mean_.resize(rows * width);
-    const int pstep = cfg_.eval_row_step;
-    const size_t pred_rows =
-        rows > 0 ? static_cast<size_t>(cache_r1_ / pstep - cache_r0_ / pstep + 1) : 0;
-    pred_cell_.resize(pred_rows * width);
-    ent_.resize(eer_rows * width * static_cast<size_t>(levels_.k + 1));
 }
 
 bool PassScorer::column_changed(const Column &c) const {
@@ -225,17 +227,17 @@ void PassScorer::fill_column(int32_t ix) {
     columns_filled_++;
     col.gen = cov_grid_generation(cache_map_);
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
-        double &mean = mean_[mean_at(ix, iy)];
+        double &mean = cache_.mean(ix, mean_row_of(iy));
         mean = std::nan("");
         const bool eer = iy % cache_eer_step_ == 0;
-        double *e = eer ? &ent_[ent_at(ix, iy)] : nullptr;
+        double *e = eer ? cache_.ent(ix, eer_row_of(iy)) : nullptr;
         if (e)
             std::fill(e, e + K + 1, 0.0);
         int32_t mx = 0, my = 0;
         if (!workspace_map_cell(ix, iy, &mx, &my))
             continue;
         if (iy % cfg_.eval_row_step == 0)
-            pred_cell_[pred_at(ix, iy)] = MapCell{mx, my};
+            cache_.pred(ix, pred_row_of(iy)) = MapCell{mx, my};
         const uint32_t t = static_cast<uint32_t>(my / COV_TILE_SIDE) * tx_n +
                            static_cast<uint32_t>(mx / COV_TILE_SIDE);
         if (tiles.empty() || tiles.back() != t)
@@ -283,6 +285,10 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, double x_f
 void PassScorer::fill_columns(const cov_grid_t *map, int c0, int c1) {
     if (cache_map_ != map || columns_.size() != static_cast<size_t>(geom_.width_cells))
         begin_decision(map);
+    cache_.hold(c0, c1, [this](int from, int to) { // a dropped block's columns are empty
+        for (int ix = from; ix <= to && ix < geom_.width_cells; ix++)
+            columns_[static_cast<size_t>(ix)].ready = false;
+    });
     for (int32_t ix = c0; ix <= c1; ix++)
         if (!columns_[static_cast<size_t>(ix)].ready)
             fill_column(ix); // each filled once, until its map tiles change
@@ -352,7 +358,7 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
     for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
         double sum = 0, n = 0;
         for (int32_t ix = c0; ix <= c1; ix++) {
-            const double m = mean_[mean_at(ix, iy)];
+            const double m = cache_.mean(ix, mean_row_of(iy));
             if (!std::isnan(m)) {
                 sum += m;
                 n += 1;
@@ -395,21 +401,23 @@ void PassScorer::strip_columns(int c0, int c1, double x_from, double x_to, int *
     *hi = l - 1;
 }
 
-namespace {
-/// The strip's cells of a row that no look reaches, [from, to]: their mean as it is.
-void add_strip(const double *mean_row, int from, int to, double *sum, double *n) {
-    double s = *sum, c = *n; // locals: mean_row could alias the sums
-    for (int ix = from; ix <= to; ix++) {
-        const double now = mean_row[ix];
-        if (!std::isnan(now)) { // NaN: outside the workspace
-            s += now;
-            c += 1;
+// The strip's cells [from, to] of cache row `row` that no look reaches: their mean as it is.
+void PassScorer::add_strip(size_t row, int from, int to, double *sum, double *n) const {
+    double s = *sum, c = *n; // locals: the cache could alias the sums
+    ColumnBlocks::pieces(from, to, [&](int a, int b) {
+        const double *mean = cache_.mean_row(a, row);
+        const int base = ColumnBlocks::block_start(a);
+        for (int ix = a; ix <= b; ix++) {
+            const double now = mean[ix - base];
+            if (!std::isnan(now)) { // NaN: outside the workspace
+                s += now;
+                c += 1;
+            }
         }
-    }
+    });
     *sum = s;
     *n = c;
 }
-} // namespace
 
 // A row's cells in increasing ix, so the sums take the same doubles in the
 // same order as one loop over [c0, c1] testing each cell: the strip's cells
@@ -432,9 +440,9 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     r.in_a = y >= s->a.y_from_m && y < s->a.y_to_m;
     if (!r.in_a && !r.eer)
         return; // no cell of the row adds anything
-    const double *mean_row = &mean_[mean_at(0, iy)];
+    const size_t row = mean_row_of(iy);
     if (!r.predict && !r.eer) { // 3 rows in 4: the strip's means as they are, in one loop
-        add_strip(mean_row, std::max(s->c0, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
+        add_strip(row, std::max(s->c0, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
                   &s->area_n);
         return;
     }
@@ -442,13 +450,13 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
     const int f0 = r.on_leg ? std::max(s->c0, shift - lk.R) : s->c1 + 1;
     const int f1 = r.on_leg ? std::min(s->c1, shift + lk.R) : s->c1;
     if (r.in_a)
-        add_strip(mean_row, std::max(s->c0, s->a_lo), std::min(f0 - 1, s->a_hi), &s->area_sum,
+        add_strip(row, std::max(s->c0, s->a_lo), std::min(f0 - 1, s->a_hi), &s->area_sum,
                   &s->area_n);
     if (r.eer && f0 <= f1)
         swath_eer(lk, r.band, shift, iy, f0, f1);
-    swath_cells(s, r, iy, f0, f1, mean_row);
+    swath_cells(s, r, iy, f0, f1);
     if (r.in_a)
-        add_strip(mean_row, std::max(f1 + 1, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
+        add_strip(row, std::max(f1 + 1, s->a_lo), std::min(s->c1, s->a_hi), &s->area_sum,
                   &s->area_n);
 }
 
@@ -460,48 +468,59 @@ void PassScorer::swath_eer(const Looks &lk, int band, int shift, int32_t iy, int
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
     const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
     eer_.resize(static_cast<size_t>(W));
-    for (int32_t ix = f0; ix <= f1; ix++) {
-        const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(ix - shift + R);
-        eer_[static_cast<size_t>(ix - f0)] =
-            eer_cached(K, &ent_[ent_at(ix, iy)], &lk.p[at * (K + 1)]) * eer_step;
-    }
+    const size_t row = eer_row_of(iy);
+    ColumnBlocks::pieces(f0, f1, [&](int a, int b) {
+        const double *ent = cache_.ent(a, row); // cell ix's K+1 values at (ix - a) (K + 1)
+        for (int32_t ix = a; ix <= b; ix++) {
+            const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(ix - shift + R);
+            eer_[static_cast<size_t>(ix - f0)] =
+                eer_cached(K, ent + static_cast<size_t>(ix - a) * (K + 1), &lk.p[at * (K + 1)]) *
+                eer_step;
+        }
+    });
 }
 
 // The swath's cells [f0, f1] of a row (within R of its drift-shifted
 // offset), in increasing ix; eer_[ix - f0]: a cell's EER term (swath_eer).
-void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1,
-                             const double *mean_row) const {
+void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0,
+                             int32_t f1) const {
     const Looks &lk = looks_[s->north ? 0 : 1];
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
     const int step = cfg_.eval_row_step;
     const int shift = s->jd + lk.shift[r.band];
     const uint8_t *nonzero = &lk.nonzero[static_cast<size_t>(r.band) * W];
+    const size_t row = mean_row_of(iy), prow = r.predict ? pred_row_of(iy) : 0;
     double area_sum = s->area_sum, area_n = s->area_n, B = s->B; // locals: no aliasing
-    for (int32_t ix = f0; ix <= f1; ix++) {
-        const double now = mean_row[ix];
-        const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
-        if ((!in_a && !r.eer) || std::isnan(now))
-            continue; // nothing to add, or outside the workspace
-        if (in_a) {
-            area_sum += now;
-            area_n += 1;
+    ColumnBlocks::pieces(f0, f1, [&](int from, int to) {
+        const int base = ColumnBlocks::block_start(from);
+        const double *mean = cache_.mean_row(from, row);
+        const MapCell *pred = r.predict ? cache_.pred_row(from, prow) : nullptr;
+        for (int32_t ix = from; ix <= to; ix++) {
+            const double now = mean[ix - base];
+            const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
+            if ((!in_a && !r.eer) || std::isnan(now))
+                continue; // nothing to add, or outside the workspace
+            if (in_a) {
+                area_sum += now;
+                area_n += 1;
+            }
+            const int o = ix - shift;
+            if (!nonzero[o + R])
+                continue;
+            if (in_a && r.predict) {
+                const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
+                const MapCell &m = pred[ix - base]; // a workspace cell: cached
+                const cov_q16_t *c = cov_grid_cell(s->map, m.mx, m.my);
+                const cov_q16_t *q = &lk.q[at * K];
+                cov_q16_t fused[COV_K_MAX];
+                for (int k = 0; k < K; k++)
+                    fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
+                area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
+            }
+            if (r.eer)
+                B += eer_[static_cast<size_t>(ix - f0)];
         }
-        const int o = ix - shift;
-        if (!nonzero[o + R])
-            continue;
-        if (in_a && r.predict) {
-            const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
-            const MapCell &m = pred_cell_[pred_at(ix, iy)]; // a workspace cell: cached
-            const cov_q16_t *c = cov_grid_cell(s->map, m.mx, m.my);
-            const cov_q16_t *q = &lk.q[at * K];
-            cov_q16_t fused[COV_K_MAX];
-            for (int k = 0; k < K; k++)
-                fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
-            area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
-        }
-        if (r.eer)
-            B += eer_[static_cast<size_t>(ix - f0)];
-    }
+    });
     s->area_sum = area_sum;
     s->area_n = area_n;
     s->B = B;

@@ -29,8 +29,9 @@
 // (a leg changes the columns near it; a reader token, grid.h, makes sure the
 // stamps are the same map's). The same doubles in the same order as
 // cov_eer_from_look / cov_hist_mean: the same decisions as without the cache.
-// The cache is laid out row by row (a candidate reads it along grid rows, the
-// cells of a row next to each other), though it is filled column by column.
+// The cache is held in blocks of 64 columns, laid out row by row inside a
+// block (column_blocks.hpp), up to [plan] scorer_cache_mb: only the columns a
+// survey reaches take memory, and a big map's cache stays bounded.
 //
 // Not thread-safe; no I/O; never throws after construction.
 #ifndef COV_COVPLAN_PASS_SCORER_HPP
@@ -40,6 +41,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "column_blocks.hpp"
 #include "drift_model.hpp"
 #include "leg_geometry.hpp"
 #include "libcov/cov.h"
@@ -100,6 +102,9 @@ class PassScorer {
     const DriftModel &drift() const { return drift_; }
     /// Columns filled so far (statistics: how much the cache saved)
     size_t columns_filled() const { return columns_filled_; }
+    /// Blocks of the column cache held now, and the bytes of one (statistics)
+    size_t cache_blocks_held() const { return cache_.blocks_held(); }
+    size_t cache_block_bytes() const { return cache_.block_bytes(); }
     const cov_grid_config_t &grid() const { return geom_; }
     const cov_levels_t &levels() const { return levels_; }
     /// The workspace's cells on the map's grid (nullptr before prepare()).
@@ -136,35 +141,25 @@ class PassScorer {
     void fill_column(int32_t ix);
     /// a tile the filled column ix read has changed since
     bool column_changed(const Column &c) const;
-    /// The cached mean of survey cell (ix, iy) (a row of the cache), NaN outside the workspace.
-    size_t mean_at(int32_t ix, int32_t iy) const {
-        return static_cast<size_t>(iy - cache_r0_) * static_cast<size_t>(geom_.width_cells) +
-               static_cast<size_t>(ix);
+    /// The cache's rows of grid row iy: every row, the EER rows (iy % eer step
+    /// == 0), the prediction rows (iy % eval_row_step == 0).
+    size_t mean_row_of(int32_t iy) const { return static_cast<size_t>(iy - cache_r0_); }
+    size_t eer_row_of(int32_t iy) const {
+        return static_cast<size_t>(iy / cache_eer_step_ - cache_r0_ / cache_eer_step_);
     }
-    /// The first of the K+1 cached entropies of (ix, EER row iy).
-    size_t ent_at(int32_t ix, int32_t iy) const {
-        return (static_cast<size_t>(iy / cache_eer_step_ - cache_r0_ / cache_eer_step_) *
-                    static_cast<size_t>(geom_.width_cells) +
-                static_cast<size_t>(ix)) *
-               static_cast<size_t>(levels_.k + 1);
+    size_t pred_row_of(int32_t iy) const {
+        const int step = cfg_.eval_row_step;
+        return static_cast<size_t>(iy / step - cache_r0_ / step);
     }
     void build_looks(bool north);
     void build_band(bool north, int band);
     void strip_columns(int c0, int c1, double x_from, double x_to, int *lo, int *hi) const;
     void scan_row(RowScan *s, int32_t iy) const;
-    void swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1,
-                     const double *mean_row) const;
+    void add_strip(size_t row, int from, int to, double *sum, double *n) const;
+    void swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1) const;
     bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
     /// map_cell, and the cell is a workspace cell
     bool workspace_map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
-    /// The map cell under survey cell (ix, prediction row iy) (iy % eval_row_step == 0).
-    size_t pred_at(int32_t ix, int32_t iy) const {
-        const int step = cfg_.eval_row_step;
-        return static_cast<size_t>(iy / step - cache_r0_ / step) *
-                   static_cast<size_t>(geom_.width_cells) +
-               static_cast<size_t>(ix);
-    }
-
     PlanConfig cfg_;
     const cov_curve_t *curve_;
     const cov_workspace_t *ws_;
@@ -195,14 +190,10 @@ class PassScorer {
     int cache_r0_ = 0, cache_r1_ = -1, cache_eer_step_ = 1;
     std::vector<Column> columns_; ///< per grid column
     size_t columns_filled_ = 0;
-    std::vector<double> mean_;       ///< [row - cache_r0_][column], NaN outside the workspace
-    std::vector<double> ent_;        ///< [EER row (iy % eer_step == 0)][column]: K+1 values each
+    /// per cached row and column: the mean (NaN outside the workspace), on
+    /// the EER rows the K+1 entropies, on the prediction rows the map cell
+    ColumnBlocks cache_;
     std::vector<double> unseen_ent_; ///< the K+1 entropies of a never-seen cell
-    /// [prediction row][column]: the map cell a prediction reads (workspace cells only)
-    struct MapCell {
-        int32_t mx, my;
-    };
-    std::vector<MapCell> pred_cell_;
 };
 
 } // namespace cov

@@ -48,6 +48,7 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     t.integer("eval_row_step", &rs, 1, 64);
     c.max_tracks = static_cast<int>(mt);
     c.eval_row_step = static_cast<int>(rs);
+    t.number("scorer_cache_mb", &c.scorer_cache_mb, 0, 1e6);
     t.number("overlap_drift_m", &c.overlap_drift_m, 0, 1000);
     std::string order = lawnmower_order_name(c.lawnmower_order);
     t.string("lawnmower_order", &order);

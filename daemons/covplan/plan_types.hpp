@@ -53,7 +53,9 @@ struct PlanConfig {
     LawnmowerOrder lawnmower_order = LawnmowerOrder::kSequential; ///< the baselines' leg order
     /// the vehicle's minimum turn radius (1.5 m/s at 6 deg/s): lawnmower order, transit cost, m
     double turn_radius_m = 14.3;
-    int eval_row_step = 4;                       ///< rows skipped when predicting (speed)
+    int eval_row_step = 4; ///< rows skipped when predicting (speed)
+    /// the scorer's column cache at most (MiB; 0 = no limit): speed, never a decision
+    double scorer_cache_mb = 128.0;
     SelectRule select = SelectRule::kMaxBenefit; ///< adaptive: rank by B or B per metre
     bool partial_legs = false; ///< gap revisits and the cleanup fly only the gap's extent
 };

@@ -1,6 +1,7 @@
 // The pass scorer's column cache across decisions: a column stays filled
 // while the map tiles it read are unchanged, and every score equals a fresh
-// scorer's on the same map, bit for bit.
+// scorer's on the same map, bit for bit; a cache held to a budget drops blocks
+// of columns and scores the same.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -86,4 +87,44 @@ TEST(ScorerCache, ColumnsKeptAcrossDecisionsScoreAsAFreshScorer) {
     ASSERT_TRUE(fresh2.prepare(m.g));
     fresh2.begin_decision(m.g);
     expect_same(other, score_all(&fresh2, m.g));
+}
+
+TEST(ScorerCache, ABudgetOfTwoBlocksDropsColumnsAndScoresAsAnUnlimitedCache) {
+    // GIVEN a map with two passes and a scorer without a cache limit that has
+    // scored every candidate (d = 10..110 m: the 240 columns of 120 m at 0.5 m)
+    cov::PlanConfig p = config();
+    Maps m;
+    make_maps(&m, p);
+    fly(&m, 20, true, -10, 90, 1.5);
+    fly(&m, 60, false, -10, 90, 1.5);
+    const plan_test::Box box(p);
+    p.scorer_cache_mb = 0;
+    cov::PassScorer all(p, m.c, box.ws.get(), box.legs);
+    ASSERT_TRUE(all.prepare(m.g));
+    all.begin_decision(m.g);
+    const Scores want = score_all(&all, m.g);
+    const size_t held_all = all.cache_blocks_held();
+    ASSERT_GE(held_all, 4u); // the candidates read 4 or more blocks of 64 columns
+    // WHEN a scorer whose cache may hold two blocks scores the same candidates twice
+    p.scorer_cache_mb = 2.5 * static_cast<double>(all.cache_block_bytes()) / (1024.0 * 1024.0);
+    cov::PassScorer two(p, m.c, box.ws.get(), box.legs);
+    ASSERT_TRUE(two.prepare(m.g));
+    two.begin_decision(m.g);
+    const Scores first = score_all(&two, m.g);
+    const size_t filled_first = two.columns_filled();
+    two.begin_decision(m.g);
+    const Scores again = score_all(&two, m.g);
+    // THEN every score is the unlimited cache's, bit for bit
+    expect_same(first, want);
+    expect_same(again, want);
+    // AND it held fewer blocks than the unlimited cache
+    EXPECT_LT(two.cache_blocks_held(), held_all);
+    // AND the first round filled each column once (the candidates move east,
+    // a dropped block is not read again), the second filled the dropped
+    // columns again, where an unlimited cache on the unchanged map fills none
+    EXPECT_EQ(filled_first, all.columns_filled());
+    EXPECT_GT(two.columns_filled() - filled_first, filled_first / 2);
+    all.begin_decision(m.g);
+    (void)score_all(&all, m.g);
+    EXPECT_EQ(all.columns_filled(), filled_first);
 }
