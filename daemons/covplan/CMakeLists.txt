@@ -13,7 +13,7 @@ target_link_libraries(cov_plan_config PUBLIC cov_plan cov_daemon_common)
 if(TARGET cov_map_config)
   add_library(cov_plan_shell STATIC plan_shell.cpp)
   target_include_directories(cov_plan_shell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(cov_plan_shell PUBLIC cov_plan cov::wire cov::daemon_common
+  target_link_libraries(cov_plan_shell PUBLIC cov_plan cov::wire cov::io cov::daemon_common
                         cov::lcmtypes_cpp lcm::lcm)
 
   add_executable(covplan main.cpp)

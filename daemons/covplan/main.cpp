@@ -89,8 +89,8 @@ std::vector<cov::cli::Option> option_table(Options *o) {
 
 // The planner's config: the workspace, objective and curve are covmap's (plan on
 // the same ones), then [plan], then --planner and --stop-rule; the sequencer's
-// [plan] keys into *sc. Throws ConfigError.
-cov::PlanConfig load_config(Options o, cov::SequencerConfig *sc) {
+// [plan] keys and the mirror's cold tiles ([map]) into *shell. Throws ConfigError.
+cov::PlanConfig load_config(Options o, cov::PlanShellOptions *shell) {
     if (o.config_path.empty() && access(COV_DEFAULT_CONFIG, R_OK) == 0)
         o.config_path = COV_DEFAULT_CONFIG;
     toml::table root;
@@ -110,7 +110,9 @@ cov::PlanConfig load_config(Options o, cov::SequencerConfig *sc) {
     cov::PlanConfig pc = cov::load_plan_config(root, ws, md.core.objective);
     pc.holes_xy_m = md.core.holes_xy_m;
     pc.survey_heading_rad = cov::survey_heading_rad(md.core);
-    *sc = cov::load_sequencer_config(root);
+    shell->sequencer = cov::load_sequencer_config(root);
+    shell->mirror_cold_after_s = md.core.cold_after_s;
+    shell->mirror_cold_cache_tiles = md.core.cold_cache_tiles;
     // as covmission: plan with the seabed curve the map uses
     auto f = md.curve_files.find(md.core.default_curve);
     pc.curve = f != md.curve_files.end() ? f->second : md.core.default_curve;
@@ -136,13 +138,11 @@ void print_counters(const cov::PlanShell &shell) {
 }
 
 // Shell and loop until SIGINT/SIGTERM; the exit status.
-int run(lcm::LCM *lcm, std::unique_ptr<cov::PlanCore> core, const cov::SequencerConfig &sc,
+int run(lcm::LCM *lcm, std::unique_ptr<cov::PlanCore> core, cov::PlanShellOptions opt,
         const Options &o) {
     const cov::PlanChannels &ch = o.ch;
-    cov::PlanShellOptions opt;
     opt.speed_mps = o.speed_mps;
     opt.log_decisions = !o.quiet;
-    opt.sequencer = sc;
     cov::LcmBridge bridge(lcm,
                           {{ch.tile, ch.status, ch.nav, ch.vehicle, ch.trajectory}, {ch.track}});
     cov::PlanShell shell(bridge.inner(), std::move(core), ch, opt);
@@ -171,10 +171,10 @@ int main(int argc, char **argv) {
     if (args.exit)
         return args.code;
     cov::PlanConfig pc;
-    cov::SequencerConfig sc;
+    cov::PlanShellOptions opt;
     std::unique_ptr<cov::PlanCore> core;
     try {
-        pc = load_config(o, &sc);
+        pc = load_config(o, &opt);
         core = cov::PlanCore::create(pc);
     } catch (const std::exception &e) {
         std::fprintf(stderr, "covplan: %s\n", e.what());
@@ -189,5 +189,5 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "covplan: cannot install signal handlers\n");
         return 1;
     }
-    return run(&lcm, std::move(core), sc, o);
+    return run(&lcm, std::move(core), opt, o);
 }

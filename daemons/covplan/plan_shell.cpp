@@ -14,6 +14,7 @@
 #include "cov/nav_trajectory_t.hpp"
 #include "cov/vehicle_t.hpp"
 #include "cov/wire/lcm_convert.hpp"
+#include "libcov/tile_zlib.h"
 
 namespace cov {
 namespace {
@@ -26,6 +27,8 @@ PlanShell::PlanShell(lcm::LCM *lcm, std::unique_ptr<PlanCore> core, PlanChannels
       seq_(opt.sequencer, core_->config()) {
     mission_ = to_lcm(seq_.waiting_report());
     track_ = track_t();
+    mirror_.set_cold(cov_tile_codec_zlib(), static_cast<int64_t>(opt_.mirror_cold_after_s * 1e6),
+                     opt_.mirror_cold_cache_tiles);
     subs_.push_back(lcm_->subscribe(ch_.tile, &PlanShell::on_tile, this));
     subs_.push_back(lcm_->subscribe(ch_.status, &PlanShell::on_status, this));
     subs_.push_back(lcm_->subscribe(ch_.nav, &PlanShell::on_nav, this));

@@ -61,6 +61,9 @@ struct PlanShellOptions {
     double speed_mps = 0.0;                ///< TRACK speed (<= 0: the vehicle's default)
     bool log_decisions = false;            ///< one line per decision on stderr
     SequencerConfig sequencer;             ///< when to decide ([plan] no_window_timeout_s)
+    /// the mirror's cold tiles ([map] cold_after_s, cold_cache_tiles; 0: off)
+    double mirror_cold_after_s = 0.0;
+    int mirror_cold_cache_tiles = 0;
 };
 
 struct PlanShellCounters {

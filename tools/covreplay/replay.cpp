@@ -18,6 +18,7 @@
 #include "cov/wire/mirror.hpp"
 #include "cov/wire/nav_convert.hpp"
 #include "libcov/mapfile.h"
+#include "libcov/tile_zlib.h"
 #include "msgdiff.hpp"
 
 namespace cov::replay {
@@ -549,6 +550,8 @@ std::unique_ptr<Replayer> Replayer::create(const ReplayConfig &cfg, std::string 
     try {
         I.est = MapCore::create(cfg.map, cfg.curves);
         I.plan = PlanCore::create(cfg.plan);
+        I.mirror.set_cold(cov_tile_codec_zlib(), static_cast<int64_t>(cfg.map.cold_after_s * 1e6),
+                          cfg.map.cold_cache_tiles);
     } catch (const ConfigError &e) {
         *err = e.what();
         return nullptr;

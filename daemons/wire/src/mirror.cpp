@@ -28,6 +28,9 @@ bool TileMirror::make_grid(const coverage_tile_t &t) {
     cov_grid_config_t gc{};
     if (!grid_config_from_tile(t, &gc, &last_error_))
         return false;
+    gc.cold_codec = cold_codec_;
+    gc.cold_after_us = cold_codec_ ? cold_after_us_ : 0;
+    gc.cold_cache_tiles = cold_codec_ ? cold_cache_tiles_ : 0;
     cov_grid_t *g = nullptr;
     const cov_status_t st = cov_grid_create(&gc, &g);
     if (st != COV_OK) {
@@ -268,6 +271,7 @@ bool TileMirror::check_status(const coverage_status_t &s) {
         return false;
     }
     clear_unlisted();
+    cool(s.utime);
     // missing and stale tiles
     missing_n_ = 0;
     for (size_t i = 0; i < want_.size(); i++) {
@@ -278,6 +282,15 @@ bool TileMirror::check_status(const coverage_status_t &s) {
         missing_n_ += miss;
     }
     return exact();
+}
+
+// Every eighth of cold_after of message time, the tiles not written since
+// go cold (cov_grid_cool). ENOMEM leaves them hot: more memory, same values.
+void TileMirror::cool(int64_t utime) {
+    if (!cold_codec_ || !grid_ || utime - last_cool_utime_ < cold_after_us_ / 8)
+        return;
+    last_cool_utime_ = utime;
+    (void)cov_grid_cool(grid_.get(), utime, nullptr);
 }
 
 bool TileMirror::exact() const {

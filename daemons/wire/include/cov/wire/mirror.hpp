@@ -63,6 +63,16 @@ class TileMirror {
     /// newer epoch (covmap restarted) empties the mirror. An undecodable
     /// table leaves the mirror inexact (the request is then a full one).
     bool check_status(const coverage_status_t &s);
+    /// Keep the tiles not written for after_us of message time compressed in
+    /// memory (grid.h's cold tiles: the same values, fewer bytes), through
+    /// codec, with a cache of cache_tiles inflated ones (0: grid.h's default).
+    /// For the grids made from then on (call it before the first tile); the
+    /// tiles are cooled at each status, every after_us / 8. after_us <= 0: off.
+    void set_cold(const cov_tile_codec_t *codec, int64_t after_us, int32_t cache_tiles = 0) {
+        cold_codec_ = after_us > 0 ? codec : nullptr;
+        cold_after_us_ = after_us;
+        cold_cache_tiles_ = cache_tiles;
+    }
     /// The mirror equals the map of the latest status (see above).
     bool exact() const;
     /// The request that repairs the mirror: the missing and stale tiles of
@@ -122,6 +132,7 @@ class TileMirror {
     bool take_table(const coverage_status_t &s);
     void clear_unlisted();
     void clear_tile(int32_t tx, int32_t ty);
+    void cool(int64_t utime);
     size_t index(int32_t tx, int32_t ty) const {
         return static_cast<size_t>(ty) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(tx);
     }
@@ -144,6 +155,10 @@ class TileMirror {
     int32_t table_tx_ = 0, table_ty_ = 0;
     int64_t newest_pub_ = -1; ///< newest publication of a tile received (this epoch)
     int64_t missing_n_ = 0;
+    // cold tiles (set_cold)
+    const cov_tile_codec_t *cold_codec_ = nullptr;
+    int64_t cold_after_us_ = 0, last_cool_utime_ = 0;
+    int32_t cold_cache_tiles_ = 0;
     // counters
     int64_t gaps_ = 0, applied_ = 0, invalid_ = 0, format_refused_ = 0, encoding_refused_ = 0;
     int64_t stale_ = 0;
