@@ -146,6 +146,8 @@ Input MapCore::on_nav(const nav_t &m, MapSink *sink) {
     if (publisher_.due(m.utime)) {
         apply_pending_redo(or_drop(sink));
         publish(m.utime, or_drop(sink));
+    } else {
+        cool(m.utime); // a core that seldom publishes (covmission's evaluation maps) too
     }
     return Input::ok();
 }
@@ -260,12 +262,16 @@ void MapCore::rebuild_live(bool all) {
 
 // The grids' cold tiles compressed, every eighth of cold_after_s of message
 // time (a scan of the tile directory each time; a tile goes cold at most that
-// late). ENOMEM leaves tiles hot: more memory, same map.
+// late). The open legs are applied first, so that what they wrote is dated
+// now (else a core that is not read for hours would write its whole mission
+// into live at the next read, all of it hot at once). ENOMEM leaves tiles
+// hot: more memory, same map.
 void MapCore::cool(int64_t utime) {
     const int64_t every_us = static_cast<int64_t>(cfg_.cold_after_s * 1e6 / 8.0);
     if (cfg_.cold_after_s <= 0 || utime - last_cool_utime_ < every_us)
         return;
     last_cool_utime_ = utime;
+    sync_live();
     cov_grid_cool(live_.get(), utime, nullptr);
     folder_.cool(utime);
     publisher_.cool(utime);

@@ -147,6 +147,8 @@ class MapCore {
     int64_t tile_version(int32_t tx, int32_t ty) const { return publisher_.tile_version(tx, ty); }
     int64_t publication() const { return publisher_.publication(); }
     const cov_grid_t *base() const { return folder_.base(); }
+    /// heap bytes of the undo journal of the last fold
+    size_t undo_bytes() const { return folder_.undo_bytes(); }
     /// heap bytes of the grids and the undo journal, a tile the grids share
     /// counted once (COVERAGE_STATUS memory_bytes)
     size_t memory_bytes();

@@ -50,15 +50,20 @@ WindowFolder::WindowFolder(GridPtr base, LookModels &models)
 std::string WindowFolder::undo(std::vector<Leg> *legs) {
     std::string err;
     const size_t TX = static_cast<size_t>(cov_grid_tiles_x(base_.get()));
-    for (const auto &u : undo_) {
-        const int32_t tx = static_cast<int32_t>(u.first % TX);
-        const int32_t ty = static_cast<int32_t>(u.first / TX);
-        const cov_status_t st = u.second.empty()
-                                    ? cov_grid_tile_drop(base_.get(), tx, ty)
-                                    : cov_grid_tile_set(base_.get(), tx, ty, u.second.data());
+    for (const Undo &u : undo_) {
+        const int32_t tx = static_cast<int32_t>(u.tile % TX);
+        const int32_t ty = static_cast<int32_t>(u.tile / TX);
+        const cov_q16_t *old = u.bytes.empty() ? nullptr : undo_values(u);
+        if (!u.bytes.empty() && !old) { // cannot happen unless memory was overwritten
+            err = "undo journal entry of tile (" + std::to_string(tx) + ", " + std::to_string(ty) +
+                  ") does not inflate";
+            continue;
+        }
+        const cov_status_t st = old ? cov_grid_tile_set(base_.get(), tx, ty, old)
+                                    : cov_grid_tile_drop(base_.get(), tx, ty);
         if (st != COV_OK)
             err = "out of memory restoring the base";
-        undone_.push_back(u.first);
+        undone_.push_back(u.tile);
     }
     clear_undo();
     *legs = std::move(last_legs_);
@@ -84,8 +89,8 @@ std::string WindowFolder::fold(std::vector<Leg> legs, const std::vector<cov_pose
     cov_grid_set_write_hook(base_.get(), nullptr, nullptr);
     std::vector<size_t> changed = std::move(undone_);
     undone_.clear();
-    for (const auto &u : undo_)
-        changed.push_back(u.first);
+    for (const Undo &u : undo_)
+        changed.push_back(u.tile);
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
     fold_tiles_ = std::move(changed);
@@ -156,20 +161,51 @@ void WindowFolder::journal_hook(void *ctx, int32_t tx, int32_t ty, const cov_q16
     if (f->undo_mark_[i])
         return; // its content before the fold is kept already
     f->undo_mark_[i] = 1;
-    f->undo_.emplace_back(i, old ? std::vector<cov_q16_t>(old, old + f->tile_values_)
-                                 : std::vector<cov_q16_t>());
+    f->journal(i, old);
+}
+
+void WindowFolder::journal(size_t tile, const cov_q16_t *old) {
+    Undo u;
+    u.tile = tile;
+    if (old) {
+        const size_t n = tile_values_ * sizeof(cov_q16_t);
+        const cov_tile_codec_t *z = cov_grid_config(base_.get())->cold_codec;
+        size_t len = 0;
+        if (z) {
+            z_scratch_.resize(z->bound(n));
+            z_work_.resize(n);
+            len = z->compress(old, n, z_scratch_.data(), z_scratch_.size(), z_work_.data());
+        }
+        const bool compressed = len > 0 && len < n; // else its n bytes as they are
+        const uint8_t *src =
+            compressed ? z_scratch_.data() : reinterpret_cast<const uint8_t *>(old);
+        u.bytes.assign(src, src + (compressed ? len : n));
+    }
+    undo_.push_back(std::move(u));
+}
+
+const cov_q16_t *WindowFolder::undo_values(const Undo &u) {
+    const size_t n = tile_values_ * sizeof(cov_q16_t);
+    if (u.bytes.size() == n)
+        return reinterpret_cast<const cov_q16_t *>(u.bytes.data());
+    const cov_tile_codec_t *z = cov_grid_config(base_.get())->cold_codec;
+    z_values_.resize(tile_values_);
+    z_work_.resize(n);
+    if (!z || z->inflate(u.bytes.data(), u.bytes.size(), z_values_.data(), n, z_work_.data()) != 0)
+        return nullptr;
+    return z_values_.data();
 }
 
 void WindowFolder::clear_undo() {
-    for (const auto &u : undo_)
-        undo_mark_[u.first] = 0;
+    for (const Undo &u : undo_)
+        undo_mark_[u.tile] = 0;
     undo_.clear();
 }
 
 size_t WindowFolder::undo_bytes() const {
     size_t b = undo_mark_.size();
-    for (const auto &u : undo_)
-        b += sizeof u + u.second.size() * sizeof(cov_q16_t);
+    for (const Undo &u : undo_)
+        b += sizeof u + u.bytes.size();
     return b;
 }
 
@@ -180,8 +216,8 @@ bool WindowFolder::check(std::string *why) const {
     const char *w = nullptr;
     if (marked != undo_.size())
         w = "undo journal marks and entries disagree";
-    for (const auto &u : undo_)
-        if (!std::binary_search(fold_tiles_.begin(), fold_tiles_.end(), u.first))
+    for (const Undo &u : undo_)
+        if (!std::binary_search(fold_tiles_.begin(), fold_tiles_.end(), u.tile))
             w = "undo journal holds a tile the last fold did not write";
     if (w && why)
         *why = w;

@@ -13,7 +13,9 @@
 // legs are dropped, never folded with the filtered poses.
 //
 // The folder reads and writes base tiles only through the grid API, so that a
-// tile cache (cold tiles kept compressed) can sit behind the grid.
+// tile cache (cold tiles kept compressed) can sit behind the grid. With cold
+// tiles, the journal keeps its old contents compressed by the same codec (a
+// fold of a 2 km leg journals ~2000 tiles: 64 MB inflated).
 #ifndef COV_COVMAP_WINDOW_FOLDER_HPP
 #define COV_COVMAP_WINDOW_FOLDER_HPP
 
@@ -69,7 +71,16 @@ class WindowFolder {
     bool check(std::string *why) const;
 
   private:
+    /// A tile's content before the fold: none (it was unallocated), its
+    /// values' bytes, or fewer bytes: those compressed by the base's cold codec.
+    struct Undo {
+        size_t tile = 0;
+        std::vector<uint8_t> bytes; ///< empty: it was unallocated
+    };
     static void journal_hook(void *ctx, int32_t tx, int32_t ty, const cov_q16_t *old);
+    void journal(size_t tile, const cov_q16_t *old);
+    /// An entry's values (nullptr: it was unallocated, or corrupt)
+    const cov_q16_t *undo_values(const Undo &u);
     void clear_undo();
     std::string fold_leg(const Leg &leg, const std::vector<cov_pose_sample_t> &tr, int64_t window);
 
@@ -79,9 +90,10 @@ class WindowFolder {
     std::vector<Leg> last_legs_; ///< legs of the last fold, as given to it
     std::vector<size_t> fold_tiles_;
     std::vector<size_t> undone_; ///< tiles the undo before this fold restored
-    /// (tile slot, its content before the fold; empty = it was unallocated)
-    std::vector<std::pair<size_t, std::vector<cov_q16_t>>> undo_;
-    std::vector<uint8_t> undo_mark_; ///< per tile: in undo_
+    std::vector<Undo> undo_;
+    std::vector<uint8_t> z_scratch_, z_work_; ///< the codec's output bound and work space
+    std::vector<cov_q16_t> z_values_;         ///< an entry inflated for the undo
+    std::vector<uint8_t> undo_mark_;          ///< per tile: in undo_
     std::vector<cov_pose_sample_t> pending_redo_;
     bool has_pending_redo_ = false;
     int64_t last_window_ = -1;

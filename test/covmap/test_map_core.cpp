@@ -575,6 +575,20 @@ std::vector<Event> late_windows(const Survey &sv) {
     return order;
 }
 
+// late_windows, then the last window re-published twice, once moved 4 m east
+// (a redo from the undo journal).
+std::vector<Event> late_windows_redone(const Survey &sv) {
+    std::vector<Event> order = late_windows(sv);
+    Event again = order.back();
+    again.traj.utime += 1000;
+    order.push_back(again);
+    for (auto &p : again.traj.samples)
+        p.x_m += 4.0;
+    again.traj.utime += 1000;
+    order.push_back(again);
+    return order;
+}
+
 } // namespace
 
 TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) {
@@ -583,15 +597,8 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) 
     // fold must keep the later window's looks), then the last window
     // re-published twice, once moved 4 m east (a redo from the undo journal)
     Survey sv = make_survey(21, 4, 5.0, 0.12);
-    std::vector<Event> order = late_windows(sv);
-    ASSERT_EQ(order.size(), sv.events.size());
-    Event again = order.back();
-    again.traj.utime += 1000;
-    order.push_back(again);
-    for (auto &p : again.traj.samples)
-        p.x_m += 4.0;
-    again.traj.utime += 1000;
-    order.push_back(again);
+    const std::vector<Event> order = late_windows_redone(sv);
+    ASSERT_EQ(order.size(), sv.events.size() + 2);
     // WHEN it is fed message by message, publishing every 2 s of message time
     cov::MapConfig cfg = small_config();
     cfg.publish_period_s = 2.0;
@@ -626,6 +633,7 @@ TEST(MapCore, IncrementalStateEqualsAFromScratchRecomputationAfterEveryMessage) 
     std::string why;
     ASSERT_TRUE(core->self_check(&why)) << why;
     auto other = make_core(cfg);
+    const Event &again = order.back(); // the moved version
     for (size_t i = 0; i + 2 < order.size(); i++) {
         const bool last_window =
             order[i].kind == Event::kTrajectory && order[i].traj.window_id == again.traj.window_id;
@@ -654,9 +662,12 @@ template <class T> std::vector<uint8_t> encoded(const T &m) {
 } // namespace
 
 TEST(MapCore, ColdTilesLeaveTheMapAndEveryPublicationUnchanged) {
-    // GIVEN a 4-leg survey, a core without cold tiles and one whose tiles go
-    // cold after 5 s of message time, with a 2-tile read cache
+    // GIVEN a 4-leg survey with late windows and the last one redone (from an
+    // undo journal that the cold core keeps compressed), a core without cold
+    // tiles and one whose tiles go cold after 5 s of message time, with a
+    // 2-tile read cache
     Survey sv = make_survey(21, 4, 5.0, 0.12);
+    const std::vector<Event> order = late_windows_redone(sv);
     cov::MapConfig hot_cfg = small_config(), cold_cfg = small_config();
     hot_cfg.publish_period_s = cold_cfg.publish_period_s = 2.0;
     cold_cfg.cold_after_s = 5.0;
@@ -664,10 +675,16 @@ TEST(MapCore, ColdTilesLeaveTheMapAndEveryPublicationUnchanged) {
     auto hot = make_core(hot_cfg), cold = make_core(cold_cfg);
     cov::MapCollector hot_sink, cold_sink;
     size_t most_cold = 0, statuses = 0;
-    // WHEN both are fed the survey message by message
-    for (size_t i = 0; i < sv.events.size(); i++) {
-        ASSERT_TRUE(feed(*hot, sv.events[i], &hot_sink)) << i;
-        ASSERT_TRUE(feed(*cold, sv.events[i], &cold_sink)) << i;
+    // WHEN both are fed the survey message by message, then publish at once
+    // (the last redo is held for the next publication)
+    for (size_t i = 0; i <= order.size(); i++) {
+        if (i < order.size()) {
+            ASSERT_TRUE(feed(*hot, order[i], &hot_sink)) << i;
+            ASSERT_TRUE(feed(*cold, order[i], &cold_sink)) << i;
+        } else {
+            hot->publish_now(&hot_sink);
+            cold->publish_now(&cold_sink);
+        }
         auto a = hot_sink.take(), b = cold_sink.take();
         // THEN every tile published is the same message, and every status
         // but for its memory_bytes
@@ -691,6 +708,12 @@ TEST(MapCore, ColdTilesLeaveTheMapAndEveryPublicationUnchanged) {
     EXPECT_GT(most_cold, 10u);
     EXPECT_GT(statuses, 10u);
     EXPECT_LT(cold->memory_bytes(), hot->memory_bytes());
+    // AND the redos went through the journal (a redo's fold is journalled
+    // too), which the cold core keeps in fewer bytes
+    EXPECT_EQ(cold->counters().redo_deferred, hot->counters().redo_deferred);
+    EXPECT_GE(cold->counters().redo_deferred, 1);
+    EXPECT_GT(hot->undo_bytes(), 0u);
+    EXPECT_LT(cold->undo_bytes(), hot->undo_bytes() / 2);
 }
 
 TEST(MapCore, LooksAppliedAtEachReadGiveTheSameMapsAndPublicationsAsAtEachNav) {
