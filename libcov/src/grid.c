@@ -233,9 +233,18 @@ static int tile_all_ones(const cov_q16_t *t, size_t n) {
 int cov_grid_equal(const cov_grid_t *a, const cov_grid_t *b) {
     if (!a || !b || !same_geometry(a, b))
         return 0;
+    const int same_codec = a->cfg.cold_codec && a->cfg.cold_codec == b->cfg.cold_codec;
     for (size_t i = 0; i < n_slots(a); i++) {
-        if (a->tile[i] == b->tile[i])
+        const tile_buf_t *ta = a->tile[i], *tb = b->tile[i];
+        if (ta == tb)
             continue; /* the same buffer (or both unallocated) */
+        if (same_codec && ta && tb && tb_cold(ta) && tb_cold(tb)) {
+            /* a codec's output is a function of its input: the same values
+             * give the same bytes, other bytes mean other values */
+            if (ta->z_len != tb->z_len || memcmp(ta->data, tb->data, ta->z_len) != 0)
+                return 0;
+            continue;
+        }
         const cov_q16_t *x = read_slot(a, i), *y = read_slot(b, i);
         if (x && y) {
             if (memcmp(x, y, a->tile_values * sizeof *x) != 0)

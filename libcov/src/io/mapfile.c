@@ -72,20 +72,21 @@ static uint32_t crc_of(const uint8_t *buf, size_t len) {
     return (uint32_t)c;
 }
 
-cov_status_t cov_mapfile_encode(const cov_grid_t *g, const cov_mapfile_meta_t *meta, uint8_t **buf,
-                                size_t *len) {
-    if (!g || !buf || !len)
-        return COV_EINVAL;
+/* ---- encoding, streamed: header, tile records, CRC -------------------------- */
+
+/* Where the encoding goes, in pieces: 0, or -1 to stop (errno set). */
+typedef int (*emit_fn)(void *ctx, const uint8_t *b, size_t n);
+
+static size_t encoded_bytes(const cov_grid_t *g) {
+    const size_t K = (size_t)cov_grid_config(g)->levels.k;
+    const size_t rec = 16u + 2u * (size_t)COV_TILE_CELLS * K;
+    return 16u + FIXED_HEADER + 8u * K + cov_grid_tiles_allocated(g) * rec + 4u;
+}
+
+static size_t write_header(const cov_grid_t *g, const cov_mapfile_meta_t *meta, uint8_t *b) {
     const cov_grid_config_t *cfg = cov_grid_config(g);
     const int K = cfg->levels.k;
     const size_t header = FIXED_HEADER + 8u * (size_t)K;
-    const size_t tile_vals = (size_t)COV_TILE_CELLS * (size_t)K;
-    const size_t rec = 16u + 2u * tile_vals;
-    const size_t n_tiles = cov_grid_tiles_allocated(g);
-    const size_t total = 16u + header + n_tiles * rec + 4u;
-    uint8_t *b = malloc(total);
-    if (!b)
-        return COV_ENOMEM;
     memcpy(b, k_magic, 8);
     w32(b + 8, COV_MAPFILE_VERSION);
     w32(b + 12, (uint32_t)header);
@@ -95,7 +96,7 @@ cov_status_t cov_mapfile_encode(const cov_grid_t *g, const cov_mapfile_meta_t *m
     w32(b + 40, (uint32_t)cfg->width_cells);
     w32(b + 44, (uint32_t)cfg->height_cells);
     w32(b + 48, (uint32_t)K);
-    w32(b + 52, (uint32_t)n_tiles);
+    w32(b + 52, (uint32_t)cov_grid_tiles_allocated(g));
     w64(b + 56, cov_grid_generation(g));
     w64(b + 64, (uint64_t)(meta ? meta->utime : 0));
     w64(b + 72, (uint64_t)(meta ? meta->last_window_id : -1));
@@ -103,23 +104,79 @@ cov_status_t cov_mapfile_encode(const cov_grid_t *g, const cov_mapfile_meta_t *m
     wf64(b + 88, meta ? meta->origin_lon_deg : NAN);
     for (int k = 0; k < K; k++)
         wf64(b + 96 + 8 * (size_t)k, cfg->levels.w[k]);
-    uint8_t *p = b + 16 + header;
+    return 16u + header;
+}
+
+/* The encoding of g through emit, one tile record at a time (so that a
+ * save holds one record, not the whole file), and its CRC in *crc.
+ * COV_OK; COV_ENOMEM; COV_EIO when emit stopped. */
+static cov_status_t encode_to(const cov_grid_t *g, const cov_mapfile_meta_t *meta, emit_fn emit,
+                              void *ctx, uint32_t *crc) {
+    const size_t tile_vals = (size_t)COV_TILE_CELLS * (size_t)cov_grid_config(g)->levels.k;
+    const size_t rec = 16u + 2u * tile_vals;
+    uint8_t head[16u + FIXED_HEADER + 8u * COV_K_MAX];
+    uint8_t *r = malloc(rec);
+    if (!r)
+        return COV_ENOMEM;
+    const size_t hn = write_header(g, meta, head);
+    uLong c = crc32(crc32(0L, Z_NULL, 0), head, (uInt)hn);
+    cov_status_t st = emit(ctx, head, hn) == 0 ? COV_OK : COV_EIO;
     size_t cur = 0;
     int32_t tx, ty;
-    while (cov_grid_next_tile(g, &cur, &tx, &ty)) {
+    while (st == COV_OK && cov_grid_next_tile(g, &cur, &tx, &ty)) {
         const cov_q16_t *t = cov_grid_tile(g, tx, ty);
-        w32(p, (uint32_t)tx);
-        w32(p + 4, (uint32_t)ty);
-        w64(p + 8, cov_grid_tile_generation(g, tx, ty));
-        p += 16;
+        w32(r, (uint32_t)tx);
+        w32(r + 4, (uint32_t)ty);
+        w64(r + 8, cov_grid_tile_generation(g, tx, ty));
         for (size_t i = 0; i < tile_vals; i++) {
-            p[2 * i] = (uint8_t)(t[i] & 0xFFu);
-            p[2 * i + 1] = (uint8_t)(t[i] >> 8);
+            r[16 + 2 * i] = (uint8_t)(t[i] & 0xFFu);
+            r[16 + 2 * i + 1] = (uint8_t)(t[i] >> 8);
         }
-        p += 2 * tile_vals;
+        c = crc32(c, r, (uInt)rec); /* a record is far below zlib's uInt limit */
+        if (emit(ctx, r, rec) != 0)
+            st = COV_EIO;
     }
-    w32(p, crc_of(b, (size_t)(p - b)));
-    *buf = b;
+    free(r);
+    if (st != COV_OK)
+        return st;
+    uint8_t tail[4];
+    w32(tail, (uint32_t)c);
+    *crc = (uint32_t)c;
+    return emit(ctx, tail, 4) == 0 ? COV_OK : COV_EIO;
+}
+
+typedef struct {
+    uint8_t *b;
+    size_t at;
+} mem_sink_t;
+
+static int emit_mem(void *ctx, const uint8_t *b, size_t n) {
+    mem_sink_t *m = ctx;
+    memcpy(m->b + m->at, b, n);
+    m->at += n;
+    return 0;
+}
+
+static int emit_none(void *ctx, const uint8_t *b, size_t n) {
+    (void)ctx, (void)b, (void)n;
+    return 0;
+}
+
+cov_status_t cov_mapfile_encode(const cov_grid_t *g, const cov_mapfile_meta_t *meta, uint8_t **buf,
+                                size_t *len) {
+    if (!g || !buf || !len)
+        return COV_EINVAL;
+    const size_t total = encoded_bytes(g);
+    mem_sink_t m = {malloc(total), 0};
+    if (!m.b)
+        return COV_ENOMEM;
+    uint32_t crc = 0;
+    const cov_status_t st = encode_to(g, meta, emit_mem, &m, &crc);
+    if (st != COV_OK) {
+        free(m.b);
+        return st;
+    }
+    *buf = m.b;
     *len = total;
     return COV_OK;
 }
@@ -243,15 +300,8 @@ cov_status_t cov_mapfile_decode(const uint8_t *buf, size_t len, cov_grid_t **out
 cov_status_t cov_mapfile_checksum(const cov_grid_t *g, uint32_t *crc) {
     if (!g || !crc)
         return COV_EINVAL;
-    uint8_t *b = NULL;
-    size_t n = 0;
-    cov_mapfile_meta_t meta = {0, -1, NAN, NAN};
-    cov_status_t st = cov_mapfile_encode(g, &meta, &b, &n);
-    if (st != COV_OK)
-        return st;
-    *crc = r32(b + n - 4);
-    free(b);
-    return COV_OK;
+    const cov_mapfile_meta_t meta = {0, -1, NAN, NAN};
+    return encode_to(g, &meta, emit_none, NULL, crc);
 }
 
 static int write_all(int fd, const uint8_t *b, size_t n) {
@@ -268,32 +318,31 @@ static int write_all(int fd, const uint8_t *b, size_t n) {
     return 0;
 }
 
+static int emit_fd(void *ctx, const uint8_t *b, size_t n) {
+    return write_all(*(const int *)ctx, b, n);
+}
+
 cov_status_t cov_mapfile_save(const char *path, const cov_grid_t *g, const cov_mapfile_meta_t *meta,
                               char *err, size_t errlen) {
     if (!path || !g)
         return COV_EINVAL;
-    uint8_t *b = NULL;
-    size_t n = 0;
-    cov_status_t st = cov_mapfile_encode(g, meta, &b, &n);
-    if (st != COV_OK)
-        return st;
     size_t plen = strlen(path);
     char *tmp = malloc(plen + 5);
-    if (!tmp) {
-        free(b);
+    if (!tmp)
         return COV_ENOMEM;
-    }
     memcpy(tmp, path, plen);
     memcpy(tmp + plen, ".tmp", 5);
+    cov_status_t st = COV_OK;
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) {
         put_err(err, errlen, "cannot create %s: %s", tmp, strerror(errno));
         st = COV_EIO;
     } else {
-        if (write_all(fd, b, n) != 0) {
+        uint32_t crc = 0;
+        st = encode_to(g, meta, emit_fd, &fd, &crc);
+        if (st == COV_EIO) {
             put_err(err, errlen, "cannot write %s: %s", tmp, strerror(errno));
-            st = COV_EIO;
-        } else if (fsync(fd) != 0) {
+        } else if (st == COV_OK && fsync(fd) != 0) {
             put_err(err, errlen, "cannot fsync %s: %s", tmp, strerror(errno));
             st = COV_EIO;
         }
@@ -328,7 +377,6 @@ cov_status_t cov_mapfile_save(const char *path, const cov_grid_t *g, const cov_m
         }
     }
     free(tmp);
-    free(b);
     return st;
 }
 
