@@ -5,9 +5,11 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 
 #include "cov/common/daemon.hpp"
@@ -39,7 +41,8 @@ class TailReader {
     }
     /// The next complete event, or false if the file ends (for now) before one.
     /// Bytes that are not an event header are skipped to the next magic.
-    bool next(std::string *channel, std::string *data) {
+    /// *at: the offset of its header.
+    bool next(std::string *channel, std::string *data, uint64_t *at = nullptr) {
         for (;;) {
             uint8_t h[replay::kHeaderLen];
             if (!read_at(off_, h, sizeof h))
@@ -57,9 +60,16 @@ class TailReader {
                 return false;
             if (d > 0 && !read_at(off_ + sizeof h + c, data->data(), d))
                 return false;
+            if (at)
+                *at = off_;
             off_ += sizeof h + c + d;
             return true;
         }
+    }
+    /// The data of the complete event at offset `at` (its channel is c_len bytes).
+    bool data_at(uint64_t at, uint32_t c_len, uint32_t d_len, std::string *data) {
+        data->resize(d_len);
+        return d_len == 0 || read_at(at + replay::kHeaderLen + c_len, data->data(), d_len);
     }
     uint64_t offset() const { return off_; }
     uint64_t skipped() const { return skipped_; }
@@ -82,6 +92,19 @@ class TailReader {
     uint64_t off_ = 0;
     uint64_t skipped_ = 0;
 };
+
+/// An input event of the log, by where it is: the events are read again from
+/// the file when fed, so that recovering from a day's log (GB) does not hold it.
+struct LoggedInput {
+    uint64_t at;      ///< offset of its header
+    uint32_t channel; ///< index into the input channels seen
+    uint32_t c_len, d_len;
+    size_t hash; ///< of its data (std::hash): the splice search reads only candidates
+};
+
+size_t hash_of(const std::string &d) {
+    return std::hash<std::string>{}(d);
+}
 
 } // namespace
 
@@ -166,19 +189,27 @@ bool LcmBridge::recover(const std::string &log_path, RecoveryReport *rep, std::s
     live_.clear();
     const int64_t t0 = monotonic_us();
     int64_t last_growth = t0, first_live = -1;
-    std::vector<Msg> pending; // the log's input events, in order
+    std::vector<LoggedInput> pending; // the log's input events, in order
+    std::vector<std::string> channels;
     std::string c, d;
+    uint64_t at = 0;
     lcm_t *bus = bus_->getUnderlyingLCM();
     size_t splice = std::string::npos; // index into pending of the first live message
     for (;;) {
         bool grew = false;
-        while (log.next(&c, &d)) {
+        while (log.next(&c, &d, &at)) {
             grew = true;
             rep->log_events++;
-            if (inputs_.count(c))
-                pending.push_back({c, d});
-            else if (catch_up_.count(c))
+            if (inputs_.count(c)) {
+                const size_t k = static_cast<size_t>(
+                    std::find(channels.begin(), channels.end(), c) - channels.begin());
+                if (k == channels.size())
+                    channels.push_back(c);
+                pending.push_back({at, static_cast<uint32_t>(k), static_cast<uint32_t>(c.size()),
+                                   static_cast<uint32_t>(d.size()), hash_of(d)});
+            } else if (catch_up_.count(c)) {
                 last_logged_[c] = d;
+            }
         }
         const int64_t now = monotonic_us();
         if (grew)
@@ -189,11 +220,16 @@ bool LcmBridge::recover(const std::string &log_path, RecoveryReport *rep, std::s
             if (first_live < 0)
                 first_live = now;
             const Msg &m0 = live_.front();
-            for (size_t i = pending.size(); i-- > 0;)
-                if (pending[i].channel == m0.channel && pending[i].data == m0.data) {
+            const size_t h0 = hash_of(m0.data);
+            for (size_t i = pending.size(); i-- > 0;) {
+                const LoggedInput &e = pending[i];
+                if (e.hash == h0 && e.d_len == m0.data.size() &&
+                    channels[e.channel] == m0.channel && log.data_at(e.at, e.c_len, e.d_len, &d) &&
+                    d == m0.data) {
                     splice = i;
                     break;
                 }
+            }
             if (splice != std::string::npos) {
                 rep->exact = true;
                 rep->how = "spliced: the first live message was found in the log";
@@ -214,7 +250,15 @@ bool LcmBridge::recover(const std::string &log_path, RecoveryReport *rep, std::s
     }
     const size_t n = splice == std::string::npos ? pending.size() : splice;
     for (size_t i = 0; i < n; i++) {
-        feed(pending[i].channel, pending[i].data);
+        const LoggedInput &e = pending[i];
+        if (!log.data_at(e.at, e.c_len, e.d_len, &d)) { // the file shrank under us
+            *err = "the recovery log " + log_path + " could not be read again at byte " +
+                   std::to_string(e.at);
+            recovering_ = false;
+            rep_ = nullptr;
+            return false;
+        }
+        feed(channels[e.channel], d);
         rep->inputs_replayed++;
     }
     pending.clear();
