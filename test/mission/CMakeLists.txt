@@ -27,3 +27,11 @@ set_tests_properties(mission.short_mission_completes_and_is_deterministic
                      mission.l_shape_with_a_hole_completes_honestly_inside_the_polygon
                      PROPERTIES TIMEOUT ${_mission_timeout})
 set_tests_properties(mission.drop_options_are_validated PROPERTIES TIMEOUT 60)
+if(TARGET covmap)
+  add_test(NAME mission.log_channels_log_only_those_and_covmap_rebuilds_the_map_from_them
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_log_channels.sh $<TARGET_FILE:covmission>
+                   $<TARGET_FILE:covmap> ${CMAKE_CURRENT_SOURCE_DIR}/short.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/work-log-channels)
+  set_tests_properties(mission.log_channels_log_only_those_and_covmap_rebuilds_the_map_from_them
+                       PROPERTIES TIMEOUT ${_mission_timeout})
+endif()

@@ -190,20 +190,39 @@ struct Options {
     double drop_nav = 0, drop_tiles = 0;
     bool log = true, images = true, quiet = false;
     bool gis = false, gis_cog = false;
+    std::vector<std::string> log_channels; ///< empty: every channel
 };
+
+// The items of a comma list, empty ones included ("a,,b" -> a, "", b).
+std::vector<std::string> comma_items(const char *arg) {
+    std::vector<std::string> items;
+    std::stringstream ss(arg);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        items.push_back(item);
+    return items;
+}
+
+// --log-channels: a comma list of channel names.
+cov::cli::Setter channel_list(std::vector<std::string> *out) {
+    return [out](const char *arg) -> std::string {
+        *out = comma_items(arg);
+        for (const std::string &c : *out)
+            if (c.empty())
+                return "has an empty channel name";
+        return out->empty() ? "names no channel" : "";
+    };
+}
 
 // --planner: one planner or a comma list, each adaptive | lawnmower | overlap.
 cov::cli::Setter planner_list(std::vector<std::string> *out) {
     return [out](const char *arg) -> std::string {
-        out->clear();
-        std::stringstream ss(arg);
-        std::string p;
-        while (std::getline(ss, p, ',')) {
+        *out = comma_items(arg);
+        for (const std::string &p : *out) {
             cov::PlannerKind k;
             if (!cov::parse_planner(p, &k))
                 return p == arg ? "is not adaptive, lawnmower or overlap"
                                 : "names '" + p + "', not adaptive, lawnmower or overlap";
-            out->push_back(p);
         }
         return out->empty() ? "names no planner" : "";
     };
@@ -249,6 +268,10 @@ std::vector<cov::cli::Option> option_table(Options *o) {
          "(losses are drawn from generators seeded by the mission seed)",
          cli::fraction(&o->drop_tiles)},
         {"no-log", 0, "", "do not write the LCM log (single run)", cli::flag(&o->log, false)},
+        {"log-channels", 0, "LIST",
+         "log only these channels, e.g. NAV,NAV_TRAJECTORY,SONAR,VEHICLE\n"
+         "(covmap's inputs: a big survey's COVERAGE_TILE run to GB)",
+         channel_list(&o->log_channels)},
         {"no-images", 0, "", "do not render PNGs (single run)", cli::flag(&o->images, false)},
         {"gis", 0, "",
          "also write DIR/gis/: coverage.tif (GeoTIFF, UTM), GeoJSON/KML\n"
@@ -394,6 +417,7 @@ int run_single(const Options &o, const cov::MissionConfig &base) {
     mc.sim.seed = o.seed;
     if (o.log)
         mc.log_path = o.out + "/mission.lcmlog";
+    mc.log_channels = o.log_channels;
     cov::Mission m(mc);
     m.keep_snapshots(o.images);
     cov::MissionResult r;

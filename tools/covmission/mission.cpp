@@ -3,6 +3,7 @@
 
 #include <lcm/eventlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include "cov/wire/lcm_convert.hpp"
 #include "cov/wire/mirror.hpp"
 #include "cov/wire/nav_convert.hpp"
+#include "libcov/tile_zlib.h"
 #include "path_report.hpp"
 
 namespace cov {
@@ -88,7 +90,9 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
     }
 
     template <class M> void write(const char *ch, const M &msg, int64_t utime) {
-        if (!log)
+        if (!log || (!cfg.log_channels.empty() &&
+                     std::find(cfg.log_channels.begin(), cfg.log_channels.end(), ch) ==
+                         cfg.log_channels.end()))
             return;
         const int n = msg.getEncodedSize();
         buf.resize(static_cast<size_t>(n));
@@ -450,6 +454,8 @@ void Mission::create_cores() {
     I.bel = MapCore::create(eval, {});
     I.act = MapCore::create(eval, {});
     I.plan = PlanCore::create(cfg_.plan);
+    I.mirror.set_cold(cov_tile_codec_zlib(), static_cast<int64_t>(cfg_.map.cold_after_s * 1e6),
+                      cfg_.map.cold_cache_tiles);
     if (!cfg_.log_path.empty()) {
         I.log.reset(lcm_eventlog_create(cfg_.log_path.c_str(), "w"));
         if (!I.log)
@@ -510,6 +516,9 @@ void Mission::build_desired() {
           "cov_lookmodel_create", "desired");
     const LookModelPtr look(lm);
     for (const auto &tr : impl_->res.track_list) {
+        // with cold tiles, what no leg has written for cold_after_s of the tracks'
+        // times is kept compressed (all of a big survey at once is GBs)
+        check(cov_grid_cool(g, tr.utime, nullptr), "cov_grid_cool", "desired");
         const double len = std::hypot(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);
         const int n = std::max(2, static_cast<int>(len / 2.0) + 1);
         const double hdg = std::atan2(tr.end_x_m - tr.start_x_m, tr.end_y_m - tr.start_y_m);

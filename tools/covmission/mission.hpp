@@ -47,6 +47,7 @@ struct MissionConfig {
     SequencerConfig sequencer;         ///< when the planner decides ([plan] no_window_timeout_s)
     double max_mission_s = 6 * 3600.0; ///< safety stop (simulated time)
     std::string log_path;              ///< LCM log of every channel ("" = none)
+    std::vector<std::string> log_channels; ///< only these in the log (empty: every channel)
     double drop_nav = 0.0;   ///< fraction of NAV lost between nav and the estimated map, [0, 1)
     double drop_tiles = 0.0; ///< fraction of COVERAGE_TILE / COVERAGE_RESYNC lost, [0, 1)
 };
