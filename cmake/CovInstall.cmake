@@ -107,9 +107,9 @@ foreach(d covnav covmap covplan)
 endforeach()
 if(BUILD_SHARED_LIBS)
   set(COV_PC_ZLIB_PUBLIC "")
-  set(COV_PC_ZLIB_PRIVATE "zlib")
+  set(COV_PC_ZLIB_PRIVATE "zlib, libzstd")
 else()
-  set(COV_PC_ZLIB_PUBLIC ", zlib")   # a static libcov_io needs -lz at link time
+  set(COV_PC_ZLIB_PUBLIC ", zlib, libzstd")   # a static libcov_io needs -lz -lzstd at link time
   set(COV_PC_ZLIB_PRIVATE "")
 endif()
 configure_file(${CMAKE_CURRENT_LIST_DIR}/CovInstallFiles.cmake.in
@@ -146,14 +146,14 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)   # libcov_<version>-<release>_<arch>.de
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.invalid/libcov")
 # Headers, CMake/pkg-config files and static libraries are in the package too:
 # building against it needs the -dev packages of its link dependencies.
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "liblcm-dev, zlib1g-dev, pkg-config, liblcm-bin")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "liblcm-dev, zlib1g-dev, libzstd-dev, pkg-config, liblcm-bin")
 find_program(COV_DPKG_SHLIBDEPS dpkg-shlibdeps)
 mark_as_advanced(COV_DPKG_SHLIBDEPS)
 if(COV_DPKG_SHLIBDEPS)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)   # Depends: from the ELF files
 else()
   set(CPACK_DEBIAN_PACKAGE_DEPENDS
-      "libc6, libstdc++6, zlib1g, liblcm1, libgeographiclib23, libtomlplusplus3")
+      "libc6, libstdc++6, zlib1g, libzstd1, liblcm1, libgeographiclib23, libtomlplusplus3")
   if(TARGET covrender)
     string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
            ", libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406")

@@ -32,10 +32,13 @@ target_link_libraries(libcov PUBLIC m)
 target_compile_options(libcov PRIVATE
   $<$<C_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
 
-# cov::io — the map file (checkpoint) format; libc + zlib (CRC-32).
+# cov::io — the map file (checkpoint) format (libc + zlib: CRC-32) and the
+# cold-tile codecs (zlib, zstd).
 find_package(ZLIB REQUIRED)
-add_library(libcov_io src/io/mapfile.c src/io/tile_zlib.c)
+find_package(zstd CONFIG REQUIRED) # libzstd-dev
+find_package(Threads REQUIRED)
+add_library(libcov_io src/io/mapfile.c src/io/tile_zlib.c src/io/tile_zstd.c)
 add_library(cov::io ALIAS libcov_io)
 set_target_properties(libcov_io PROPERTIES OUTPUT_NAME cov_io
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_link_libraries(libcov_io PUBLIC libcov PRIVATE ZLIB::ZLIB)
+target_link_libraries(libcov_io PUBLIC libcov PRIVATE ZLIB::ZLIB zstd::libzstd_shared Threads::Threads)

@@ -467,10 +467,37 @@ cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_
         return COV_EINVAL;
     if (!tile_in_range(g, tx, ty))
         return COV_ERANGE;
+    size_t s = slot(g, tx, ty);
+    tile_buf_t *b = g->tile[s];
+    if (b && (b->refs > 1 || tb_cold(b))) { /* a buffer of its own, not a thawed copy */
+        tile_buf_t *c = tb_new(g->tile_values, data);
+        if (!c)
+            return COV_ENOMEM;
+        before_write(g, s);
+        set_slot(g, s, c);
+        stamp_slot(g, s, ++g->generation);
+        return COV_OK;
+    }
     cov_q16_t *t = cov_grid_tile_mut(g, tx, ty);
     if (!t)
         return COV_ENOMEM;
     memcpy(t, data, g->tile_values * sizeof *t);
+    return COV_OK;
+}
+
+cov_status_t cov_grid_tile_set_cold(cov_grid_t *g, int32_t tx, int32_t ty, const void *z,
+                                    size_t len) {
+    if (!g || !z || !g->cache || len == 0 || len >= g->tile_values * sizeof(cov_q16_t))
+        return COV_EINVAL;
+    if (!tile_in_range(g, tx, ty))
+        return COV_ERANGE;
+    tile_buf_t *b = tb_new_cold(z, len);
+    if (!b)
+        return COV_ENOMEM;
+    size_t s = slot(g, tx, ty);
+    before_write(g, s);
+    set_slot(g, s, b);
+    stamp_slot(g, s, ++g->generation);
     return COV_OK;
 }
 

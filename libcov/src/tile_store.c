@@ -25,6 +25,21 @@ tile_buf_t *tb_new(size_t values, const cov_q16_t *init) {
     return b;
 }
 
+tile_buf_t *tb_new_cold(const void *z, size_t n) {
+    tile_buf_t *b = malloc(sizeof *b);
+    void *d = malloc(n);
+    if (!b || !d) {
+        free(b);
+        free(d);
+        return NULL;
+    }
+    memcpy(d, z, n);
+    b->refs = 1;
+    b->z_len = n;
+    b->data = d;
+    return b;
+}
+
 tile_buf_t *tb_ref(tile_buf_t *b) {
     b->refs++;
     return b;

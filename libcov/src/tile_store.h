@@ -25,6 +25,8 @@ typedef struct {
 
 /* A hot buffer of `values` values: a copy of init, or all ones if init is NULL. */
 tile_buf_t *tb_new(size_t values, const cov_q16_t *init);
+/* A cold buffer holding a copy of the n > 0 compressed bytes z. */
+tile_buf_t *tb_new_cold(const void *z, size_t n);
 tile_buf_t *tb_ref(tile_buf_t *b);
 void tb_release(tile_buf_t *b); /* NULL is a no-op */
 

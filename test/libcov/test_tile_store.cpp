@@ -1,10 +1,12 @@
 // test_tile_store.cpp — cold tiles (libcov/src/tile_store.c behind
 // libcov/grid.h): tiles compressed in memory read and write exactly as
-// uncompressed ones, through a small LRU cache; memory accounting.
+// uncompressed ones, through a small LRU cache; memory accounting. Every test
+// runs with each of cov::io's codecs (zlib, zstd).
 #include <random>
 #include <vector>
 
 #include "libcov/tile_zlib.h"
+#include "libcov/tile_zstd.h"
 #include "support.hpp"
 
 using namespace covtest;
@@ -13,18 +15,21 @@ namespace {
 
 constexpr int64_t kSecond_us = 1000000;
 
-// 8 x 6 tiles at K = 8; cold after 10 s of message time.
-cov_grid_config_t cold_cfg(int32_t cache_tiles) {
+// The suite's codec (each test runs with each).
+class ColdTiles : public testing::TestWithParam<const cov_tile_codec_t *> {};
+
+// 8 x 6 tiles at K = 8; cold after 10 s of message time, through codec.
+cov_grid_config_t cold_cfg(int32_t cache_tiles, const cov_tile_codec_t *codec) {
     cov_grid_config_t c =
         grid_config(0.0, 0.0, 0.5, 8 * COV_TILE_SIDE, 6 * COV_TILE_SIDE - 7, default_levels(8));
-    c.cold_codec = cov_tile_codec_zlib();
+    c.cold_codec = codec;
     c.cold_after_us = 10 * kSecond_us;
     c.cold_cache_tiles = cache_tiles;
     return c;
 }
 
 cov_grid_config_t plain_cfg() {
-    cov_grid_config_t c = cold_cfg(0);
+    cov_grid_config_t c = cold_cfg(0, nullptr);
     c.cold_codec = nullptr;
     c.cold_after_us = 0;
     return c;
@@ -77,10 +82,10 @@ testing::AssertionResult same_cells(const cov_grid_t *a, const cov_grid_t *b, st
 
 // GIVEN a cold codec with a NULL function, cold_after_us <= 0 or a cache out
 // of range WHEN created THEN COV_EINVAL.
-TEST(ColdTiles, RejectsBadColdConfig) {
-    const cov_tile_codec_t no_inflate = {"broken", cov_tile_codec_zlib()->bound,
-                                         cov_tile_codec_zlib()->compress, nullptr};
-    std::vector<cov_grid_config_t> bad(4, cold_cfg(2));
+TEST_P(ColdTiles, RejectsBadColdConfig) {
+    const cov_tile_codec_t no_inflate = {"broken", GetParam()->bound, GetParam()->compress,
+                                         nullptr};
+    std::vector<cov_grid_config_t> bad(4, cold_cfg(2, GetParam()));
     bad[0].cold_codec = &no_inflate;
     bad[1].cold_after_us = 0;
     bad[2].cold_cache_tiles = -1;
@@ -95,8 +100,8 @@ TEST(ColdTiles, RejectsBadColdConfig) {
 // alike WHEN the tiles go cold, are read back in a scattered order (evicting),
 // written again and cooled again THEN every cell and stamp equals the
 // uncompressed grid's, and so do the criteria.
-TEST(ColdTiles, ReadBackEqualsUncompressed) {
-    Grid a = make_grid(cold_cfg(2)), b = make_grid(plain_cfg());
+TEST_P(ColdTiles, ReadBackEqualsUncompressed) {
+    Grid a = make_grid(cold_cfg(2, GetParam())), b = make_grid(plain_cfg());
     std::mt19937 rng(7);
     int64_t t = 0;
     for (int pass = 0; pass < 6; pass++, t += 4 * kSecond_us) {
@@ -132,8 +137,8 @@ TEST(ColdTiles, ReadBackEqualsUncompressed) {
 // assigned into a grid without compression and a cold tile shared THEN the
 // source keeps its values, the copies equal it, and a write to a cold tile
 // passes the hook the tile's old values.
-TEST(ColdTiles, SharingAndHooks) {
-    Grid a = make_grid(cold_cfg(2)), b = make_grid(plain_cfg());
+TEST_P(ColdTiles, SharingAndHooks) {
+    Grid a = make_grid(cold_cfg(2, GetParam())), b = make_grid(plain_cfg());
     std::mt19937 rng(11);
     write_strip(a.get(), b.get(), rng, 10, 150);
     ASSERT_EQ(cov_grid_cool(a.get(), 60 * kSecond_us, nullptr), COV_OK);
@@ -167,7 +172,7 @@ TEST(ColdTiles, SharingAndHooks) {
     EXPECT_FALSE(cov_grid_tile_same(a.get(), c.get(), 1, 1)) << "the write gave c its own tile";
     EXPECT_TRUE(cov_grid_tile_same(a.get(), c.get(), 7, 5)) << "both unallocated";
 
-    Grid d = make_grid(cold_cfg(3));
+    Grid d = make_grid(cold_cfg(3, GetParam()));
     ASSERT_EQ(cov_grid_tile_share(d.get(), a.get(), 2, 2), COV_OK);
     EXPECT_EQ(std::vector<cov_q16_t>(cov_grid_tile(d.get(), 2, 2),
                                      cov_grid_tile(d.get(), 2, 2) + COV_TILE_CELLS * 8),
@@ -179,8 +184,8 @@ TEST(ColdTiles, SharingAndHooks) {
 // the compression ratio and never below the directory, the grids sharing the
 // cold buffers count them once, and a write makes a tile hot again (counted
 // in full).
-TEST(ColdTiles, MemoryAccounting) {
-    Grid a = make_grid(cold_cfg(4)), b = make_grid(plain_cfg());
+TEST_P(ColdTiles, MemoryAccounting) {
+    Grid a = make_grid(cold_cfg(4, GetParam())), b = make_grid(plain_cfg());
     std::mt19937 rng(3);
     write_strip(a.get(), b.get(), rng, 0, 8 * COV_TILE_SIDE);
     const size_t tiles = cov_grid_tiles_allocated(a.get());
@@ -195,7 +200,7 @@ TEST(ColdTiles, MemoryAccounting) {
 
     Grid c = clone(a.get());
     const cov_grid_t *both[2] = {a.get(), c.get()};
-    const size_t dir_c = cov_grid_memory_bytes(make_grid(cold_cfg(4)).get());
+    const size_t dir_c = cov_grid_memory_bytes(make_grid(cold_cfg(4, GetParam())).get());
     EXPECT_LE(cov_grid_memory_bytes_of(both, 2), cold + dir_c + 4 * tb)
         << "the shared cold buffers are counted once";
 
@@ -206,8 +211,8 @@ TEST(ColdTiles, MemoryAccounting) {
 
 // GIVEN a tile written at t WHEN cooled before t + cold_after_us THEN it stays
 // hot; at or after THEN cold; a clock going back is refused.
-TEST(ColdTiles, ColdOnlyAfterColdAfter) {
-    Grid a = make_grid(cold_cfg(2)), b = make_grid(plain_cfg());
+TEST_P(ColdTiles, ColdOnlyAfterColdAfter) {
+    Grid a = make_grid(cold_cfg(2, GetParam())), b = make_grid(plain_cfg());
     std::mt19937 rng(5);
     ASSERT_EQ(cov_grid_cool(a.get(), 100 * kSecond_us, nullptr), COV_OK);
     write_strip(a.get(), b.get(), rng, 0, 10);
@@ -222,5 +227,92 @@ TEST(ColdTiles, ColdOnlyAfterColdAfter) {
     EXPECT_EQ(cov_grid_cool(p.get(), 0, &n), COV_OK) << "without a codec: nothing to do";
     EXPECT_EQ(n, 0u);
 }
+
+// GIVEN a tile's values and their compression by the grid's codec WHEN the
+// bytes are set as the tile THEN it is cold at once, reads the values, is
+// stamped, equals a grid given the values; bad lengths and a grid without a
+// codec are refused.
+TEST_P(ColdTiles, SetColdKeepsTheBytesAndReadsTheValues) {
+    Grid a = make_grid(cold_cfg(2, GetParam())), b = make_grid(plain_cfg());
+    std::mt19937 rng(13);
+    write_strip(a.get(), b.get(), rng, 40, 20);
+    const size_t n = COV_TILE_CELLS * 8;
+    const std::vector<cov_q16_t> v(cov_grid_tile(b.get(), 1, 2), cov_grid_tile(b.get(), 1, 2) + n);
+    std::vector<uint8_t> z(GetParam()->bound(2 * n)), work(2 * n);
+    const size_t len = GetParam()->compress(v.data(), 2 * n, z.data(), z.size(), work.data());
+    ASSERT_GT(len, 0u);
+    ASSERT_LT(len, 2 * n);
+    Grid c = make_grid(cold_cfg(2, GetParam()));
+    const uint64_t before = cov_grid_tile_generation(c.get(), 1, 2);
+    ASSERT_EQ(cov_grid_tile_set_cold(c.get(), 1, 2, z.data(), len), COV_OK);
+    EXPECT_EQ(cov_grid_tiles_cold(c.get()), 1u);
+    EXPECT_GT(cov_grid_tile_generation(c.get(), 1, 2), before);
+    EXPECT_EQ(
+        std::vector<cov_q16_t>(cov_grid_tile(c.get(), 1, 2), cov_grid_tile(c.get(), 1, 2) + n), v);
+    Grid d = make_grid(plain_cfg());
+    ASSERT_EQ(cov_grid_tile_set(d.get(), 1, 2, v.data()), COV_OK);
+    EXPECT_EQ(cov_grid_equal(c.get(), d.get()), 1);
+    EXPECT_EQ(cov_grid_tile_set_cold(c.get(), 1, 2, z.data(), 0), COV_EINVAL);
+    EXPECT_EQ(cov_grid_tile_set_cold(c.get(), 1, 2, z.data(), 2 * n), COV_EINVAL);
+    EXPECT_EQ(cov_grid_tile_set_cold(c.get(), 8, 0, z.data(), len), COV_ERANGE);
+    EXPECT_EQ(cov_grid_tile_set_cold(d.get(), 1, 2, z.data(), len), COV_EINVAL);
+}
+
+// A codec that counts its inflations and passes everything to `real`.
+struct CountingCodec {
+    static const cov_tile_codec_t *real;
+    static int inflations;
+    static int inflate(const void *src, size_t len, void *dst, size_t n, void *work) {
+        inflations++;
+        return real->inflate(src, len, dst, n, work);
+    }
+    static size_t bound(size_t n) { return real->bound(n); }
+    static size_t compress(const void *src, size_t n, void *dst, size_t cap, void *work) {
+        return real->compress(src, n, dst, cap, work);
+    }
+};
+const cov_tile_codec_t *CountingCodec::real = nullptr;
+int CountingCodec::inflations = 0;
+
+// GIVEN a cold tile WHEN overwritten whole (cov_grid_tile_set) THEN it is
+// not inflated first (no hook needs its old values), holds the new values and
+// is hot; with a hook the hook sees the old values.
+TEST_P(ColdTiles, TileSetOnAColdTileDoesNotInflateIt) {
+    CountingCodec::real = GetParam();
+    const cov_tile_codec_t counting = {"counting", CountingCodec::bound, CountingCodec::compress,
+                                       CountingCodec::inflate};
+    Grid a = make_grid(cold_cfg(2, &counting)), b = make_grid(plain_cfg());
+    std::mt19937 rng(17);
+    write_strip(a.get(), b.get(), rng, 0, 60);
+    ASSERT_EQ(cov_grid_cool(a.get(), 60 * kSecond_us, nullptr), COV_OK);
+    const size_t cold = cov_grid_tiles_cold(a.get());
+    ASSERT_GT(cold, 1u);
+    const size_t n = COV_TILE_CELLS * 8;
+    const std::vector<cov_q16_t> old(cov_grid_tile(b.get(), 0, 0),
+                                     cov_grid_tile(b.get(), 0, 0) + n);
+    CountingCodec::inflations = 0;
+    std::vector<cov_q16_t> v(n, 1234);
+    ASSERT_EQ(cov_grid_tile_set(a.get(), 1, 0, v.data()), COV_OK);
+    EXPECT_EQ(CountingCodec::inflations, 0);
+    EXPECT_EQ(cov_grid_tiles_cold(a.get()), cold - 1);
+    EXPECT_EQ(
+        std::vector<cov_q16_t>(cov_grid_tile(a.get(), 1, 0), cov_grid_tile(a.get(), 1, 0) + n), v);
+    std::vector<cov_q16_t> seen;
+    cov_grid_set_write_hook(
+        a.get(),
+        [](void *ctx, int32_t, int32_t, const cov_q16_t *o) {
+            static_cast<std::vector<cov_q16_t> *>(ctx)->assign(o, o + COV_TILE_CELLS * 8);
+        },
+        &seen);
+    ASSERT_EQ(cov_grid_tile_set(a.get(), 0, 0, v.data()), COV_OK);
+    EXPECT_EQ(seen, old);
+    EXPECT_EQ(CountingCodec::inflations, 1) << "once, for the hook";
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, ColdTiles,
+                         testing::Values(cov_tile_codec_zlib(), cov_tile_codec_zstd()),
+                         [](const testing::TestParamInfo<const cov_tile_codec_t *> &i) {
+                             return std::string(i.param == cov_tile_codec_zlib() ? "zlib" : "zstd");
+                         });
 
 } // namespace

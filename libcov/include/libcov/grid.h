@@ -125,6 +125,14 @@ cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.
  * COV_OK, COV_EINVAL, COV_ERANGE, COV_ENOMEM (tile unchanged). */
 cov_status_t cov_grid_tile_set(cov_grid_t *g, int32_t tx, int32_t ty, const cov_q16_t *data);
+/* Overwrite a whole tile with the values whose compression by g's cold codec
+ * is z[0 .. len) (0 < len < the tile's bytes), keeping it cold: a copy of z,
+ * never inflated here. The caller vouches that z is what the codec's compress
+ * gives for those values (e.g. it inflated and checked them): a tile that
+ * does not inflate reads as all ones (nothing seen). Stamps it changed.
+ * COV_OK, COV_EINVAL (no codec, bad len), COV_ERANGE, COV_ENOMEM (unchanged). */
+cov_status_t cov_grid_tile_set_cold(cov_grid_t *g, int32_t tx, int32_t ty, const void *z,
+                                    size_t len);
 /* dst's tile (tx, ty) becomes src's, in values (same geometry and levels
  * required): as cov_grid_tile_set with src's tile when src holds it (stamped),
  * as cov_grid_tile_drop when not, but without a copy: the tile's memory is
