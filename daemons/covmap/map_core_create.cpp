@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "libcov/tile_zlib.h"
+#include "libcov/tile_zstd.h"
 
 namespace cov {
 
@@ -79,7 +79,7 @@ cov_grid_config_t grid_config(const MapConfig &cfg, const cov_levels_t &levels) 
     gc.height_cells = static_cast<int32_t>(std::ceil(cfg.height_m / cfg.cell_m - 1e-9));
     gc.levels = levels;
     if (cfg.cold_after_s > 0) {
-        gc.cold_codec = cov_tile_codec_zlib();
+        gc.cold_codec = cov_tile_codec_zstd();
         gc.cold_after_us = static_cast<int64_t>(cfg.cold_after_s * 1e6);
         gc.cold_cache_tiles = cfg.cold_cache_tiles;
     }

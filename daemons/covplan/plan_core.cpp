@@ -141,6 +141,19 @@ bool PlanCore::evaluate(const cov_grid_t *map, double d_m, bool north, double *b
     return true;
 }
 
+void PlanCore::refresh(const cov_grid_t *map) {
+    if (!map || !scorer_.prepare(map)) // the region is rasterised here, not in a decision
+        return;
+    cov_criteria_t c{};
+    double confident = 0;
+    (void)cov_criteria_cache_eval(criteria_.get(), map, scorer_.region(), &cfg_.objective,
+                                  1.0 - cfg_.confidence, &c, &confident);
+}
+
+size_t PlanCore::criteria_tiles_recomputed() const {
+    return cov_criteria_cache_recomputed(criteria_.get());
+}
+
 void PlanCore::judge(const cov_grid_t *map, PlanDecision *d) {
     // as cov_criteria_eval and cov_criteria_confident_mean, at the cost of the changed tiles
     if (cov_criteria_cache_eval(criteria_.get(), map, scorer_.region(), &cfg_.objective,

@@ -68,6 +68,16 @@ class PlanCore {
     /// (local frame, m); the decision's end points are in the local frame.
     PlanDecision decide(const cov_grid_t *map, double vehicle_x_m, double vehicle_y_m);
 
+    /// Bring the criteria of the map (the mirror) up to date between
+    /// decisions, so that decide() evaluates only the tiles changed since;
+    /// changes no decision (the criteria cache gives the same doubles
+    /// whatever it evaluated before). For a mirror whose tiles are compressed
+    /// as they arrive: a decision would otherwise inflate every tile changed
+    /// since the last one (thousands on a 2 km survey). The first call also
+    /// rasterises the workspace region (~0.3 s for 17.6 M cells), which the
+    /// first decision would do otherwise.
+    void refresh(const cov_grid_t *map);
+
     /// B(d) and the predicted (33) mean for one offset, as decide() computes
     /// them now (tests compare with a brute-force evaluation). heading_north:
     /// the direction of travel. Returns false if d is outside the grid.
@@ -91,6 +101,8 @@ class PlanCore {
     /// Distance behind a track excluded from A(d) (m).
     double behind_m() const { return behind_m_; }
     int tracks_planned() const { return tracks_; }
+    /// Tiles whose criteria the latest decision (or refresh) evaluated.
+    size_t criteria_tiles_recomputed() const;
     const PlanConfig &config() const { return cfg_; }
     const cov_region_t *region() const { return scorer_.region(); }
 

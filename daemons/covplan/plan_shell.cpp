@@ -14,7 +14,7 @@
 #include "cov/nav_trajectory_t.hpp"
 #include "cov/vehicle_t.hpp"
 #include "cov/wire/lcm_convert.hpp"
-#include "libcov/tile_zlib.h"
+#include "libcov/tile_zstd.h"
 
 namespace cov {
 namespace {
@@ -27,7 +27,7 @@ PlanShell::PlanShell(lcm::LCM *lcm, std::unique_ptr<PlanCore> core, PlanChannels
       seq_(opt.sequencer, core_->config()) {
     mission_ = to_lcm(seq_.waiting_report());
     track_ = track_t();
-    mirror_.set_cold(cov_tile_codec_zlib(), static_cast<int64_t>(opt_.mirror_cold_after_s * 1e6),
+    mirror_.set_cold(cov_tile_codec_zstd(), static_cast<int64_t>(opt_.mirror_cold_after_s * 1e6),
                      opt_.mirror_cold_cache_tiles);
     subs_.push_back(lcm_->subscribe(ch_.tile, &PlanShell::on_tile, this));
     subs_.push_back(lcm_->subscribe(ch_.status, &PlanShell::on_status, this));
@@ -120,6 +120,8 @@ void PlanShell::on_status(const lcm::ReceiveBuffer *rb, const std::string &ch) {
     if (!agrees)
         counters_.status_mismatches++;
     status_ok_ = agrees && !mirror_.needs_resync() && mirror_.grid();
+    if (status_ok_ && mirror_.cold())
+        core_->refresh(mirror_.grid()); // the decision then reads few cold tiles
     if (!status_ok_) {
         if (!agrees)
             g_log.log("%s: the mirror lacks %lld tiles of publication %lld: asking for them",

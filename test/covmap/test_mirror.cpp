@@ -12,6 +12,7 @@
 #include "cov/wire/lcm_convert.hpp"
 #include "cov/wire/mirror.hpp"
 #include "cov/wire/tile_codec.hpp"
+#include "libcov/tile_zstd.h"
 #include "map_fixture.hpp"
 
 using namespace covtest;
@@ -129,6 +130,41 @@ TEST(Mirror, RebuiltFromTilesEqualsTheMapBitForBit) {
     EXPECT_GT(tiles, 50u);
     EXPECT_GT(checked, 100u);
     EXPECT_EQ(mirror.gaps(), 0);
+}
+
+TEST(Mirror, WithColdTilesItKeepsWhatItReceivesCompressedAndStillEqualsTheMap) {
+    // GIVEN a 3-leg survey, a mirror with cold tiles (zstd, 300 s, a cache of
+    // 2 inflated tiles) and one without
+    Survey sv = make_survey(21, 3);
+    auto core = make_core();
+    cov::MapCollector sink;
+    cov::TileMirror cold, plain;
+    cold.set_cold(cov_tile_codec_zstd(), 300 * 1000000LL, 2); // a read cache of 2 tiles
+    size_t checked = 0;
+    for (const auto &e : sv.events) {
+        ASSERT_TRUE(feed(*core, e, &sink));
+        auto out = sink.take();
+        // WHEN both are fed every tile and status covmap publishes
+        for (const auto &t : out.tiles) {
+            ASSERT_NE(cold.apply(t), cov::TileMirror::Result::kInvalid);
+            ASSERT_NE(plain.apply(t), cov::TileMirror::Result::kInvalid);
+        }
+        if (!out.has_status)
+            continue;
+        EXPECT_TRUE(cold.check_status(out.status));
+        plain.check_status(out.status);
+        // THEN after every publication the cold one equals the map bit for bit
+        ASSERT_EQ(cov_grid_equal(cold.grid(), core->live()), 1)
+            << "at publication " << out.status.publication;
+        // AND every tile it holds is compressed, well before 300 s (the survey
+        // is shorter): a received tile is compressed at once
+        EXPECT_EQ(cov_grid_tiles_cold(cold.grid()), cov_grid_tiles_allocated(cold.grid()));
+        checked++;
+    }
+    EXPECT_GT(checked, 100u);
+    EXPECT_EQ(cov_grid_tiles_cold(plain.grid()), 0u);
+    // AND it holds a fraction of the plain mirror's memory
+    EXPECT_LT(cov_grid_memory_bytes(cold.grid()), cov_grid_memory_bytes(plain.grid()) / 3);
 }
 
 TEST(Mirror, ADroppedTileIsDetectedAndAFullResyncRepairsIt) {

@@ -2,6 +2,7 @@
 // revisits, the stopping rules, the baselines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -66,6 +67,50 @@ TEST(PlanCore, BenefitMatchesBruteForce) {
         EXPECT_NEAR(B, brute, 1e-6 * brute + 1e-9) << "d = " << d;
         EXPECT_GT(B, 100.0);
     }
+}
+
+TEST(PlanCore, CriteriaRefreshedBetweenDecisionsChangeNoDecision) {
+    // GIVEN two equal maps and two planners; one map's criteria are refreshed
+    // after every track (as a shell does at each status when its mirror keeps
+    // tiles compressed), the other's only at the decisions
+    cov::PlanConfig p = config();
+    Maps a, b;
+    make_maps(&a, p);
+    make_maps(&b, p);
+    auto pa = cov::PlanCore::create(p), pb = cov::PlanCore::create(p);
+    ASSERT_TRUE(pa && pb);
+    pb->refresh(b.g);
+    double vy = -p.run_in_m;
+    int decisions = 0;
+    for (int k = 0; k < 12; k++) {
+        // WHEN both decide after the same tracks
+        const cov::PlanDecision da = pa->decide(a.g, 0, vy), db = pb->decide(b.g, 0, vy);
+        decisions++;
+        // THEN the decisions are the same, the criteria bit for bit
+        EXPECT_EQ(da.offset_m, db.offset_m);
+        EXPECT_EQ(da.start_y_m, db.start_y_m);
+        EXPECT_EQ(da.end_y_m, db.end_y_m);
+        EXPECT_EQ(da.reason, db.reason);
+        EXPECT_EQ(da.criteria.mean, db.criteria.mean);
+        EXPECT_EQ(da.criteria.frac16, db.criteria.frac16);
+        EXPECT_EQ(da.confident_mean, db.confident_mean);
+        ASSERT_EQ(da.done, db.done);
+        // AND the refreshed planner's decision evaluated no tile again
+        EXPECT_EQ(pb->criteria_tiles_recomputed(), 0u) << "decision " << k;
+        if (k > 0) {
+            EXPECT_GT(pa->criteria_tiles_recomputed(), 0u) << "decision " << k;
+        }
+        if (da.done)
+            break;
+        const bool north = da.end_y_m > da.start_y_m;
+        const double y0 = std::min(da.start_y_m, da.end_y_m),
+                     y1 = std::max(da.start_y_m, da.end_y_m);
+        fly(&a, da.offset_m, north, y0, y1, p.sigma0_m);
+        fly(&b, da.offset_m, north, y0, y1, p.sigma0_m);
+        pb->refresh(b.g);
+        vy = da.end_y_m;
+    }
+    EXPECT_GE(decisions, 4);
 }
 
 TEST(PlanCore, EverySweepTrackMeetsTheNoGapConstraint) {

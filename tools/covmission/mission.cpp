@@ -17,7 +17,7 @@
 #include "cov/wire/lcm_convert.hpp"
 #include "cov/wire/mirror.hpp"
 #include "cov/wire/nav_convert.hpp"
-#include "libcov/tile_zlib.h"
+#include "libcov/tile_zstd.h"
 #include "path_report.hpp"
 
 namespace cov {
@@ -126,7 +126,8 @@ struct Mission::Impl : public sim::SimSink, public nav::NavSink {
             write("COVERAGE_STATUS", out.status, out.status.utime);
             L.statuses++;
             L.max_table_bytes = std::max<int64_t>(L.max_table_bytes, out.status.n_table_bytes);
-            mirror.check_status(out.status);
+            if (mirror.check_status(out.status) && mirror.cold())
+                plan->refresh(mirror.grid()); // the decision then reads few cold tiles
         }
     }
 
@@ -454,7 +455,7 @@ void Mission::create_cores() {
     I.bel = MapCore::create(eval, {});
     I.act = MapCore::create(eval, {});
     I.plan = PlanCore::create(cfg_.plan);
-    I.mirror.set_cold(cov_tile_codec_zlib(), static_cast<int64_t>(cfg_.map.cold_after_s * 1e6),
+    I.mirror.set_cold(cov_tile_codec_zstd(), static_cast<int64_t>(cfg_.map.cold_after_s * 1e6),
                       cfg_.map.cold_cache_tiles);
     if (!cfg_.log_path.empty()) {
         I.log.reset(lcm_eventlog_create(cfg_.log_path.c_str(), "w"));

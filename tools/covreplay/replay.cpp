@@ -18,7 +18,7 @@
 #include "cov/wire/mirror.hpp"
 #include "cov/wire/nav_convert.hpp"
 #include "libcov/mapfile.h"
-#include "libcov/tile_zlib.h"
+#include "libcov/tile_zstd.h"
 #include "msgdiff.hpp"
 
 namespace cov::replay {
@@ -291,7 +291,8 @@ struct Replayer::Impl : public nav::NavSink {
         if (!o.has_status)
             return;
         emit(cfg.ch.status, o.status, o.status.utime);
-        mirror.check_status(o.status);
+        if (mirror.check_status(o.status) && mirror.cold())
+            plan->refresh(mirror.grid()); // the decision then reads few cold tiles
         seq->on_status(from_lcm(o.status));
         if (mirror.exact())
             step(false);
@@ -550,7 +551,7 @@ std::unique_ptr<Replayer> Replayer::create(const ReplayConfig &cfg, std::string 
     try {
         I.est = MapCore::create(cfg.map, cfg.curves);
         I.plan = PlanCore::create(cfg.plan);
-        I.mirror.set_cold(cov_tile_codec_zlib(), static_cast<int64_t>(cfg.map.cold_after_s * 1e6),
+        I.mirror.set_cold(cov_tile_codec_zstd(), static_cast<int64_t>(cfg.map.cold_after_s * 1e6),
                           cfg.map.cold_cache_tiles);
     } catch (const ConfigError &e) {
         *err = e.what();

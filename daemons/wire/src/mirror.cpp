@@ -140,7 +140,7 @@ bool TileMirror::store(const coverage_tile_t &t, const std::vector<cov_q16_t> &v
         stale_++; // an older version than the one held (reordered): keep ours
         return true;
     }
-    const cov_status_t st = cov_grid_tile_set(grid_.get(), t.tx, t.ty, v.data());
+    const cov_status_t st = put_tile(t.tx, t.ty, v);
     if (st != COV_OK) {
         last_error_ = "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) +
                       "): cov_grid_tile_set: " + cov_status_str(st);
@@ -158,6 +158,23 @@ bool TileMirror::store(const coverage_tile_t &t, const std::vector<cov_q16_t> &v
         }
     }
     return true;
+}
+
+// With cold tiles, a received tile is kept compressed at once: the planner
+// reads the mirror only when it decides (once a track), and a fold's burst
+// of tiles (thousands on a 2 km survey) would otherwise stay inflated for
+// cold_after_s. A tile that does not shrink is kept as it is.
+cov_status_t TileMirror::put_tile(int32_t tx, int32_t ty, const std::vector<cov_q16_t> &v) {
+    if (cold_codec_) {
+        const size_t n = v.size() * sizeof(cov_q16_t);
+        z_scratch_.resize(cold_codec_->bound(n));
+        z_work_.resize(n);
+        const size_t len = cold_codec_->compress(v.data(), n, z_scratch_.data(), z_scratch_.size(),
+                                                 z_work_.data());
+        if (len > 0 && len < n)
+            return cov_grid_tile_set_cold(grid_.get(), tx, ty, z_scratch_.data(), len);
+    }
+    return cov_grid_tile_set(grid_.get(), tx, ty, v.data());
 }
 
 TileMirror::Result TileMirror::apply(const coverage_tile_t &t) {

@@ -73,6 +73,8 @@ class TileMirror {
         cold_after_us_ = after_us;
         cold_cache_tiles_ = cache_tiles;
     }
+    /// Whether received tiles are kept compressed (set_cold).
+    bool cold() const { return cold_codec_ != nullptr; }
     /// The mirror equals the map of the latest status (see above).
     bool exact() const;
     /// The request that repairs the mirror: the missing and stale tiles of
@@ -133,13 +135,15 @@ class TileMirror {
     void clear_unlisted();
     void clear_tile(int32_t tx, int32_t ty);
     void cool(int64_t utime);
+    cov_status_t put_tile(int32_t tx, int32_t ty, const std::vector<cov_q16_t> &v);
     size_t index(int32_t tx, int32_t ty) const {
         return static_cast<size_t>(ty) * static_cast<size_t>(tiles_x_) + static_cast<size_t>(tx);
     }
 
     GridPtr grid_;
-    int32_t tiles_x_ = 0, tiles_y_ = 0; ///< of grid_
-    std::vector<cov_q16_t> decoded_;    ///< the latest tile's values (reused per tile)
+    int32_t tiles_x_ = 0, tiles_y_ = 0;       ///< of grid_
+    std::vector<cov_q16_t> decoded_;          ///< the latest tile's values (reused per tile)
+    std::vector<uint8_t> z_scratch_, z_work_; ///< the cold codec's output and work space
     std::string last_error_;
     // loss counting (gaps_ only)
     int64_t next_seq_ = -1;       ///< seq after the latest tile (-1: nothing yet)
