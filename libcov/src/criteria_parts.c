@@ -85,7 +85,7 @@ static void add_tile(const cov_grid_t *g, const cov_region_t *region, int32_t tx
                      acc_t *a) {
     const cov_grid_config_t *cfg = cov_grid_config(g);
     const int K = cfg->levels.k;
-    const cov_q16_t *t = cov_grid_tile(g, tx, ty);
+    const cov_q16_t *t = cov_grid_tile_once(g, tx, ty); /* tile by tile: no cache churn */
     if (!t)
         return;
     const uint64_t *mask = NULL;

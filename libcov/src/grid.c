@@ -60,6 +60,15 @@ static const cov_q16_t *read_slot(const cov_grid_t *g, size_t s) {
     return tb_cold(b) ? tc_get(g->cache, s, b) : tb_values(b);
 }
 
+/* As read_slot, for a sweep tile by tile (tc_peek: the cache neither grows
+ * nor evicts; valid until the next read of g). */
+static const cov_q16_t *read_slot_once(const cov_grid_t *g, size_t s) {
+    tile_buf_t *b = g->tile[s];
+    if (!b)
+        return NULL;
+    return tb_cold(b) ? tc_peek(g->cache, s, b) : tb_values(b);
+}
+
 /* Give slot s a hot buffer of its own (a copy of a shared one, or its cold
  * one inflated). 0 on ENOMEM (then nothing changed). */
 static int make_own(cov_grid_t *g, size_t s) {
@@ -245,7 +254,7 @@ int cov_grid_equal(const cov_grid_t *a, const cov_grid_t *b) {
                 return 0;
             continue;
         }
-        const cov_q16_t *x = read_slot(a, i), *y = read_slot(b, i);
+        const cov_q16_t *x = read_slot_once(a, i), *y = read_slot_once(b, i);
         if (x && y) {
             if (memcmp(x, y, a->tile_values * sizeof *x) != 0)
                 return 0;
@@ -371,6 +380,12 @@ const cov_q16_t *cov_grid_tile(const cov_grid_t *g, int32_t tx, int32_t ty) {
     if (!g || !tile_in_range(g, tx, ty))
         return NULL;
     return read_slot(g, slot(g, tx, ty));
+}
+
+const cov_q16_t *cov_grid_tile_once(const cov_grid_t *g, int32_t tx, int32_t ty) {
+    if (!g || !tile_in_range(g, tx, ty))
+        return NULL;
+    return read_slot_once(g, slot(g, tx, ty));
 }
 
 cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty) {

@@ -110,7 +110,8 @@ struct tile_cache {
     cache_entry_t *entry; /* capacity entries, n_entries of them with values */
     uint32_t *at;         /* per slot */
     size_t n_slots;
-    void *work; /* the codec's work space, values * 2 bytes */
+    void *work;        /* the codec's work space, values * 2 bytes */
+    cov_q16_t *peeked; /* tc_peek's tile (values) */
 };
 
 static int add_entry(tile_cache_t *c) {
@@ -135,7 +136,8 @@ tile_cache_t *tc_create(size_t n_slots, size_t capacity, size_t values,
     c->entry = calloc(c->capacity, sizeof *c->entry);
     c->at = calloc(n_slots, sizeof *c->at);
     c->work = malloc(values * sizeof(cov_q16_t));
-    if (!c->entry || !c->at || !c->work || !add_entry(c) || !add_entry(c)) {
+    c->peeked = malloc(values * sizeof(cov_q16_t));
+    if (!c->entry || !c->at || !c->work || !c->peeked || !add_entry(c) || !add_entry(c)) {
         tc_destroy(c);
         return NULL;
     }
@@ -151,6 +153,7 @@ void tc_destroy(tile_cache_t *c) {
     free(c->entry);
     free(c->at);
     free(c->work);
+    free(c->peeked);
     free(c);
 }
 
@@ -175,6 +178,22 @@ static size_t victim(tile_cache_t *c) {
     return best;
 }
 
+/* b's values into dst; a buffer that does not inflate (corrupt memory) reads
+ * as nothing seen, never as more. Counted as a miss. */
+static void inflate_or_ones(tile_cache_t *c, const tile_buf_t *b, cov_q16_t *dst) {
+    if (tb_inflate_to(b, dst, c->values, c->codec, c->work) != 0)
+        for (size_t k = 0; k < c->values; k++)
+            dst[k] = COV_Q16_ONE;
+    c->misses++;
+}
+
+const cov_q16_t *tc_peek(tile_cache_t *c, size_t s, const tile_buf_t *b) {
+    if (c->at[s] && c->entry[c->at[s] - 1].buf == b)
+        return c->entry[c->at[s] - 1].values;
+    inflate_or_ones(c, b, c->peeked);
+    return c->peeked;
+}
+
 const cov_q16_t *tc_get(tile_cache_t *c, size_t s, const tile_buf_t *b) {
     if (c->at[s]) {
         cache_entry_t *e = &c->entry[c->at[s] - 1];
@@ -188,14 +207,11 @@ const cov_q16_t *tc_get(tile_cache_t *c, size_t s, const tile_buf_t *b) {
     cache_entry_t *e = &c->entry[i];
     if (e->buf)
         c->at[e->slot] = 0;
-    if (tb_inflate_to(b, e->values, c->values, c->codec, c->work) != 0)
-        for (size_t k = 0; k < c->values; k++)
-            e->values[k] = COV_Q16_ONE; /* corrupt memory: read as nothing seen, never as more */
+    inflate_or_ones(c, b, e->values);
     e->slot = s;
     e->buf = b;
     e->used = ++c->clock;
     c->at[s] = (uint32_t)(i + 1);
-    c->misses++;
     return e->values;
 }
 
@@ -203,7 +219,7 @@ size_t tc_bytes(const tile_cache_t *c) {
     if (!c)
         return 0;
     return sizeof *c + c->capacity * sizeof *c->entry + c->n_slots * sizeof *c->at +
-           (c->n_entries + 1) * c->values * sizeof(cov_q16_t);
+           (c->n_entries + 2) * c->values * sizeof(cov_q16_t); /* + work, peeked */
 }
 
 void *tc_work(const tile_cache_t *c) {

@@ -64,6 +64,11 @@ void tc_destroy(tile_cache_t *c); /* NULL is a no-op */
 /* The values of slot s, whose buffer b is cold: the cached copy, or b
  * inflated into the least recently used entry. Never NULL. */
 const cov_q16_t *tc_get(tile_cache_t *c, size_t s, const tile_buf_t *b);
+/* As tc_get, for a read that will not come back to the tile soon (a sweep
+ * tile by tile): a buffer not cached is inflated into one entry kept for
+ * this, so it evicts nothing and the cache does not grow. Valid until the
+ * next tc_get or tc_peek. Never NULL. */
+const cov_q16_t *tc_peek(tile_cache_t *c, size_t s, const tile_buf_t *b);
 /* Slot s no longer holds the buffer cached for it (if any). */
 void tc_forget(tile_cache_t *c, size_t s);
 /* The codec's work space (values * 2 bytes), owned by the cache. */

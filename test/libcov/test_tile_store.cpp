@@ -258,6 +258,38 @@ TEST_P(ColdTiles, SetColdKeepsTheBytesAndReadsTheValues) {
     EXPECT_EQ(cov_grid_tile_set_cold(d.get(), 1, 2, z.data(), len), COV_EINVAL);
 }
 
+// GIVEN a grid whose tiles are all cold and one of them cached WHEN every
+// tile is read once (cov_grid_tile_once, as the criteria and map files read)
+// THEN the values are the plain grid's, the cache did not grow (memory
+// unchanged) and the cached tile is still cached (no inflation to read it).
+TEST_P(ColdTiles, ASweepTileByTileNeitherGrowsNorEvictsTheCache) {
+    Grid a = make_grid(cold_cfg(8, GetParam())), b = make_grid(plain_cfg());
+    std::mt19937 rng(19);
+    write_strip(a.get(), b.get(), rng, 0, 8 * COV_TILE_SIDE);
+    ASSERT_EQ(cov_grid_cool(a.get(), 60 * kSecond_us, nullptr), COV_OK);
+    ASSERT_EQ(cov_grid_tiles_cold(a.get()), cov_grid_tiles_allocated(a.get()));
+    const size_t n = COV_TILE_CELLS * 8;
+    ASSERT_NE(cov_grid_tile(a.get(), 3, 3), nullptr); // cached
+    const size_t bytes = cov_grid_memory_bytes(a.get());
+    const uint64_t before = cov_grid_cold_inflations(a.get());
+    size_t read = 0;
+    for (int32_t ty = 0; ty < cov_grid_tiles_y(a.get()); ty++)
+        for (int32_t tx = 0; tx < cov_grid_tiles_x(a.get()); tx++) {
+            const cov_q16_t *p = cov_grid_tile_once(a.get(), tx, ty);
+            const cov_q16_t *q = cov_grid_tile(b.get(), tx, ty);
+            ASSERT_EQ(p == nullptr, q == nullptr) << tx << ", " << ty;
+            if (p) {
+                EXPECT_EQ(std::vector<cov_q16_t>(p, p + n), std::vector<cov_q16_t>(q, q + n));
+                read++;
+            }
+        }
+    EXPECT_GT(read, 20u);
+    EXPECT_EQ(cov_grid_cold_inflations(a.get()), before + read - 1) << "the cached one is not";
+    EXPECT_EQ(cov_grid_memory_bytes(a.get()), bytes) << "the cache did not grow";
+    (void)cov_grid_tile(a.get(), 3, 3);
+    EXPECT_EQ(cov_grid_cold_inflations(a.get()), before + read - 1) << "still cached";
+}
+
 // A codec that counts its inflations and passes everything to `real`.
 struct CountingCodec {
     static const cov_tile_codec_t *real;

@@ -120,6 +120,11 @@ cov_status_t cov_grid_tile_reserve(cov_grid_t *g, int32_t tx, int32_t ty);
  * tile is read through the cache (lifetime of the pointer: top of this file);
  * to test allocation only, cov_grid_tile_allocated costs no inflation. */
 const cov_q16_t *cov_grid_tile(const cov_grid_t *g, int32_t tx, int32_t ty);
+/* As cov_grid_tile, for a sweep that reads each tile once (the criteria, a
+ * map file): a cold tile that is not in the cache is inflated into one buffer
+ * kept for this, so it evicts no cached tile and the cache does not grow.
+ * The pointer is valid until the next read of g (or the lifetime above). */
+const cov_q16_t *cov_grid_tile_once(const cov_grid_t *g, int32_t tx, int32_t ty);
 /* Mutable tile data, allocating it; stamps it changed. NULL on failure. */
 cov_q16_t *cov_grid_tile_mut(cov_grid_t *g, int32_t tx, int32_t ty);
 /* Overwrite a whole tile with COV_TILE_CELLS * K values; stamps it changed.

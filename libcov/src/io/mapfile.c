@@ -124,7 +124,7 @@ static cov_status_t encode_to(const cov_grid_t *g, const cov_mapfile_meta_t *met
     size_t cur = 0;
     int32_t tx, ty;
     while (st == COV_OK && cov_grid_next_tile(g, &cur, &tx, &ty)) {
-        const cov_q16_t *t = cov_grid_tile(g, tx, ty);
+        const cov_q16_t *t = cov_grid_tile_once(g, tx, ty); /* each once: no cache churn */
         w32(r, (uint32_t)tx);
         w32(r + 4, (uint32_t)ty);
         w64(r + 8, cov_grid_tile_generation(g, tx, ty));
