@@ -53,14 +53,17 @@ std::string WindowFolder::undo(std::vector<Leg> *legs) {
     for (const Undo &u : undo_) {
         const int32_t tx = static_cast<int32_t>(u.tile % TX);
         const int32_t ty = static_cast<int32_t>(u.tile / TX);
-        const cov_q16_t *old = u.bytes.empty() ? nullptr : undo_values(u);
-        if (!u.bytes.empty() && !old) { // cannot happen unless memory was overwritten
-            err = "undo journal entry of tile (" + std::to_string(tx) + ", " + std::to_string(ty) +
-                  ") does not inflate";
-            continue;
+        cov_status_t st = COV_OK;
+        if (u.bytes.empty()) {
+            st = cov_grid_tile_drop(base_.get(), tx, ty);
+        } else if (u.bytes.size() < tile_values_ * sizeof(cov_q16_t)) {
+            // the base codec's bytes: restored cold, not inflated (a 2 km leg's
+            // undo restores ~2000 tiles; the refold inflates those it writes)
+            st = cov_grid_tile_set_cold(base_.get(), tx, ty, u.bytes.data(), u.bytes.size());
+        } else {
+            st = cov_grid_tile_set(base_.get(), tx, ty,
+                                   reinterpret_cast<const cov_q16_t *>(u.bytes.data()));
         }
-        const cov_status_t st = old ? cov_grid_tile_set(base_.get(), tx, ty, old)
-                                    : cov_grid_tile_drop(base_.get(), tx, ty);
         if (st != COV_OK)
             err = "out of memory restoring the base";
         undone_.push_back(u.tile);
@@ -182,18 +185,6 @@ void WindowFolder::journal(size_t tile, const cov_q16_t *old) {
         u.bytes.assign(src, src + (compressed ? len : n));
     }
     undo_.push_back(std::move(u));
-}
-
-const cov_q16_t *WindowFolder::undo_values(const Undo &u) {
-    const size_t n = tile_values_ * sizeof(cov_q16_t);
-    if (u.bytes.size() == n)
-        return reinterpret_cast<const cov_q16_t *>(u.bytes.data());
-    const cov_tile_codec_t *z = cov_grid_config(base_.get())->cold_codec;
-    z_values_.resize(tile_values_);
-    z_work_.resize(n);
-    if (!z || z->inflate(u.bytes.data(), u.bytes.size(), z_values_.data(), n, z_work_.data()) != 0)
-        return nullptr;
-    return z_values_.data();
 }
 
 void WindowFolder::clear_undo() {

@@ -15,7 +15,8 @@
 // The folder reads and writes base tiles only through the grid API, so that a
 // tile cache (cold tiles kept compressed) can sit behind the grid. With cold
 // tiles, the journal keeps its old contents compressed by the same codec (a
-// fold of a 2 km leg journals ~2000 tiles: 64 MB inflated).
+// fold of a 2 km leg journals ~2000 tiles: 64 MB inflated), and the undo
+// restores those bytes as cold tiles, inflating none.
 #ifndef COV_COVMAP_WINDOW_FOLDER_HPP
 #define COV_COVMAP_WINDOW_FOLDER_HPP
 
@@ -79,8 +80,6 @@ class WindowFolder {
     };
     static void journal_hook(void *ctx, int32_t tx, int32_t ty, const cov_q16_t *old);
     void journal(size_t tile, const cov_q16_t *old);
-    /// An entry's values (nullptr: it was unallocated, or corrupt)
-    const cov_q16_t *undo_values(const Undo &u);
     void clear_undo();
     std::string fold_leg(const Leg &leg, const std::vector<cov_pose_sample_t> &tr, int64_t window);
 
@@ -92,7 +91,6 @@ class WindowFolder {
     std::vector<size_t> undone_; ///< tiles the undo before this fold restored
     std::vector<Undo> undo_;
     std::vector<uint8_t> z_scratch_, z_work_; ///< the codec's output bound and work space
-    std::vector<cov_q16_t> z_values_;         ///< an entry inflated for the undo
     std::vector<uint8_t> undo_mark_;          ///< per tile: in undo_
     std::vector<cov_pose_sample_t> pending_redo_;
     bool has_pending_redo_ = false;
