@@ -12,6 +12,9 @@ add_test(NAME mission.lossy_30pct_nav_and_tiles_completes_conservative_and_exact
 add_test(NAME mission.l_shape_with_a_hole_completes_honestly_inside_the_polygon
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_l_shape.sh $<TARGET_FILE:covmission>
                  ${CMAKE_CURRENT_SOURCE_DIR}/short.toml ${CMAKE_CURRENT_BINARY_DIR}/work-l-shape)
+add_test(NAME mission.cold_tiles_change_no_map_byte_and_no_decision
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_cold_tiles.sh $<TARGET_FILE:covmission>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/short.toml ${CMAKE_CURRENT_BINARY_DIR}/work-cold)
 add_test(NAME mission.drop_options_are_validated
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_options.sh $<TARGET_FILE:covmission>
                  ${CMAKE_CURRENT_BINARY_DIR}/work-options)
@@ -25,6 +28,7 @@ endif()
 set_tests_properties(mission.short_mission_completes_and_is_deterministic
                      mission.lossy_30pct_nav_and_tiles_completes_conservative_and_exact
                      mission.l_shape_with_a_hole_completes_honestly_inside_the_polygon
+                     mission.cold_tiles_change_no_map_byte_and_no_decision
                      PROPERTIES TIMEOUT ${_mission_timeout})
 set_tests_properties(mission.drop_options_are_validated PROPERTIES TIMEOUT 60)
 if(TARGET covmap)
