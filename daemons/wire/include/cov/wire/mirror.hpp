@@ -63,11 +63,13 @@ class TileMirror {
     /// newer epoch (covmap restarted) empties the mirror. An undecodable
     /// table leaves the mirror inexact (the request is then a full one).
     bool check_status(const coverage_status_t &s);
-    /// Keep the tiles not written for after_us of message time compressed in
-    /// memory (grid.h's cold tiles: the same values, fewer bytes), through
-    /// codec, with a cache of cache_tiles inflated ones (0: grid.h's default).
-    /// For the grids made from then on (call it before the first tile); the
-    /// tiles are cooled at each status, every after_us / 8. after_us <= 0: off.
+    /// Keep the tiles compressed in memory (grid.h's cold tiles: the same
+    /// values, fewer bytes), through codec, with a cache of cache_tiles
+    /// inflated ones (0: grid.h's default): each received tile is compressed
+    /// as it is stored, and what stays inflated (a tile that does not shrink,
+    /// a cleared one) goes cold after after_us of message time (cooled at each
+    /// status, every after_us / 8). For the grids made from then on (call it
+    /// before the first tile). after_us <= 0: off.
     void set_cold(const cov_tile_codec_t *codec, int64_t after_us, int32_t cache_tiles = 0) {
         cold_codec_ = after_us > 0 ? codec : nullptr;
         cold_after_us_ = after_us;
