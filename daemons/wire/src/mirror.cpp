@@ -143,7 +143,7 @@ bool TileMirror::store(const coverage_tile_t &t, const std::vector<cov_q16_t> &v
     const cov_status_t st = put_tile(t.tx, t.ty, v);
     if (st != COV_OK) {
         last_error_ = "tile (" + std::to_string(t.tx) + ", " + std::to_string(t.ty) +
-                      "): cov_grid_tile_set: " + cov_status_str(st);
+                      "): storing it: " + cov_status_str(st);
         return false;
     }
     held_[i] = t.version;
