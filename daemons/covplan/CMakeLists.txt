@@ -1,7 +1,8 @@
 # covplan: the track planner (core library + config + LCM daemon).
 add_library(cov_plan STATIC plan_core.cpp plan_types.cpp leg_geometry.cpp leg_clipper.cpp drift_model.cpp
             pass_scorer.cpp transit_cost.cpp planner_factory.cpp planner_adaptive.cpp
-            planner_lawnmower.cpp planner_overlap.cpp mission_sequencer.cpp dubins.cpp)
+            planner_lawnmower.cpp planner_overlap.cpp mission_sequencer.cpp dubins.cpp
+            gap_columns.cpp)
 target_include_directories(cov_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cov_plan PUBLIC cov::core cov_common_core)
 add_library(cov::plan ALIAS cov_plan)

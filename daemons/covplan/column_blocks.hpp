@@ -23,22 +23,18 @@
 
 namespace cov {
 
-/// The map cell a prediction reads under a survey cell.
-struct MapCell {
-    int32_t mx, my;
-};
-
 class ColumnBlocks {
   public:
     static constexpr int kShift = 6;
     static constexpr int kCols = 1 << kShift; ///< grid columns per block
-    /// The rows of each array: means on every cached row, map cells on the
-    /// prediction rows, ent_per_cell entropies on the EER rows.
+    /// The rows of each array: means on every cached row, the map cell's
+    /// cell_values q16 values on the prediction rows, ent_per_cell entropies
+    /// on the EER rows.
     struct Dims {
-        size_t mean_rows = 0, pred_rows = 0, eer_rows = 0, ent_per_cell = 0;
+        size_t mean_rows = 0, pred_rows = 0, eer_rows = 0, ent_per_cell = 0, cell_values = 0;
         bool operator==(const Dims &o) const {
             return mean_rows == o.mean_rows && pred_rows == o.pred_rows && eer_rows == o.eer_rows &&
-                   ent_per_cell == o.ent_per_cell;
+                   ent_per_cell == o.ent_per_cell && cell_values == o.cell_values;
         }
     };
 
@@ -67,7 +63,7 @@ class ColumnBlocks {
             if (!blk) {
                 blk = std::make_unique<Block>();
                 blk->mean.resize(dims_.mean_rows * kCols);
-                blk->pred.resize(dims_.pred_rows * kCols);
+                blk->pred.resize(dims_.pred_rows * kCols * dims_.cell_values);
                 blk->ent.resize(dims_.eer_rows * kCols * dims_.ent_per_cell);
                 held_++;
             }
@@ -101,8 +97,11 @@ class ColumnBlocks {
     /// Row r of the means of the block holding column ix: index it by ix - block_start(ix).
     double *mean_row(int ix, size_t r) const { return &block(ix).mean[r * kCols]; }
     double &mean(int ix, size_t r) const { return mean_row(ix, r)[ix & (kCols - 1)]; }
-    MapCell *pred_row(int ix, size_t r) const { return &block(ix).pred[r * kCols]; }
-    MapCell &pred(int ix, size_t r) const { return pred_row(ix, r)[ix & (kCols - 1)]; }
+    /// The values of cell ix on prediction row r (cell_values of them).
+    uint16_t *pred(int ix, size_t r) const {
+        return &block(ix)
+                    .pred[(r * kCols + static_cast<size_t>(ix & (kCols - 1))) * dims_.cell_values];
+    }
     /// The first of cell ix's ent_per_cell values on EER row r.
     double *ent(int ix, size_t r) const {
         return &block(ix)
@@ -112,15 +111,15 @@ class ColumnBlocks {
     size_t block_bytes() const {
         return sizeof(Block) +
                (dims_.mean_rows + dims_.eer_rows * dims_.ent_per_cell) * kCols * sizeof(double) +
-               dims_.pred_rows * kCols * sizeof(MapCell);
+               dims_.pred_rows * kCols * dims_.cell_values * sizeof(uint16_t);
     }
 
   private:
     struct Block {
-        std::vector<double> mean;  ///< [row][column in block]
-        std::vector<MapCell> pred; ///< [prediction row][column in block]
-        std::vector<double> ent;   ///< [EER row][column in block][ent_per_cell]
-        uint64_t used = 0;         ///< tick of the latest hold() that needed it
+        std::vector<double> mean;   ///< [row][column in block]
+        std::vector<uint16_t> pred; ///< [prediction row][column in block][cell_values]
+        std::vector<double> ent;    ///< [EER row][column in block][ent_per_cell]
+        uint64_t used = 0;          ///< tick of the latest hold() that needed it
     };
     Block &block(int ix) const { return *blocks_[static_cast<size_t>(ix >> kShift)]; }
 

@@ -85,6 +85,10 @@ bool PassScorer::prepare(const cov_grid_t *map) {
     levels_ = g->levels;
     looks_[0].valid = looks_[1].valid = false;
     cache_map_ = nullptr; // the column cache is sized for the old geometry and levels
+    const double leg_rows = std::ceil((legs_.north_end_m() - legs_.south_end_m()) / geom_.cell_m);
+    row_stride_ = 1;
+    if (cfg_.max_scan_rows > 0 && leg_rows > cfg_.max_scan_rows)
+        row_stride_ = static_cast<int>(std::ceil(leg_rows / cfg_.max_scan_rows));
     cov_lookmodel_t *lm = nullptr;
     if (cov_lookmodel_create(curve_, &levels_, &lm) != COV_OK)
         return false;
@@ -98,6 +102,11 @@ bool PassScorer::prepare(const cov_grid_t *map) {
         return false;
     }
     return true;
+}
+
+int32_t PassScorer::first_row_from(int32_t iy) const {
+    const int32_t r = iy % row_stride_;
+    return r == 0 ? iy : iy + (r > 0 ? row_stride_ - r : -r);
 }
 
 void PassScorer::observe(const std::vector<cov_pose_sample_t> &smoothed, double offset_m,
@@ -180,26 +189,26 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     cache_r1_ =
         std::min(geom_.height_cells - 1,
                  static_cast<int>(std::ceil((legs_.ymax_m() - geom_.origin_y_m) / cell)) + 1);
-    const int step = cfg_.eval_row_step;
-    cache_eer_step_ = step == 1 ? 1 : 2 * step;
+    cache_eer_step_ = eer_step();
     const size_t width = static_cast<size_t>(geom_.width_cells);
     const size_t rows = static_cast<size_t>(std::max(cache_r1_ - cache_r0_ + 1, 0));
     const size_t eer_rows =
         rows > 0
             ? static_cast<size_t>(cache_r1_ / cache_eer_step_ - cache_r0_ / cache_eer_step_ + 1)
             : 0;
-    const int pstep = cfg_.eval_row_step;
+    const int pstep = pred_step();
     ColumnBlocks::Dims dims;
     dims.mean_rows = rows;
     dims.pred_rows = rows > 0 ? static_cast<size_t>(cache_r1_ / pstep - cache_r0_ / pstep + 1) : 0;
     dims.eer_rows = eer_rows;
     dims.ent_per_cell = static_cast<size_t>(levels_.k + 1);
+    dims.cell_values = static_cast<size_t>(levels_.k);
     // blocks are allocated as columns are filled; a column's values are written then
     const bool same_blocks = cache_.configure(
         geom_.width_cells, dims, static_cast<size_t>(cfg_.scorer_cache_mb * 1024.0 * 1024.0));
     if (keep && same_blocks) {
         for (Column &c : columns_)
-            c.ready = c.ready && !column_changed(c);
+            c.ready = c.ready && !c.read.changed(map);
     } else {
         columns_.assign(width, Column{});
         cov_grid_add_reader(map, this);
@@ -208,25 +217,13 @@ void PassScorer::begin_decision(const cov_grid_t *map) {
     cell_entropies(levels_, nullptr, unseen_ent_.data());
 }
 
-bool PassScorer::column_changed(const Column &c) const {
-    const uint32_t tx_n = static_cast<uint32_t>(cov_grid_tiles_x(cache_map_));
-    for (uint32_t t : c.tiles)
-        if (cov_grid_tile_generation(cache_map_, static_cast<int32_t>(t % tx_n),
-                                     static_cast<int32_t>(t / tx_n)) > c.gen)
-            return true;
-    return false;
-}
-
 void PassScorer::fill_column(int32_t ix) {
     const int K = levels_.k;
     const double ys = legs_.south_end_m(), ye = legs_.north_end_m();
-    const uint32_t tx_n = static_cast<uint32_t>(cov_grid_tiles_x(cache_map_));
     Column &col = columns_[static_cast<size_t>(ix)];
-    std::vector<uint32_t> &tiles = col.tiles;
-    tiles.clear();
+    col.read.begin(cache_map_);
     columns_filled_++;
-    col.gen = cov_grid_generation(cache_map_);
-    for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
+    for (int32_t iy = first_row_from(cache_r0_); iy <= cache_r1_; iy += row_stride_) {
         double &mean = cache_.mean(ix, mean_row_of(iy));
         mean = std::nan("");
         const bool eer = iy % cache_eer_step_ == 0;
@@ -236,15 +233,17 @@ void PassScorer::fill_column(int32_t ix) {
         int32_t mx = 0, my = 0;
         if (!workspace_map_cell(ix, iy, &mx, &my))
             continue;
-        if (iy % cfg_.eval_row_step == 0)
-            cache_.pred(ix, pred_row_of(iy)) = MapCell{mx, my};
-        const uint32_t t = static_cast<uint32_t>(my / COV_TILE_SIDE) * tx_n +
-                           static_cast<uint32_t>(mx / COV_TILE_SIDE);
-        if (tiles.empty() || tiles.back() != t)
-            tiles.push_back(t);
+        col.read.add(mx, my);
         const cov_q16_t *c = cov_grid_cell(cache_map_, mx, my);
         if (c && never_seen(c, K))
-            c = nullptr; // the same doubles as no tile: every level is COV_Q16_ONE
+            c = nullptr;             // the same doubles as no tile: every level is COV_Q16_ONE
+        if (iy % pred_step() == 0) { // the cell a prediction fuses a look into
+            cov_q16_t *v = cache_.pred(ix, pred_row_of(iy));
+            if (c)
+                std::copy(c, c + K, v);
+            else
+                std::fill(v, v + K, COV_Q16_ONE); // fuse(ONE, q) = q: as no cell
+        }
         mean = c ? cov_hist_mean(&levels_, c) : 0.5;
         const double y = geom_.origin_y_m + (iy + 0.5) * geom_.cell_m;
         if (!e || !(y >= ys && y < ye))
@@ -254,8 +253,7 @@ void PassScorer::fill_column(int32_t ix) {
         else
             std::copy(unseen_ent_.begin(), unseen_ent_.end(), e);
     }
-    std::sort(tiles.begin(), tiles.end());
-    tiles.erase(std::unique(tiles.begin(), tiles.end()), tiles.end());
+    col.read.end();
     col.ready = true;
 }
 
@@ -335,7 +333,7 @@ bool PassScorer::score(const cov_grid_t *map, double d_m, bool north, const Stri
         std::max(cache_r0_, std::min(row_of(span.y0_m, cache_r0_), row_of(a.y_from_m, cache_r0_)));
     const int r_hi =
         std::min(cache_r1_, std::max(row_of(span.y1_m, cache_r1_), row_of(a.y_to_m, cache_r1_)));
-    for (int32_t iy = r_lo; iy <= r_hi; iy++)
+    for (int32_t iy = first_row_from(r_lo); iy <= r_hi; iy += row_stride_)
         scan_row(&s, iy);
     out->benefit_bits = s.B;
     out->area_cells = s.area_n;
@@ -355,7 +353,7 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
         return false;
     fill_columns(map, c0, c1);
     int first = -1, last = -1;
-    for (int32_t iy = cache_r0_; iy <= cache_r1_; iy++) {
+    for (int32_t iy = first_row_from(cache_r0_); iy <= cache_r1_; iy += row_stride_) {
         double sum = 0, n = 0;
         for (int32_t ix = c0; ix <= c1; ix++) {
             const double m = cache_.mean(ix, mean_row_of(iy));
@@ -371,8 +369,9 @@ bool PassScorer::low_rows(const cov_grid_t *map, double x_lo, double x_hi, doubl
     }
     if (first < 0)
         return false;
-    *y_lo = geom_.origin_y_m + first * cell;
-    *y_hi = geom_.origin_y_m + (last + 1) * cell;
+    // the rows between the sampled ones may be low too: their extent
+    *y_lo = geom_.origin_y_m + std::max(first - row_stride_ + 1, cache_r0_) * cell;
+    *y_hi = geom_.origin_y_m + std::min(last + row_stride_, cache_r1_ + 1) * cell;
     return true;
 }
 
@@ -433,10 +432,9 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
             r.on_leg = true;
             break;
         }
-    const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
     r.band = drift_.band_at(s->north ? y - r.on.y0_m : r.on.y1_m - y);
-    r.predict = r.on_leg && iy % step == 0;
-    r.eer = r.on_leg && iy % eer_step == 0;
+    r.predict = r.on_leg && iy % pred_step() == 0;
+    r.eer = r.on_leg && iy % eer_step() == 0;
     r.in_a = y >= s->a.y_from_m && y < s->a.y_to_m;
     if (!r.in_a && !r.eer)
         return; // no cell of the row adds anything
@@ -466,7 +464,7 @@ void PassScorer::scan_row(RowScan *s, int32_t iy) const {
 void PassScorer::swath_eer(const Looks &lk, int band, int shift, int32_t iy, int32_t f0,
                            int32_t f1) const {
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
-    const int step = cfg_.eval_row_step, eer_step = step == 1 ? 1 : 2 * step;
+    const double weight = eer_step(); // the EER rows stand for the rows between them
     eer_.resize(static_cast<size_t>(W));
     const size_t row = eer_row_of(iy);
     ColumnBlocks::pieces(f0, f1, [&](int a, int b) {
@@ -475,7 +473,7 @@ void PassScorer::swath_eer(const Looks &lk, int band, int shift, int32_t iy, int
             const size_t at = static_cast<size_t>(band) * W + static_cast<size_t>(ix - shift + R);
             eer_[static_cast<size_t>(ix - f0)] =
                 eer_cached(K, ent + static_cast<size_t>(ix - a) * (K + 1), &lk.p[at * (K + 1)]) *
-                eer_step;
+                weight;
         }
     });
 }
@@ -486,7 +484,7 @@ void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f
                              int32_t f1) const {
     const Looks &lk = looks_[s->north ? 0 : 1];
     const int K = levels_.k, R = lk.R, W = 2 * R + 1;
-    const int step = cfg_.eval_row_step;
+    const int step = cfg_.eval_row_step; // a prediction row stands for this many strip rows
     const int shift = s->jd + lk.shift[r.band];
     const uint8_t *nonzero = &lk.nonzero[static_cast<size_t>(r.band) * W];
     const size_t row = mean_row_of(iy), prow = r.predict ? pred_row_of(iy) : 0;
@@ -494,7 +492,7 @@ void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f
     ColumnBlocks::pieces(f0, f1, [&](int from, int to) {
         const int base = ColumnBlocks::block_start(from);
         const double *mean = cache_.mean_row(from, row);
-        const MapCell *pred = r.predict ? cache_.pred_row(from, prow) : nullptr;
+
         for (int32_t ix = from; ix <= to; ix++) {
             const double now = mean[ix - base];
             const bool in_a = r.in_a && ix >= s->a_lo && ix <= s->a_hi;
@@ -509,12 +507,11 @@ void PassScorer::swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f
                 continue;
             if (in_a && r.predict) {
                 const size_t at = static_cast<size_t>(r.band) * W + static_cast<size_t>(o + R);
-                const MapCell &m = pred[ix - base]; // a workspace cell: cached
-                const cov_q16_t *c = cov_grid_cell(s->map, m.mx, m.my);
+                const cov_q16_t *c = cache_.pred(ix, prow); // a workspace cell: cached
                 const cov_q16_t *q = &lk.q[at * K];
                 cov_q16_t fused[COV_K_MAX];
                 for (int k = 0; k < K; k++)
-                    fused[k] = c ? cov_q16_fuse(c[k], q[k]) : q[k];
+                    fused[k] = cov_q16_fuse(c[k], q[k]);
                 area_sum += (cov_hist_mean(&levels_, fused) - now) * step;
             }
             if (r.eer)

@@ -21,8 +21,12 @@
 // It caches what depends on the map cell only, filled one grid column at a
 // time when a candidate first reads it: the cell mean E[W] (rows of the
 // workspace), on the EER rows the K+1 entropies H(E[max(v, W)]) of
-// cov_eer_from_look for a look in each bin, and on the prediction rows the map
-// cell under the survey cell (so a prediction does not turn the frame again).
+// cov_eer_from_look for a look in each bin, and on the prediction rows the K
+// values of the map cell under the survey cell (COV_Q16_ONE for a cell without
+// a tile, which fuses to the look itself): a prediction neither turns the frame
+// again nor reads the map, whose cold tiles a 2 km candidate's rows would
+// otherwise inflate again and again (each candidate sweeps more tiles than
+// the grid's read cache holds).
 // A candidate then costs O(K) per cell instead of O(K^2) + 2(K+1) log2, and the
 // ~40 candidates of a decision share the work. A column stays filled from one
 // decision to the next while none of the map tiles it read has a newer stamp
@@ -33,6 +37,13 @@
 // block (column_blocks.hpp), up to [plan] scorer_cache_mb: only the columns a
 // survey reaches take memory, and a big map's cache stays bounded.
 //
+// Along-track sampling: a candidate reads the rows iy % n == 0 (the strip's
+// means), predicts on iy % (eval_row_step n) == 0 and takes the EER on twice
+// that, n the smallest stride that keeps a full leg's rows within [plan]
+// max_scan_rows (1 for the default survey's 680-row legs: every row, as
+// before). A prediction, not a claim: the criteria and the stopping rule
+// read every cell of the map itself; only a long leg's decision is cheaper.
+//
 // Not thread-safe; no I/O; never throws after construction.
 #ifndef COV_COVPLAN_PASS_SCORER_HPP
 #define COV_COVPLAN_PASS_SCORER_HPP
@@ -42,6 +53,7 @@
 #include <vector>
 
 #include "column_blocks.hpp"
+#include "column_tiles.hpp"
 #include "drift_model.hpp"
 #include "leg_geometry.hpp"
 #include "libcov/cov.h"
@@ -106,12 +118,19 @@ class PassScorer {
     size_t cache_blocks_held() const { return cache_.blocks_held(); }
     size_t cache_block_bytes() const { return cache_.block_bytes(); }
     const cov_grid_config_t &grid() const { return geom_; }
+    /// The along-track stride n (rows; after prepare(), 1 before).
+    int row_stride() const { return row_stride_; }
     const cov_levels_t &levels() const { return levels_; }
     /// The workspace's cells on the map's grid (nullptr before prepare()).
     const cov_region_t *region() const { return region_.get(); }
     /// Whether survey-grid cell (ix, iy) is a workspace cell; if so *cell
     /// receives the map cell under it (nullptr: never looked at). After prepare().
     bool survey_cell(const cov_grid_t *map, int32_t ix, int32_t iy, const cov_q16_t **cell) const;
+    /// Whether survey-grid cell (ix, iy) is a workspace cell; if so (*mx, *my)
+    /// receives the map cell under it. After prepare().
+    bool workspace_cell_at(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const {
+        return workspace_map_cell(ix, iy, mx, my);
+    }
 
   private:
     /// One grid row's contribution to a candidate.
@@ -133,14 +152,11 @@ class PassScorer {
     };
     /// One grid column of the cache.
     struct Column {
-        bool ready = false;          ///< filled, and its map tiles unchanged since
-        uint64_t gen = 0;            ///< the map's generation when it was filled
-        std::vector<uint32_t> tiles; ///< the map tiles it read (ty * tiles_x + tx)
+        bool ready = false; ///< filled, and its map tiles unchanged since
+        ColumnTiles read;   ///< the map tiles it read
     };
     void fill_columns(const cov_grid_t *map, int c0, int c1);
     void fill_column(int32_t ix);
-    /// a tile the filled column ix read has changed since
-    bool column_changed(const Column &c) const;
     /// The cache's rows of grid row iy: every row, the EER rows (iy % eer step
     /// == 0), the prediction rows (iy % eval_row_step == 0).
     size_t mean_row_of(int32_t iy) const { return static_cast<size_t>(iy - cache_r0_); }
@@ -148,9 +164,14 @@ class PassScorer {
         return static_cast<size_t>(iy / cache_eer_step_ - cache_r0_ / cache_eer_step_);
     }
     size_t pred_row_of(int32_t iy) const {
-        const int step = cfg_.eval_row_step;
+        const int step = pred_step();
         return static_cast<size_t>(iy / step - cache_r0_ / step);
     }
+    /// The prediction rows' and the EER rows' strides (rows).
+    int pred_step() const { return cfg_.eval_row_step * row_stride_; }
+    int eer_step() const { return pred_step() == 1 ? 1 : 2 * pred_step(); }
+    /// The first row >= iy that a candidate reads.
+    int32_t first_row_from(int32_t iy) const;
     void build_looks(bool north);
     void build_band(bool north, int band);
     void strip_columns(int c0, int c1, double x_from, double x_to, int *lo, int *hi) const;
@@ -169,6 +190,7 @@ class PassScorer {
     cov_levels_t levels_{};
     cov_grid_config_t real_{}; ///< the map's grid
     cov_grid_config_t geom_{}; ///< the survey grid (the map's at heading 0)
+    int row_stride_ = 1;       ///< along-track sampling (the header's comment)
     RegionPtr region_;
 
     // look tables per direction (0 north, 1 south): [band][offset + R] -> K values
@@ -191,7 +213,7 @@ class PassScorer {
     std::vector<Column> columns_; ///< per grid column
     size_t columns_filled_ = 0;
     /// per cached row and column: the mean (NaN outside the workspace), on
-    /// the EER rows the K+1 entropies, on the prediction rows the map cell
+    /// the EER rows the K+1 entropies, on the prediction rows the map cell's values
     ColumnBlocks cache_;
     std::vector<double> unseen_ent_; ///< the K+1 entropies of a never-seen cell
 };

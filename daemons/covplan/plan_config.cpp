@@ -43,11 +43,13 @@ PlanConfig load_plan_config(const toml::table &root, const std::vector<double> &
     t.number("candidate_step_m", &c.candidate_step_m, 0.25, 50);
     t.number("gap_margin", &c.gap_margin, 0, 0.5);
     t.number("gap_min_width_m", &c.gap_min_width_m, 0, 1000);
-    int64_t mt = c.max_tracks, rs = c.eval_row_step;
+    int64_t mt = c.max_tracks, rs = c.eval_row_step, sr = c.max_scan_rows;
     t.integer("max_tracks", &mt, 1, 10000);
     t.integer("eval_row_step", &rs, 1, 64);
+    t.integer("max_scan_rows", &sr, 0, 1000000);
     c.max_tracks = static_cast<int>(mt);
     c.eval_row_step = static_cast<int>(rs);
+    c.max_scan_rows = static_cast<int>(sr);
     t.number("scorer_cache_mb", &c.scorer_cache_mb, 0, 1e6);
     t.number("overlap_drift_m", &c.overlap_drift_m, 0, 1000);
     std::string order = lawnmower_order_name(c.lawnmower_order);

@@ -37,6 +37,7 @@ const PlanConfig &checked(const PlanConfig &c) {
     require(c.candidate_step_m > 0, "candidate_step_m", num(c.candidate_step_m) + " m", "> 0");
     require(c.max_tracks >= 1, "max_tracks", std::to_string(c.max_tracks), ">= 1");
     require(c.eval_row_step >= 1, "eval_row_step", std::to_string(c.eval_row_step), ">= 1");
+    require(c.max_scan_rows >= 0, "max_scan_rows", std::to_string(c.max_scan_rows), ">= 0");
     require(std::isfinite(c.survey_heading_rad), "survey_heading_rad", num(c.survey_heading_rad),
             "finite");
     require(c.turn_radius_m >= 0 && std::isfinite(c.turn_radius_m), "turn_radius_m",

@@ -54,6 +54,9 @@ struct PlanConfig {
     /// the vehicle's minimum turn radius (1.5 m/s at 6 deg/s): lawnmower order, transit cost, m
     double turn_radius_m = 14.3;
     int eval_row_step = 4; ///< rows skipped when predicting (speed)
+    /// along-track rows a candidate reads at most: a longer leg reads every
+    /// n-th row (the smallest n that fits; speed: a 2 km leg's decision; 0: all)
+    int max_scan_rows = 1024;
     /// the scorer's column cache at most (MiB; 0 = no limit): speed, never a decision
     double scorer_cache_mb = 128.0;
     SelectRule select = SelectRule::kMaxBenefit; ///< adaptive: rank by B or B per metre

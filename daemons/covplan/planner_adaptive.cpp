@@ -34,29 +34,6 @@ const char *phase_name(AdaptivePlanner::Phase p) {
     return "?";
 }
 
-/// Per survey-grid column behind the front (dir (x - x_front) <= 0, x the
-/// column's centre): the sum and count of the workspace cell means, every
-/// second row (for gap detection); 0 and 0 for the columns ahead (no gap there).
-void column_means(const cov_grid_t *map, const PassScorer &sc, double x_front, int dir,
-                  std::vector<double> *sum, std::vector<double> *cnt) {
-    const cov_grid_config_t &g = sc.grid();
-    const int nx = g.width_cells;
-    sum->assign(static_cast<size_t>(nx), 0.0);
-    cnt->assign(static_cast<size_t>(nx), 0.0);
-    std::vector<int32_t> behind;
-    for (int32_t ix = 0; ix < nx; ix++)
-        if (dir * (g.origin_x_m + (ix + 0.5) * g.cell_m - x_front) <= 0)
-            behind.push_back(ix);
-    for (int32_t iy = 0; iy < g.height_cells; iy += 2)
-        for (int32_t ix : behind) {
-            const cov_q16_t *c = nullptr;
-            if (!sc.survey_cell(map, ix, iy, &c))
-                continue;
-            (*sum)[static_cast<size_t>(ix)] += c ? cov_hist_mean(&sc.levels(), c) : 0.5;
-            (*cnt)[static_cast<size_t>(ix)] += 1;
-        }
-}
-
 } // namespace
 
 AdaptivePlanner::AdaptivePlanner(const PlanContext &ctx)
@@ -164,11 +141,18 @@ std::vector<AdaptivePlanner::Cand> AdaptivePlanner::eval_all(Round *r,
     return out;
 }
 
-bool AdaptivePlanner::find_gap(const cov_grid_t *map, Round *r, double *centre_m) const {
+bool AdaptivePlanner::find_gap(const cov_grid_t *map, Round *r, double *centre_m) {
+    // Per survey-grid column behind the front (dir (x - x_front) <= 0, x the
+    // column's centre): the sum and count of the workspace cell means, every
+    // second row the scorer reads; 0 and 0 for the columns ahead (no gap there).
     const double x_front = frontier_ - dir_ * ctx_.behind_m;
-    std::vector<double> sum, cnt;
-    column_means(map, ctx_.scorer, x_front, dir_, &sum, &cnt);
     const cov_grid_config_t &g = ctx_.scorer.grid();
+    std::vector<int32_t> behind;
+    for (int32_t ix = 0; ix < g.width_cells; ix++)
+        if (dir_ * (g.origin_x_m + (ix + 0.5) * g.cell_m - x_front) <= 0)
+            behind.push_back(ix);
+    std::vector<double> sum, cnt;
+    gap_columns_.sums(map, ctx_.scorer, 2 * ctx_.scorer.row_stride(), behind, &sum, &cnt);
     const double cell = g.cell_m;
     const double low = ctx_.cfg.objective.w_avg - ctx_.cfg.gap_margin;
     int best_len = 0, best_start = -1, run = 0;

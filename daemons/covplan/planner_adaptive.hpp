@@ -37,6 +37,7 @@
 
 #include <vector>
 
+#include "gap_columns.hpp"
 #include "planner.hpp"
 #include "transit_cost.hpp"
 
@@ -87,7 +88,7 @@ class AdaptivePlanner : public Planner {
     const Cand *pick(const std::vector<Cand> &cs, bool feasible_only) const;
     const Cand *gap_choice(const std::vector<Cand> &cs) const;
     std::vector<Cand> eval_all(Round *r, const std::vector<double> &offsets);
-    bool find_gap(const cov_grid_t *map, Round *r, double *centre_m) const;
+    bool find_gap(const cov_grid_t *map, Round *r, double *centre_m);
     const Cand *first_choice(Round *r, std::vector<Cand> *cands);
     Cand refine(Round *r, const Cand &best);
     void advance_frontier(const Round &r, double d_m);
@@ -97,8 +98,9 @@ class AdaptivePlanner : public Planner {
     double frontier_ = 0; ///< offset of the last sweep track
     bool have_frontier_ = false;
     bool sweep_done_ = false;
-    int dir_ = 1;          ///< +1: the sweep advances to larger x, -1 to smaller
-    bool dir_set_ = false; ///< chosen at the first decision
+    int dir_ = 1;            ///< +1: the sweep advances to larger x, -1 to smaller
+    bool dir_set_ = false;   ///< chosen at the first decision
+    GapColumns gap_columns_; ///< the gap search's column sums, kept across decisions
 };
 
 } // namespace cov
