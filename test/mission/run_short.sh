@@ -25,5 +25,9 @@ p, sv, tr = s["path_length_m"], s["survey_m"], s["transit_m"]
 assert 0 < sv < p and 0 < tr < p, "survey_m %g / transit_m %g outside (0, %g)" % (sv, tr, p)
 assert abs(sv + tr - p) < 1e-3, "survey_m + transit_m = %g != path_length_m %g" % (sv + tr, p)
 assert abs(s["efficiency"] - p / s["ideal_lawnmower_m"]) < 1e-5, "efficiency != path / ideal"
+# the decision times: one per decision (each track's, and the last that stops)
+pm = s["planner_ms"]
+assert len(pm["each"]) == s["tracks"] + 1, "%d decision times for %d tracks" % (len(pm["each"]), s["tracks"])
+assert pm["max"] == max(pm["each"]), "planner_ms max %g != max of each" % pm["max"]
 print("OK")
 PY

@@ -70,6 +70,13 @@ std::string jnum(double v) {
     return b;
 }
 
+std::string jlist(const std::vector<double> &v) {
+    std::string o = "[";
+    for (size_t i = 0; i < v.size(); i++)
+        o += (i ? ", " : "") + jnum(v[i]);
+    return o + "]";
+}
+
 std::string jstr(const std::string &s) {
     std::string o = "\"";
     for (char c : s) {
@@ -107,7 +114,8 @@ std::string run_json(const cov::MissionResult &r, const std::string &ind) {
       << ind << "\"max_nav_error_m\": " << jnum(r.max_nav_error_m) << ",\n"
       << ind << "\"nav\": " << cov::nav::totals_json(r.nav) << ",\n"
       << ind << "\"planner_ms\": {\"mean\": " << jnum(r.planner_ms_mean)
-      << ", \"max\": " << jnum(r.planner_ms_max) << "},\n"
+      << ", \"max\": " << jnum(r.planner_ms_max) << ", \"each\": " << jlist(r.planner_ms_each)
+      << "},\n"
       << ind << "\"honesty16\": {\"claimed\": " << jnum(r.claimed16_frac)
       << ", \"overclaimed\": " << jnum(r.overclaim16_frac)
       << ", \"overclaimed_of_claimed\": " << jnum(r.overclaim16_of_claimed)
@@ -165,9 +173,10 @@ const cov::cli::Program kProgram{
     "coverage map + track planner, on a virtual clock, deterministic for a seed.",
     "Single run writes: DIR/mission.lcmlog (every channel, lcm-logplayer readable),\n"
     "DIR/map.covmap (estimated), desired/believed/actual.covmap, DIR/summary.json and\n"
-    "the PNGs (fig1.png, fig9.png, mean_confidence.png, ...). wall_time_s, planner_ms and\n"
-    "track_wall_time_s (wall seconds from the start to each track's decision) are wall-\n"
-    "clock measurements: they are the only fields that differ between two runs of a seed.\n"
+    "the PNGs (fig1.png, fig9.png, mean_confidence.png, ...). wall_time_s, planner_ms\n"
+    "(mean, max and each decision's, ms) and track_wall_time_s (wall seconds from the\n"
+    "start to each track's decision) are wall-clock measurements: they are the only\n"
+    "fields that differ between two runs of a seed.\n"
     "summary.json \"loss\": messages dropped, gaps the mirror detected, repair requests,\n"
     "tiles repaired, and whether every decision was taken on an exact mirror;\n"
     "survey_m / transit_m: the true path on legs / the rest; efficiency: path_length_m\n"

@@ -605,6 +605,7 @@ void Mission::evaluate() {
         I.res.planner_ms_max = std::max(I.res.planner_ms_max, ms);
     }
     I.res.planner_ms_mean = I.decision_ms.empty() ? 0 : sum / I.decision_ms.size();
+    I.res.planner_ms_each = I.decision_ms;
 }
 
 void Mission::report_path() {

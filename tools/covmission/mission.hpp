@@ -98,6 +98,7 @@ struct MissionResult {
     double confident_estimated = 0; // confident lower bound of the final map
     double max_track_deviation_m = 0, max_nav_error_m = 0;
     double planner_ms_mean = 0, planner_ms_max = 0;
+    std::vector<double> planner_ms_each; ///< every decision's wall time, in order (ms)
     // honesty per cell (workspace cells, criterion-16 level w_thresh, probability p2):
     double claimed16_frac = 0;   ///< cells whose estimate has P(W >= w_thresh) >= p2
     double overclaim16_frac = 0; ///< of all cells: estimate claims >= p2, the actual map has < p2
