@@ -33,7 +33,7 @@ void GapColumns::sum_column(const PassScorer &sc, int32_t ix) {
     col.sum = col.cnt = 0;
     for (int32_t iy = 0; iy < geom_.height_cells; iy += row_step_) {
         int32_t mx = 0, my = 0;
-        if (!sc.workspace_cell_at(ix, iy, &mx, &my))
+        if (!sc.workspace_map_cell(ix, iy, &mx, &my))
             continue;
         col.read.add(mx, my);
         const cov_q16_t *c = cov_grid_cell(map_, mx, my);

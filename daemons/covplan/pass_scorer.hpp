@@ -128,9 +128,7 @@ class PassScorer {
     bool survey_cell(const cov_grid_t *map, int32_t ix, int32_t iy, const cov_q16_t **cell) const;
     /// Whether survey-grid cell (ix, iy) is a workspace cell; if so (*mx, *my)
     /// receives the map cell under it. After prepare().
-    bool workspace_cell_at(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const {
-        return workspace_map_cell(ix, iy, mx, my);
-    }
+    bool workspace_map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
 
   private:
     /// One grid row's contribution to a candidate.
@@ -179,8 +177,6 @@ class PassScorer {
     void add_strip(size_t row, int from, int to, double *sum, double *n) const;
     void swath_cells(RowScan *s, const RowLook &r, int32_t iy, int32_t f0, int32_t f1) const;
     bool map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
-    /// map_cell, and the cell is a workspace cell
-    bool workspace_map_cell(int32_t ix, int32_t iy, int32_t *mx, int32_t *my) const;
     PlanConfig cfg_;
     const cov_curve_t *curve_;
     const cov_workspace_t *ws_;
